@@ -1,8 +1,10 @@
 //! Collision and clearance queries between the arm and the boxes, built on parry3d.
 //!
-//! Shapes (the parry form of each box, [`Obstacles`]) are kept apart from the queries, which
-//! live in pair-named files: [`point_box`] for the repulsive field, [`segment_box`] for one
-//! link against one box, and [`arm_boxes`] for the whole arm against every box. Scenes of
+//! Shapes (the parry form of each box, [`Obstacles`]; Franka's self-collision capsules,
+//! [`self_capsules`]) are kept apart from the queries, which live in pair-named files:
+//! [`point_box`] for the repulsive field, [`segment_box`] for one link against one box,
+//! [`arm_boxes`] for the whole arm against every box, [`arm_arm`] for the arm against itself
+//! (through [`segment_segment`]) and [`link_floor`] for the links against the floor. Scenes of
 //! [`BROAD_PHASE_MIN_BOXES`] boxes or more also get a [`broad_phase`] (parry's BVH), which the
 //! arm queries and the repulsive field use instead of visiting every box, with identical
 //! results.
@@ -14,14 +16,20 @@
 //! nalgebra is the core's vector type; the conversion to parry's glam vectors happens only
 //! in [`to_parry`].
 
+pub mod arm_arm;
 pub mod arm_boxes;
 pub mod broad_phase;
+pub mod link_floor;
 pub mod link_model;
 pub mod point_box;
 pub mod segment_box;
+pub mod segment_segment;
+pub mod self_capsules;
 
+pub use arm_arm::{SelfClearance, self_clearance};
 pub use arm_boxes::{Clearance, Contact, arm_clearance, first_contact};
 pub use broad_phase::BroadPhase;
+pub use link_floor::{FloorClearance, floor_clearance};
 pub use link_model::{LinkModel, LinkShape, MarginError};
 
 use crate::core::scene::Scene;

@@ -20,4 +20,4 @@ pub use choice::{Planner, PlannerChoice};
 pub use outcome::{ClearanceAt, Diagnostics, Method, Outcome, Stage, StageKind, Status};
 pub use problem::{PlanningProblem, ProblemError};
 pub use termination::{StopReason, Termination};
-pub use validity::{Blocked, CheckedState, ValidityChecker};
+pub use validity::{Blocked, CheckedState, Hazard, ValidityChecker};

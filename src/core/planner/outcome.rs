@@ -3,8 +3,9 @@
 //! was split between the stages of the plan.
 
 use super::apf::ApfParams;
+use super::validity::Hazard;
 use crate::core::collision::Clearance;
-use crate::core::robot::{JointVector, LINKS};
+use crate::core::robot::JointVector;
 use std::time::Duration;
 
 /// What ended a plan.
@@ -22,6 +23,10 @@ pub enum Status {
     Timeout,
     /// The caller cancelled the plan.
     Cancelled,
+    /// The planner reached the goal, but the timed trajectory failed the final dense check
+    /// (collision or a limit at a 1 ms sample); no trajectory is returned. Set after
+    /// planning, by whoever times and checks the path, never by a planner.
+    FinalCheckFailed,
 }
 
 impl Status {
@@ -34,6 +39,7 @@ impl Status {
             Status::MaxIterations => "max_iterations",
             Status::Timeout => "timeout",
             Status::Cancelled => "cancelled",
+            Status::FinalCheckFailed => "final_check_failed",
         }
     }
 }
@@ -110,7 +116,7 @@ pub struct Diagnostics {
     /// `None` in a scene without boxes.
     pub min_clearance: Option<ClearanceAt>,
     /// For `collision`: the contact the refused step would have made.
-    pub contact: Option<Clearance>,
+    pub contact: Option<Hazard>,
     /// Sum of joint-space distances between consecutive path rows, radians.
     pub path_length: f64,
     pub planning_time: Duration,
@@ -144,10 +150,14 @@ impl Outcome {
                 d.iterations, d.random_walks
             ),
             Status::Collision => match d.contact {
-                Some(c) => format!(
+                Some(Hazard::Box(c)) => format!(
                     "stopped: link {} would touch box {} after {} iterations",
-                    LINKS[c.link].name(),
+                    crate::core::robot::LINKS[c.link].name(),
                     c.obstacle,
+                    d.iterations
+                ),
+                Some(other) => format!(
+                    "stopped: the arm would touch {other} after {} iterations",
                     d.iterations
                 ),
                 None => format!("stopped: collision after {} iterations", d.iterations),
@@ -168,6 +178,10 @@ impl Outcome {
                 format!("stopped: deadline passed after {} iterations", d.iterations)
             }
             Status::Cancelled => format!("cancelled after {} iterations", d.iterations),
+            Status::FinalCheckFailed => {
+                "the planned path reached the goal but its trajectory failed the final check"
+                    .to_string()
+            }
         }
     }
 

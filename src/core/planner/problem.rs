@@ -1,8 +1,10 @@
 //! A planning problem: robot, scene, link model, start and goal, validated on construction
-//! so that a planner only ever sees a start and goal inside the limits and free of contact.
+//! so that a planner only ever sees a start and goal inside the limits and free of contact
+//! with the boxes, the floor and the arm itself.
 
-use super::validity::ValidityChecker;
+use super::validity::{Hazard, ValidityChecker};
 use crate::core::collision::LinkModel;
+use crate::core::collision::self_capsules::SELF_COLLISION_MARGIN;
 use crate::core::robot::{DOF, JointVector, LINKS, RobotProfile};
 use crate::core::scene::{CoursePair, Scene, builtin_map};
 use thiserror::Error;
@@ -37,6 +39,27 @@ pub enum ProblemError {
         obstacle: usize,
         link: String,
     },
+    #[error(
+        "{field} is in self-collision: {first} and {second} come within the {margin} m \
+         margin of Franka's self-collision capsules ({distance:.4} m apart with it)"
+    )]
+    SelfCollision {
+        field: &'static str,
+        first: &'static str,
+        second: &'static str,
+        distance: f64,
+        margin: f64,
+    },
+    #[error(
+        "{field} is below the floor: link {link} reaches {depth:.4} m below the floor at \
+         z = {height} m"
+    )]
+    BelowFloor {
+        field: &'static str,
+        link: String,
+        height: f64,
+        depth: f64,
+    },
 }
 
 /// A validated planning problem.
@@ -51,7 +74,8 @@ pub struct PlanningProblem {
 
 impl PlanningProblem {
     /// Builds the problem, refusing a start or goal that is not finite, leaves the joint
-    /// limits or touches a box. The start is checked first.
+    /// limits, is in self-collision, reaches the floor or touches a box. The start is
+    /// checked first.
     pub fn new(
         robot: RobotProfile,
         scene: Scene,
@@ -71,13 +95,8 @@ impl PlanningProblem {
         };
         let checker = ValidityChecker::new(&problem);
         for (field, q) in [("start", &problem.start), ("goal", &problem.goal)] {
-            let state = checker.check_state(q);
-            if let Some(c) = state.clearance.filter(|_| !state.is_free()) {
-                return Err(ProblemError::InCollision {
-                    field,
-                    obstacle: c.obstacle,
-                    link: LINKS[c.link].name(),
-                });
+            if let Some(contact) = checker.check_state(q).contact() {
+                return Err(ProblemError::in_contact(field, contact));
             }
         }
         Ok(problem)
@@ -93,6 +112,35 @@ impl PlanningProblem {
             JointVector::from(pair.start),
             JointVector::from(pair.goal),
         )
+    }
+}
+
+impl ProblemError {
+    /// The refusal of a start or goal (`field`) that touches `contact`.
+    pub fn in_contact(field: &'static str, contact: Hazard) -> Self {
+        match contact {
+            Hazard::Box(c) => ProblemError::InCollision {
+                field,
+                obstacle: c.obstacle,
+                link: LINKS[c.link].name(),
+            },
+            Hazard::SelfCollision(c) => {
+                let (first, second) = c.names();
+                ProblemError::SelfCollision {
+                    field,
+                    first,
+                    second,
+                    distance: c.distance,
+                    margin: SELF_COLLISION_MARGIN,
+                }
+            }
+            Hazard::Floor { clearance, height } => ProblemError::BelowFloor {
+                field,
+                link: LINKS[clearance.link].name(),
+                height,
+                depth: -clearance.distance,
+            },
+        }
     }
 }
 

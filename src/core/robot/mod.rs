@@ -5,6 +5,7 @@
 //! can call it without allocating.
 
 pub mod kinematics;
+pub mod link_frames;
 pub mod panda;
 
 pub use kinematics::{ArmState, forward_kinematics};

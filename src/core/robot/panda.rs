@@ -1,8 +1,9 @@
 //! The Panda's constants: the course's standard-DH table, joint-centre offsets, the two
 //! virtual hand points, the link segments checked for collision, and Franka's joint limits.
 //!
-//! Sources: `MEAM520-LAB4-NOTES.md` §2b (geometry), §2d (virtual hand points) and
-//! `PANDA-LIMITS.md` (Franka FCI joint-space limits).
+//! Sources: `MEAM520-LAB4-NOTES.md` §2b (geometry), §2d (virtual hand points),
+//! `PANDA-LIMITS.md` (Franka FCI joint-space limits) and Franka's FR3 limits (see
+//! [`RobotProfile::fr3`]).
 
 use nalgebra::{SVector, Vector3};
 
@@ -182,8 +183,12 @@ impl JointLimits {
     }
 }
 
-/// A robot the service can plan for: its name and its limits. The kinematics are the
-/// course's Panda geometry for every profile.
+/// A robot the service can plan for: its name and its limits. Both profiles share the
+/// course's Panda geometry and Franka's self-collision capsules: Franka builds the FR3's
+/// description from the same `franka_robot` and `franka_arm` macros as the Panda's, with the
+/// same joint origins and capsules and only its own `joint_limits.yaml`
+/// (frankaemika/franka_ros, `franka_description/robots/fr3/fr3.urdf.xacro` @ 15d3c01), so
+/// the FR3 has the Panda's kinematics and differs in its limits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotProfile {
     pub name: &'static str,
@@ -191,6 +196,9 @@ pub struct RobotProfile {
 }
 
 impl RobotProfile {
+    /// The names of every profile, the default first.
+    pub const NAMES: [&'static str; 2] = ["panda", "fr3"];
+
     /// The Franka Emika Panda with the FCI joint-space limits (`PANDA-LIMITS.md`).
     pub fn panda() -> Self {
         RobotProfile {
@@ -205,5 +213,56 @@ impl RobotProfile {
                 jerk: [7500.0, 3750.0, 5000.0, 6250.0, 7500.0, 10000.0, 10000.0],
             },
         }
+    }
+
+    /// Franka Research 3 with Franka's position-independent, conservative joint limits.
+    ///
+    /// Franka's "Limits for Franka Research 3" (FCI documentation, control parameters)
+    /// gives position-dependent velocity limits (what libfranka's
+    /// `computeUpperLimitsJointVelocity` implements) and, for planners that need fixed
+    /// numbers, a conservative table that holds everywhere in the range; this is that table,
+    /// as `franka_description` ships it (frankaemika/franka_ros,
+    /// `franka_description/robots/fr3/joint_limits.yaml` @ 2a7414e: positions and
+    /// velocities), with the FR3's acceleration of 10 rad/s² and jerk of 5000 rad/s³ on every
+    /// joint (libfranka's FR3 rate limits). Joint 6's range is [0.8521, 4.2094], not the
+    /// Panda's [−0.0175, 3.7525].
+    pub fn fr3() -> Self {
+        RobotProfile {
+            name: "fr3",
+            limits: JointLimits {
+                lower: [-2.3093, -1.5133, -2.4937, -2.7478, -2.4800, 0.8521, -2.6895],
+                upper: [2.3093, 1.5133, 2.4937, -0.4461, 2.4800, 4.2094, 2.6895],
+                velocity: [2.0, 1.0, 1.5, 1.25, 3.0, 1.5, 3.0],
+                acceleration: [10.0; DOF],
+                jerk: [5000.0; DOF],
+            },
+        }
+    }
+
+    /// Every profile, the default first.
+    pub fn all() -> [RobotProfile; 2] {
+        [RobotProfile::panda(), RobotProfile::fr3()]
+    }
+
+    /// The profile with this name, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        RobotProfile::all().into_iter().find(|p| p.name == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn profiles_are_found_by_name_and_keep_their_ranges_ordered() {
+        for name in RobotProfile::NAMES {
+            let profile = RobotProfile::from_name(name).unwrap();
+            assert_eq!(profile.name, name);
+            let l = &profile.limits;
+            assert!((0..DOF).all(|j| l.lower[j] < l.upper[j] && l.velocity[j] > 0.0));
+        }
+        assert_eq!(RobotProfile::from_name("ur5"), None);
+        assert_eq!(RobotProfile::fr3().limits.lower[5], 0.8521);
     }
 }

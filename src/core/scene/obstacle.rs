@@ -1,5 +1,6 @@
-//! One box obstacle and the scene that holds them.
+//! One box obstacle and the scene that holds them, with the optional floor.
 
+use super::floor::Floor;
 use nalgebra::Vector3;
 use thiserror::Error;
 
@@ -68,15 +69,22 @@ impl BoxObstacle {
     }
 }
 
-/// The obstacles a plan must avoid, in the order they were given (errors name boxes by
-/// their 0-based index in this order).
+/// The obstacles a plan must avoid: the boxes in the order they were given (errors name
+/// boxes by their 0-based index in this order), and the floor when there is one.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Scene {
     pub boxes: Vec<BoxObstacle>,
+    pub floor: Option<Floor>,
 }
 
 impl Scene {
+    /// The boxes, without a floor.
     pub fn new(boxes: Vec<BoxObstacle>) -> Self {
-        Scene { boxes }
+        Scene { boxes, floor: None }
+    }
+
+    /// The same scene with `floor` (or without one, for `None`).
+    pub fn with_floor(self, floor: Option<Floor>) -> Self {
+        Scene { floor, ..self }
     }
 }

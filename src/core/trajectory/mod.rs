@@ -4,14 +4,17 @@
 //!
 //! [`path`] post-processes, [`jerk_profile`] is the 1-D motion along a segment (and the stop
 //! the robot client brakes with), [`timing`] is the time law over the whole path,
-//! [`limits`] the envelope it is timed under, and [`sample`] the fixed-period samples.
+//! [`limits`] the envelope it is timed under, [`sample`] the fixed-period samples, and
+//! [`final_check`] the dense check of every 1 ms sample before a trajectory is returned.
 
+pub mod final_check;
 pub mod jerk_profile;
 pub mod limits;
 pub mod path;
 pub mod sample;
 pub mod timing;
 
+pub use final_check::{FinalCheck, final_check};
 pub use jerk_profile::{JerkProfile, Kinematics1, Limits1};
 pub use limits::{CONTROL_PERIOD, MotionLimits, OptionError, Scaling, TrajectoryOptions};
 pub use path::{PathError, simplify};

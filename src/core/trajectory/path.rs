@@ -1,7 +1,8 @@
 //! Path post-processing: turn the planner's dense chain of small steps into a few long
 //! straight joint-space segments, every one of them approved by the planner's own
 //! [`ValidityChecker::check_motion`] (which steps at most 0.5 mm of arm displacement, so no
-//! segment can pass through a thin obstacle such as map1's 6.35 mm plate).
+//! segment can pass through a thin obstacle such as map1's 6.35 mm plate, and which checks
+//! self-collision and the floor as well as the boxes).
 //!
 //! # Behaviour
 //! 1. Repeated configurations are dropped.
@@ -14,9 +15,9 @@
 //!
 //! The same path and seed always give the same result.
 
-use crate::core::planner::ValidityChecker;
 use crate::core::planner::validity::CheckedState;
-use crate::core::robot::{JointVector, LINKS};
+use crate::core::planner::{Hazard, ValidityChecker};
+use crate::core::robot::JointVector;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use thiserror::Error;
@@ -33,21 +34,13 @@ pub const COLLINEAR_TOLERANCE: f64 = 1e-9;
 pub enum PathError {
     #[error("the path has no configurations")]
     Empty,
-    #[error("path[{index}] is in collision with box {obstacle} (link {link})")]
-    StateInCollision {
-        index: usize,
-        obstacle: usize,
-        link: String,
-    },
+    #[error("path[{index}] is in collision with {contact}")]
+    StateInCollision { index: usize, contact: Hazard },
     #[error(
-        "the straight motion from path[{index}] to path[{next}] touches box {obstacle} (link {link})",
+        "the straight motion from path[{index}] to path[{next}] touches {contact}",
         next = index + 1
     )]
-    MotionInCollision {
-        index: usize,
-        obstacle: usize,
-        link: String,
-    },
+    MotionInCollision { index: usize, contact: Hazard },
 }
 
 /// Shortens `path` into straight segments that are all free; the first and last
@@ -77,13 +70,9 @@ fn free_state(
     index: usize,
 ) -> Result<CheckedState, PathError> {
     let state = checker.check_state(&path[index]);
-    match state.clearance {
-        Some(c) if !state.is_free() => Err(PathError::StateInCollision {
-            index,
-            obstacle: c.obstacle,
-            link: LINKS[c.link].name(),
-        }),
-        _ => Ok(state),
+    match state.contact() {
+        Some(contact) => Err(PathError::StateInCollision { index, contact }),
+        None => Ok(state),
     }
 }
 
@@ -121,8 +110,7 @@ fn reduce_greedily(
             (None, Some((_, hit))) => {
                 return Err(PathError::MotionInCollision {
                     index: anchor,
-                    obstacle: hit.contact.obstacle,
-                    link: LINKS[hit.contact.link].name(),
+                    contact: hit.contact,
                 });
             }
             (None, None) => unreachable!("the first jump is always tried"),

@@ -1,4 +1,5 @@
-//! One RRT tree as flat arrays: configurations, their clearances and parent indices.
+//! One RRT tree as flat arrays: configurations, their clearances (boxes, self, floor) and
+//! parent indices.
 //!
 //! # Behaviour
 //! Node 0 is the root. A node's state is rebuilt from its configuration and stored
@@ -9,15 +10,14 @@
 //! The arrays are allocated once at the tree's capacity. [`Tree::nearest`] is a linear scan
 //! of squared joint-space distances over the compact configuration array.
 
-use crate::core::collision::Clearance;
-use crate::core::planner::validity::CheckedState;
-use crate::core::robot::{JointVector, forward_kinematics};
+use crate::core::planner::validity::{CheckedState, StoredClearances};
+use crate::core::robot::JointVector;
 
 /// A tree of collision-free configurations joined by collision-free straight motions.
 #[derive(Debug, Clone)]
 pub struct Tree {
     configurations: Vec<JointVector>,
-    clearances: Vec<Option<Clearance>>,
+    clearances: Vec<StoredClearances>,
     parents: Vec<u32>,
     capacity: usize,
 }
@@ -48,7 +48,7 @@ impl Tree {
     pub fn push(&mut self, state: &CheckedState, parent: u32) -> u32 {
         let index = self.len() as u32;
         self.configurations.push(state.q);
-        self.clearances.push(state.clearance);
+        self.clearances.push(state.stored());
         self.parents.push(parent);
         index
     }
@@ -59,12 +59,10 @@ impl Tree {
 
     /// The checked state of a node.
     pub fn state(&self, node: u32) -> CheckedState {
-        let q = self.configurations[node as usize];
-        CheckedState {
-            q,
-            arm: forward_kinematics(&q),
-            clearance: self.clearances[node as usize],
-        }
+        CheckedState::rebuild(
+            self.configurations[node as usize],
+            &self.clearances[node as usize],
+        )
     }
 
     /// The node nearest to `q` in joint space (the first one on ties).

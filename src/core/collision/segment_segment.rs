@@ -1,0 +1,136 @@
+//! One segment against another: the distance between their closest points, for the
+//! capsule-against-capsule queries of self-collision.
+//!
+//! # Behaviour
+//! [`segment_segment_distance`] minimises `|(p1 + s d1) − (p2 + t d2)|` over `s, t ∈ [0, 1]`
+//! in closed form (Ericson, *Real-Time Collision Detection*, §5.1.9): the unconstrained
+//! minimum of the line pair, clamped to the first segment, the second parameter recomputed
+//! for it and clamped, and the first recomputed once more. Degenerate (zero-length) segments
+//! are points. Parallel segments take `s = 0` and still get the exact distance.
+//!
+//! # Cost
+//! A few dot products and divisions; no allocation.
+
+use nalgebra::Vector3;
+
+/// Squared lengths below this count as a point.
+const DEGENERATE: f64 = 1e-18;
+
+/// The distance between the segments `p1`–`q1` and `p2`–`q2`.
+pub fn segment_segment_distance(
+    p1: &Vector3<f64>,
+    q1: &Vector3<f64>,
+    p2: &Vector3<f64>,
+    q2: &Vector3<f64>,
+) -> f64 {
+    let d1 = q1 - p1;
+    let d2 = q2 - p2;
+    let r = p1 - p2;
+    let a = d1.dot(&d1);
+    let e = d2.dot(&d2);
+    let f = d2.dot(&r);
+    let (s, t) = if a <= DEGENERATE && e <= DEGENERATE {
+        (0.0, 0.0)
+    } else if a <= DEGENERATE {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(&r);
+        if e <= DEGENERATE {
+            ((-c / a).clamp(0.0, 1.0), 0.0)
+        } else {
+            let b = d1.dot(&d2);
+            let denominator = a * e - b * b;
+            let mut s = if denominator > DEGENERATE * a * e {
+                ((b * f - c * e) / denominator).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let mut t = (b * s + f) / e;
+            if t < 0.0 {
+                t = 0.0;
+                s = (-c / a).clamp(0.0, 1.0);
+            } else if t > 1.0 {
+                t = 1.0;
+                s = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            (s, t)
+        }
+    };
+    ((p1 + d1 * s) - (p2 + d2 * t)).norm()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    fn v(x: f64, y: f64, z: f64) -> Vector3<f64> {
+        Vector3::new(x, y, z)
+    }
+
+    /// The distance by brute force over a fine grid of both parameters.
+    fn sampled(p1: &Vector3<f64>, q1: &Vector3<f64>, p2: &Vector3<f64>, q2: &Vector3<f64>) -> f64 {
+        let n = 400;
+        let mut best = f64::INFINITY;
+        for i in 0..=n {
+            let a = p1 + (q1 - p1) * (i as f64 / n as f64);
+            for k in 0..=n {
+                let b = p2 + (q2 - p2) * (k as f64 / n as f64);
+                best = best.min((a - b).norm());
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn crossing_parallel_and_end_to_end_cases() {
+        let d = segment_segment_distance(
+            &v(-1.0, 0.0, 0.0),
+            &v(1.0, 0.0, 0.0),
+            &v(0.0, -1.0, 0.5),
+            &v(0.0, 1.0, 0.5),
+        );
+        assert!((d - 0.5).abs() < 1e-15, "{d}");
+        let parallel = segment_segment_distance(
+            &v(0.0, 0.0, 0.0),
+            &v(1.0, 0.0, 0.0),
+            &v(0.5, 0.3, 0.0),
+            &v(2.0, 0.3, 0.0),
+        );
+        assert!((parallel - 0.3).abs() < 1e-15, "{parallel}");
+        let apart = segment_segment_distance(
+            &v(0.0, 0.0, 0.0),
+            &v(1.0, 0.0, 0.0),
+            &v(2.0, 0.0, 0.0),
+            &v(3.0, 0.0, 0.0),
+        );
+        assert!((apart - 1.0).abs() < 1e-15, "{apart}");
+        let point = segment_segment_distance(
+            &v(0.0, 0.0, 0.0),
+            &v(0.0, 0.0, 0.0),
+            &v(-1.0, 2.0, 0.0),
+            &v(1.0, 2.0, 0.0),
+        );
+        assert!((point - 2.0).abs() < 1e-15, "{point}");
+    }
+
+    #[test]
+    fn agrees_with_brute_force_on_random_segments() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut point = || {
+            v(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            )
+        };
+        for _ in 0..200 {
+            let (p1, q1, p2, q2) = (point(), point(), point(), point());
+            let exact = segment_segment_distance(&p1, &q1, &p2, &q2);
+            let brute = sampled(&p1, &q1, &p2, &q2);
+            // The grid can only overestimate, by at most half a grid step per segment.
+            assert!(exact <= brute + 1e-12, "{exact} > {brute}");
+            assert!(brute - exact < 0.01, "{exact} vs {brute}");
+        }
+    }
+}
