@@ -1,6 +1,7 @@
 //! Service configuration: every setting has a flag and a `PANDA_PLANNER_*` variable.
 
 use crate::api::RequestLimits;
+use crate::core::scene::Floor;
 use clap::{Args, Parser, ValueEnum};
 use std::net::SocketAddr;
 use std::time::Duration;
@@ -52,6 +53,19 @@ pub struct ServeConfig {
     /// Log filter in `tracing-subscriber` EnvFilter syntax.
     #[arg(long, env = "PANDA_PLANNER_LOG", default_value = "info")]
     pub log: String,
+    /// A floor for every plan that does not set `floor` itself: its height in metres (0 to
+    /// 0.3; the course's is 0.05). No floor unless set.
+    #[arg(long, env = "PANDA_PLANNER_FLOOR", value_parser = floor_height)]
+    pub floor: Option<Floor>,
+}
+
+/// A `--floor` / `PANDA_PLANNER_FLOOR` value: a height in metres.
+fn floor_height(text: &str) -> Result<Floor, String> {
+    let height: f64 = text
+        .trim()
+        .parse()
+        .map_err(|e| format!("{text:?} is not a number of metres ({e})"))?;
+    Floor::new(height).map_err(|e| e.to_string())
 }
 
 #[derive(Parser)]
@@ -86,6 +100,7 @@ impl ServeConfig {
                 self.default_timeout_ms.min(self.max_timeout_ms),
             ),
             max_timeout: Duration::from_millis(self.max_timeout_ms),
+            default_floor: self.floor,
         }
     }
 

@@ -1,19 +1,20 @@
 //! Wire → core: parsing a request body and validating every value into a plan job.
 //!
 //! Each refusal names the field and the rule, in the order a reader would fix them: the
-//! map, the joint vectors' lengths, the parameters, the timeout, then the start and goal
-//! against the robot's limits and the scene.
+//! map, the joint vectors' lengths, the parameters, the timeout, the link model, the
+//! trajectory options, the robot profile and the floor, then the start and goal against the
+//! robot's limits, the scene and the arm itself.
 
 use super::error::{ApiError, ErrorKind};
 use super::map::MapSpec;
-use super::plan::{GainValue, ParamsRequest, PlanRequest};
+use super::plan::{FloorSpec, GainValue, ParamsRequest, PlanRequest};
 use crate::core::collision::link_model::MAX_MARGIN;
 use crate::core::collision::{LinkModel, LinkShape};
 use crate::core::planner::apf::{ApfParams, Gain};
 use crate::core::planner::rrt::RrtParams;
 use crate::core::planner::{Planner, PlannerChoice, PlanningProblem};
 use crate::core::robot::{CONTROL_POINT_COUNT, DOF, JointVector, RobotProfile};
-use crate::core::scene::{BUILTIN_MAPS, BoxObstacle, Scene, builtin_map, parse_map_file};
+use crate::core::scene::{BUILTIN_MAPS, BoxObstacle, Floor, Scene, builtin_map, parse_map_file};
 use crate::core::trajectory::{CONTROL_PERIOD, Scaling, TrajectoryOptions};
 use std::time::Duration;
 
@@ -23,6 +24,8 @@ pub struct RequestLimits {
     pub max_boxes: usize,
     pub default_timeout: Duration,
     pub max_timeout: Duration,
+    /// The floor of a request that does not set `floor`; `None` (no floor) by default.
+    pub default_floor: Option<Floor>,
 }
 
 impl Default for RequestLimits {
@@ -31,6 +34,7 @@ impl Default for RequestLimits {
             max_boxes: 1000,
             default_timeout: Duration::from_secs(5),
             max_timeout: Duration::from_secs(60),
+            default_floor: None,
         }
     }
 }
@@ -80,7 +84,9 @@ impl PlanJob {
         trajectory
             .validate()
             .map_err(|e| ApiError::invalid(e.to_string()))?;
-        let problem = PlanningProblem::new(RobotProfile::panda(), scene, link_model, start, goal)
+        let robot = robot_profile("robot", request.robot.as_deref())?;
+        let scene = scene.with_floor(floor(request.floor.as_ref(), limits.default_floor)?);
+        let problem = PlanningProblem::new(robot, scene, link_model, start, goal)
             .map_err(|e| ApiError::invalid(e.to_string()))?;
         Ok(PlanJob {
             problem,
@@ -238,4 +244,29 @@ fn link_model(
             "link_radius = {radius}: must be >= 0 and <= {MAX_MARGIN}"
         ))
     })
+}
+
+/// The robot profile named in `field`, `panda` when it names none.
+pub fn robot_profile(field: &str, name: Option<&str>) -> Result<RobotProfile, ApiError> {
+    let Some(name) = name else {
+        return Ok(RobotProfile::panda());
+    };
+    RobotProfile::from_name(name).ok_or_else(|| {
+        ApiError::invalid(format!(
+            "{field}: unknown robot profile {name:?} (expected one of {})",
+            RobotProfile::NAMES.join(", ")
+        ))
+    })
+}
+
+/// The request's floor, or the server's when the request does not say.
+fn floor(spec: Option<&FloorSpec>, default: Option<Floor>) -> Result<Option<Floor>, ApiError> {
+    match spec {
+        None => Ok(default),
+        Some(FloorSpec::Enabled(false)) => Ok(None),
+        Some(FloorSpec::Enabled(true)) => Ok(Some(Floor::COURSE)),
+        Some(FloorSpec::At(at)) => Floor::new(at.height)
+            .map(Some)
+            .map_err(|e| ApiError::invalid(format!("floor.height: {e}"))),
+    }
 }

@@ -6,11 +6,12 @@
 
 pub mod convert;
 pub mod error;
+pub mod final_check;
 pub mod map;
 pub mod plan;
 pub mod robot;
 pub mod trajectory;
 
-pub use convert::{PlanJob, RequestLimits, parse_plan_request};
+pub use convert::{PlanJob, RequestLimits, parse_plan_request, robot_profile};
 pub use error::{ApiError, ErrorKind};
 pub use plan::{PlanRequest, PlanResponse, run_plan};

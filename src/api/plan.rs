@@ -2,12 +2,14 @@
 //! validated job into a response document.
 
 use super::convert::PlanJob;
+use super::final_check::FinalCheckReport;
 use super::map::MapSpec;
 use super::trajectory::TrajectoryReport;
+use crate::core::collision::{Clearance, FloorClearance, SelfClearance};
 use crate::core::planner::apf::{ApfParams, Gain};
-use crate::core::planner::{ClearanceAt, Outcome, Status, Termination, ValidityChecker};
+use crate::core::planner::{ClearanceAt, Hazard, Outcome, Status, Termination, ValidityChecker};
 use crate::core::robot::{JointVector, LINKS};
-use crate::core::trajectory::TimedPath;
+use crate::core::trajectory::{SampledTrajectory, TimedPath, Trajectory, final_check};
 use serde::{Deserialize, Serialize};
 
 /// A plan request as it arrives.
@@ -34,6 +36,25 @@ pub struct PlanRequest {
     pub max_acceleration_scaling_factor: Option<f64>,
     /// Seconds between trajectory samples; default 0.001.
     pub sample_period: Option<f64>,
+    /// The robot profile: `panda` (the default) or `fr3`.
+    pub robot: Option<String>,
+    /// The floor: `true` (at 0.05 m), `false` (none), or `{"height": metres}`; the server's
+    /// setting when absent.
+    pub floor: Option<FloorSpec>,
+}
+
+/// The `floor` of a request.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged, expecting = "true, false or an object {\"height\": metres}")]
+pub enum FloorSpec {
+    Enabled(bool),
+    At(FloorHeight),
+}
+
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FloorHeight {
+    pub height: f64,
 }
 
 /// A field strength on the wire: one number, or one per control point.
@@ -102,14 +123,26 @@ impl From<&ApfParams> for EffectiveParams {
     }
 }
 
-/// A link–box pair and its distance.
+/// What a link is nearest to, or touches, and the distance: a box, another link of the arm
+/// (self-collision) or the floor.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ClearanceReport {
-    /// Metres between the link surface and the box; ≤ 0 is contact.
+    /// `box`, `self` or `floor`.
+    pub kind: &'static str,
+    /// Metres between the surfaces; ≤ 0 is contact.
     pub distance: f64,
+    /// The link: a course link named by its two control points (`joint5-joint6`), or for
+    /// `self` the base-side Franka link (`link1`).
     pub link: String,
-    #[serde(rename = "box")]
-    pub obstacle: usize,
+    /// For `box`: the box's index in the map.
+    #[serde(rename = "box", skip_serializing_if = "Option::is_none")]
+    pub obstacle: Option<usize>,
+    /// For `self`: the other Franka link (`hand`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub other_link: Option<&'static str>,
+    /// For `floor`: the floor's height, metres.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub floor_height: Option<f64>,
     /// Row of the full (unthinned) path where it occurred; absent for a contact.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub path_index: Option<usize>,
@@ -119,16 +152,52 @@ impl ClearanceReport {
     fn at(c: &ClearanceAt) -> Self {
         ClearanceReport {
             path_index: Some(c.path_index),
-            ..Self::contact(&c.clearance)
+            ..Self::of_box(&c.clearance)
         }
     }
 
-    fn contact(c: &crate::core::collision::Clearance) -> Self {
+    pub fn of_box(c: &Clearance) -> Self {
         ClearanceReport {
+            kind: "box",
             distance: c.distance,
             link: LINKS[c.link].name(),
-            obstacle: c.obstacle,
+            obstacle: Some(c.obstacle),
+            other_link: None,
+            floor_height: None,
             path_index: None,
+        }
+    }
+
+    pub fn of_self(c: &SelfClearance) -> Self {
+        let (first, second) = c.names();
+        ClearanceReport {
+            kind: "self",
+            distance: c.distance,
+            link: first.to_string(),
+            obstacle: None,
+            other_link: Some(second),
+            floor_height: None,
+            path_index: None,
+        }
+    }
+
+    pub fn of_floor(c: &FloorClearance, height: f64) -> Self {
+        ClearanceReport {
+            kind: "floor",
+            distance: c.distance,
+            link: LINKS[c.link].name(),
+            obstacle: None,
+            other_link: None,
+            floor_height: Some(height),
+            path_index: None,
+        }
+    }
+
+    pub fn contact(hazard: &Hazard) -> Self {
+        match hazard {
+            Hazard::Box(c) => Self::of_box(c),
+            Hazard::SelfCollision(c) => Self::of_self(c),
+            Hazard::Floor { clearance, height } => Self::of_floor(clearance, *height),
         }
     }
 }
@@ -168,13 +237,20 @@ pub struct DiagnosticsReport {
     pub seed: u64,
     pub link_model: &'static str,
     pub link_radius: f64,
+    /// The floor's height, metres, when the plan had one.
+    pub floor: Option<f64>,
     pub params: EffectiveParams,
+    /// The dense check of the trajectory's 1 ms samples; `null` when there is no
+    /// trajectory to check.
+    pub final_check: Option<FinalCheckReport>,
 }
 
 /// The answer to a plan request that ran.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PlanResponse {
     pub status: &'static str,
+    /// The robot profile the plan and its trajectory were made for.
+    pub robot: &'static str,
     /// The status in words, e.g. "stopped: local minimum after 2 random walks".
     pub message: String,
     pub path: Vec<[f64; 7]>,
@@ -205,31 +281,90 @@ pub fn run_plan(job: &PlanJob, termination: &Termination, max_path_rows: usize) 
     respond(job, &outcome, max_path_rows)
 }
 
-/// The trajectory of a reached plan, or why there is none.
-fn trajectory(job: &PlanJob, outcome: &Outcome) -> Result<TrajectoryReport, String> {
+/// The trajectory of a reached plan after the final check, or why there is none.
+#[derive(Debug, Clone, PartialEq)]
+struct Timed {
+    trajectory: Result<TrajectoryReport, String>,
+    final_check: Option<FinalCheckReport>,
+}
+
+/// Times a reached plan and runs the final check on it.
+fn timed_trajectory(job: &PlanJob, outcome: &Outcome) -> Timed {
     if outcome.status != Status::Reached {
-        return Err(format!(
-            "no trajectory: the plan ended with status {}",
-            outcome.status.as_str()
-        ));
+        return Timed {
+            trajectory: Err(format!(
+                "no trajectory: the plan ended with status {}",
+                outcome.status.as_str()
+            )),
+            final_check: None,
+        };
     }
     let checker = ValidityChecker::new(&job.problem);
     let limits = &job.problem.robot.limits;
-    TimedPath::new(&outcome.path, &checker, limits, &job.trajectory, job.seed)
-        .map(|timed| TrajectoryReport::new(timed.trajectory.waypoints(), &timed.sampled))
-        .map_err(|e| format!("no trajectory: {e}"))
+    match TimedPath::new(&outcome.path, &checker, limits, &job.trajectory, job.seed) {
+        Ok(timed) => checked(job, &checker, &timed.trajectory, &timed.sampled),
+        Err(e) => Timed {
+            trajectory: Err(format!("no trajectory: {e}")),
+            final_check: None,
+        },
+    }
+}
+
+/// The final check of `trajectory` (sampled for the response as `sampled`): the report of a
+/// passing one, or why it cannot be returned.
+fn checked(
+    job: &PlanJob,
+    checker: &ValidityChecker,
+    trajectory: &Trajectory,
+    sampled: &SampledTrajectory,
+) -> Timed {
+    let started = std::time::Instant::now();
+    let check = final_check(trajectory, checker, &job.problem.robot.limits);
+    let report = FinalCheckReport::new(&check, job, started.elapsed());
+    let trajectory = match &check.failure {
+        None => Ok(TrajectoryReport::new(trajectory.waypoints(), sampled)),
+        Some(failure) => Err(format!(
+            "no trajectory: the final check failed at {failure} ({} profile)",
+            job.problem.robot.name
+        )),
+    };
+    Timed {
+        trajectory,
+        final_check: Some(report),
+    }
+}
+
+/// The status and message of a plan: the planner's, unless its trajectory failed the final
+/// check, which is never reported as success.
+fn verdict(outcome: &Outcome, timed: &Timed) -> (Status, String) {
+    let failed = timed
+        .final_check
+        .as_ref()
+        .is_some_and(|check| check.failure.is_some());
+    if failed {
+        let reason = timed.trajectory.as_ref().err().cloned().unwrap_or_default();
+        (
+            Status::FinalCheckFailed,
+            format!("{}; {reason}", outcome.summary()),
+        )
+    } else {
+        (outcome.status, outcome.summary())
+    }
 }
 
 fn respond(job: &PlanJob, outcome: &Outcome, max_path_rows: usize) -> PlanResponse {
     let d = &outcome.diagnostics;
     let path = thin_path(&outcome.path, max_path_rows);
-    let (trajectory, trajectory_error) = match trajectory(job, outcome) {
+    let timed = timed_trajectory(job, outcome);
+    let (status, message) = verdict(outcome, &timed);
+    let (trajectory, trajectory_error) = match timed.trajectory {
         Ok(report) => (Some(report), None),
         Err(reason) => (None, Some(reason)),
     };
     PlanResponse {
-        status: outcome.status.as_str(),
-        message: outcome.summary(),
+        status: status.as_str(),
+        robot: job.problem.robot.name,
+        message,
         path_rows: PathRows {
             total: outcome.path.len(),
             returned: path.len(),
@@ -260,7 +395,9 @@ fn respond(job: &PlanJob, outcome: &Outcome, max_path_rows: usize) -> PlanRespon
             seed: d.seed,
             link_model: job.problem.link_model.shape().as_str(),
             link_radius: job.problem.link_model.margin(),
+            floor: job.problem.scene.floor.map(|f| f.height()),
             params: EffectiveParams::from(&d.params),
+            final_check: timed.final_check,
         },
     }
 }
@@ -279,6 +416,42 @@ mod tests {
     fn short_paths_are_returned_whole() {
         assert_eq!(thin_path(&path(5), 10).len(), 5);
         assert_eq!(thin_path(&path(10), 10).len(), 10);
+    }
+
+    #[test]
+    fn a_trajectory_failing_the_final_check_is_never_reported_as_reached() {
+        use crate::api::{RequestLimits, parse_plan_request};
+        use crate::core::trajectory::{CONTROL_PERIOD, MotionLimits};
+        // The map1 course pair: the planner goes around the plate, the straight motion
+        // crosses it (notes §5).
+        let body = br#"{"map": "map1", "start": [0, -1, 0, -2, 0, 1.57, 0],
+                        "goal": [-1.2, 1.57, 1.57, -2.07, -1.57, 1.57, 0.7], "seed": 1}"#;
+        let job =
+            PlanJob::from_request(parse_plan_request(body).unwrap(), &RequestLimits::default())
+                .unwrap();
+        let outcome = job
+            .planner
+            .solve(&job.problem, job.seed, &Termination::unbounded());
+        assert_eq!(outcome.status, Status::Reached, "{}", outcome.summary());
+        let checker = ValidityChecker::new(&job.problem);
+        let limits = MotionLimits::streaming(&job.problem.robot.limits);
+        let straight = Trajectory::new(&[job.problem.start, job.problem.goal], &limits);
+        let sampled = SampledTrajectory::new(&straight, CONTROL_PERIOD).unwrap();
+        let timed = checked(&job, &checker, &straight, &sampled);
+        let (status, message) = verdict(&outcome, &timed);
+        assert_eq!(status, Status::FinalCheckFailed);
+        assert!(
+            message.contains("the final check failed at sample"),
+            "{message}"
+        );
+        let failure = timed.final_check.unwrap().failure.unwrap();
+        assert_eq!(failure.check, "collision");
+        assert_eq!(failure.contact.unwrap().obstacle, Some(0));
+        assert!(timed.trajectory.is_err());
+        // The planner's own path passes.
+        let passing = timed_trajectory(&job, &outcome);
+        assert_eq!(verdict(&outcome, &passing).0, Status::Reached);
+        assert!(passing.final_check.unwrap().passed && passing.trajectory.is_ok());
     }
 
     #[test]

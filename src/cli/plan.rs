@@ -6,7 +6,7 @@
 use super::values::Numbers;
 use clap::Args;
 use panda_planner::api::map::{InlineText, MapSpec};
-use panda_planner::api::plan::{GainValue, ParamsRequest, PlanRequest};
+use panda_planner::api::plan::{FloorHeight, FloorSpec, GainValue, ParamsRequest, PlanRequest};
 use panda_planner::api::{ApiError, ErrorKind, PlanJob, RequestLimits, run_plan};
 use panda_planner::core::planner::Termination;
 use panda_planner::core::scene::builtin_map;
@@ -80,6 +80,12 @@ pub struct PlanArgs {
     /// Seconds between trajectory samples (default 0.001).
     #[arg(long, allow_hyphen_values = true)]
     sample_period: Option<f64>,
+    /// Robot profile: panda (the default) or fr3.
+    #[arg(long)]
+    robot: Option<String>,
+    /// A floor at this height, metres (the course's is 0.05); no floor by default.
+    #[arg(long, allow_hyphen_values = true)]
+    floor: Option<f64>,
 }
 
 fn gain(values: Option<Numbers>) -> Option<GainValue> {
@@ -130,6 +136,10 @@ fn request(args: PlanArgs) -> Result<PlanRequest, ApiError> {
         max_velocity_scaling_factor: args.max_velocity_scaling_factor,
         max_acceleration_scaling_factor: args.max_acceleration_scaling_factor,
         sample_period: args.sample_period,
+        robot: args.robot,
+        floor: args
+            .floor
+            .map(|height| FloorSpec::At(FloorHeight { height })),
     })
 }
 
