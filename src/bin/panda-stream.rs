@@ -12,7 +12,7 @@ use panda_planner::client::fetch::{MapChoice, PlanQuery, fetch_plan, read_plan_f
 use panda_planner::client::plan::StreamPlan;
 use panda_planner::client::report::{Outcome, StreamReport};
 use panda_planner::client::sink::{CommandLog, LogFormat};
-use panda_planner::client::stream::{StreamOptions, stream};
+use panda_planner::client::stream::{MAX_START_TOLERANCE, START_TOLERANCE, StreamOptions, stream};
 use panda_planner::core::robot::{DOF, JointVector, RobotProfile};
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -48,6 +48,31 @@ fn joints(text: &str) -> Result<JointVector, String> {
     Ok(JointVector::from_column_slice(&values))
 }
 
+/// A robot profile name.
+fn profile(text: &str) -> Result<RobotProfile, String> {
+    RobotProfile::from_name(text).ok_or_else(|| {
+        format!(
+            "unknown robot profile {text:?} (expected one of {})",
+            RobotProfile::NAMES.join(", ")
+        )
+    })
+}
+
+/// A start tolerance: more than 0 and at most [`MAX_START_TOLERANCE`] rad.
+fn start_tolerance(text: &str) -> Result<f64, String> {
+    let value: f64 = text
+        .trim()
+        .parse()
+        .map_err(|e| format!("{text:?} is not a number ({e})"))?;
+    if value > 0.0 && value <= MAX_START_TOLERANCE {
+        Ok(value)
+    } else {
+        Err(format!(
+            "{value} rad: must be > 0 and <= {MAX_START_TOLERANCE} (a larger offset is another pose: plan from the robot's position)"
+        ))
+    }
+}
+
 #[derive(Debug, Parser)]
 #[command(
     name = "panda-stream",
@@ -64,6 +89,12 @@ struct Args {
     /// The robot's address (FCI), with --backend franka.
     #[arg(long, env = "PANDA_STREAM_ROBOT", required_if_eq("backend", "franka"))]
     robot: Option<String>,
+    /// The robot's profile, panda or fr3: the limits enforced, and the only profile a plan
+    /// may be made for. The simulator defaults to panda; with --backend franka the operator
+    /// must say which arm is connected (the FCI does not).
+    #[arg(long, env = "PANDA_STREAM_PROFILE", value_parser = profile,
+          required_if_eq("backend", "franka"))]
+    profile: Option<RobotProfile>,
     /// A saved plan response (as `POST /v1/plan` or `panda-planner plan` prints it).
     #[arg(long, conflicts_with_all = ["map", "start", "goal"], required_unless_present_all = ["map", "start", "goal"])]
     plan: Option<String>,
@@ -85,8 +116,9 @@ struct Args {
     /// Fraction of the acceleration and jerk limits the trajectory uses, in (0, 1].
     #[arg(long)]
     max_acceleration_scaling_factor: Option<f64>,
-    /// Largest per-joint distance (rad) from the trajectory's start the arm may be at.
-    #[arg(long, default_value_t = 0.01)]
+    /// Largest per-joint distance (rad) between the position the robot last commanded and
+    /// the trajectory's start (at most 0.001).
+    #[arg(long, default_value_t = START_TOLERANCE, value_parser = start_tolerance)]
     start_tolerance: f64,
     /// Largest joint-space distance (rad) from the goal at the end that counts as reached.
     #[arg(long, default_value_t = 0.01)]
@@ -116,6 +148,11 @@ fn backend_name(choice: BackendChoice) -> &'static str {
     }
 }
 
+/// The connected robot's profile: the operator's `--profile`, the Panda by default.
+fn robot_profile(args: &Args) -> RobotProfile {
+    args.profile.clone().unwrap_or_else(RobotProfile::panda)
+}
+
 /// The plan to stream, from the file or the service.
 fn get_plan(args: &Args, runtime: &tokio::runtime::Runtime) -> Result<StreamPlan, String> {
     let received = match (&args.plan, &args.map, args.start, args.goal) {
@@ -132,6 +169,7 @@ fn get_plan(args: &Args, runtime: &tokio::runtime::Runtime) -> Result<StreamPlan
                 seed: args.seed,
                 max_velocity_scaling_factor: args.max_velocity_scaling_factor,
                 max_acceleration_scaling_factor: args.max_acceleration_scaling_factor,
+                robot: Some(robot_profile(args).name.to_string()),
             };
             runtime
                 .block_on(fetch_plan(server, &query))
@@ -175,24 +213,28 @@ fn connect_franka(
         .robot
         .as_deref()
         .ok_or("--robot is needed with --backend franka")?;
-    panda_planner::client::backend::franka::FrankaBackend::connect(address, !args.no_realtime)
-        .map_err(|e| e.to_string())
+    panda_planner::client::backend::franka::FrankaBackend::connect(
+        address,
+        !args.no_realtime,
+        robot_profile(args),
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// The backend the commands go to, and whether to check the stream before moving.
 fn backend(args: &Args, plan: &StreamPlan) -> Result<(Box<dyn Backend>, bool), String> {
-    let limits = RobotProfile::panda().limits;
+    let profile = robot_profile(args);
     match args.backend {
         BackendChoice::Sim => {
             let start = args.sim_start.unwrap_or(plan.start());
-            Ok((Box::new(SimulatedPanda::new(limits, start)), false))
+            Ok((Box::new(SimulatedPanda::new(profile, start)), false))
         }
         #[cfg(feature = "franka")]
         BackendChoice::Franka => {
             let mut robot = connect_franka(args)?;
             if args.dry_run.is_some() {
                 let reading = robot.read().map_err(|e| e.to_string())?;
-                return Ok((Box::new(SimulatedPanda::new(limits, reading.commanded)), false));
+                return Ok((Box::new(SimulatedPanda::new(profile, reading.commanded)), false));
             }
             Ok((Box::new(robot), true))
         }
@@ -233,11 +275,9 @@ fn run(args: &Args) -> StreamReport {
         preflight,
     };
     let mut log = CommandLog::default();
-    let limits = RobotProfile::panda().limits;
     let mut report = stream(
         &plan,
         backend.as_mut(),
-        &limits,
         stop,
         &options,
         &mut log,

@@ -22,6 +22,8 @@ pub struct PlanQuery {
     pub seed: Option<u64>,
     pub max_velocity_scaling_factor: Option<f64>,
     pub max_acceleration_scaling_factor: Option<f64>,
+    /// The robot profile to plan for (the robot's own).
+    pub robot: Option<String>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -82,6 +84,7 @@ impl PlanQuery {
                 "max_acceleration_scaling_factor",
                 self.max_acceleration_scaling_factor.map(|f| json!(f)),
             ),
+            ("robot", self.robot.as_ref().map(|r| json!(r))),
         ];
         for (key, value) in optional {
             if let Some(value) = value {

@@ -15,6 +15,10 @@ pub struct ReceivedPlan {
     pub trajectory: Option<TrajectoryReport>,
     #[serde(default)]
     pub trajectory_error: Option<String>,
+    /// The robot profile the plan was made for; plans saved before profiles existed were all
+    /// made for the Panda.
+    #[serde(default)]
+    pub robot: Option<String>,
 }
 
 /// Where the arm should be at one cycle, and how it is moving there.
@@ -40,6 +44,8 @@ impl Setpoint {
 pub struct StreamPlan {
     pub setpoints: Vec<Setpoint>,
     pub waypoints: Vec<JointVector>,
+    /// The robot profile the plan was made for.
+    pub robot: String,
 }
 
 /// Why a plan cannot be streamed.
@@ -112,6 +118,7 @@ impl StreamPlan {
         Ok(StreamPlan {
             setpoints,
             waypoints,
+            robot: plan.robot.clone().unwrap_or_else(|| "panda".to_string()),
         })
     }
 

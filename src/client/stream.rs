@@ -1,22 +1,44 @@
-//! One streaming run, from a checked plan to a report: read the arm, check its position
-//! against the trajectory's start, optionally check the whole command stream against the
-//! robot's rules before moving, run the motion in the backend's loop, and measure where the
-//! arm ended.
+//! One streaming run, from a checked plan to a report: check the plan was made for the
+//! robot's profile, read the arm, check the position the robot last commanded against the
+//! trajectory's start, optionally check the whole command stream against the robot's rules
+//! before moving, run the motion in the backend's loop, and measure where the arm ended.
+//!
+//! # Start handling
+//! The motion starts from the position the robot last commanded (libfranka's `q_d`; the
+//! simulator's last command), never from the measured position or a rounded copy, because
+//! the robot accepts a first command only at that position. When the trajectory's start
+//! differs from it by more than [`START_TOLERANCE`] on any joint the client refuses, naming
+//! the joint and the difference. Within it, the stream begins exactly at the commanded
+//! position and closes the gap with a jerk-limited approach ([`Playback`]).
+//!
+//! Why 5e-5 rad: an offset of that size on every joint moves no point of the arm by more
+//! than 0.33 mm (5e-5 × the sum of the joints' sweep radii, 6.58 m), under the planner's
+//! 0.5 mm motion resolution, so the approach is no larger than a step the motion check
+//! itself takes unchecked; it passes the 1e-5 rad offsets of rounding and re-reading that
+//! the issue reports aborting motions, with five times that to spare, and refuses 1e-3 rad,
+//! which may move the arm by up to 6.6 mm. A caller may raise it to [`MAX_START_TOLERANCE`].
 
 use super::backend::{Backend, BackendError, MotionMonitor};
 use super::plan::StreamPlan;
 use super::playback::{Ending, Playback};
 use super::report::{Outcome, StreamReport};
 use super::sink::CommandLog;
-use crate::core::robot::{DOF, JointLimits};
+use crate::core::robot::DOF;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
+
+/// The default and largest per-joint distance (rad) between the position the robot last
+/// commanded and the trajectory's start that the client moves from (module doc).
+pub const START_TOLERANCE: f64 = 5e-5;
+
+/// The largest start tolerance a caller may set, rad.
+pub const MAX_START_TOLERANCE: f64 = 1e-3;
 
 /// How strict a run is.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StreamOptions {
-    /// Largest per-joint distance (rad) between the measured position and the trajectory's
-    /// start that the client will move from.
+    /// Largest per-joint distance (rad) between the robot's last commanded position and the
+    /// trajectory's start that the client will move from; at most [`MAX_START_TOLERANCE`].
     pub start_tolerance: f64,
     /// Largest joint-space distance (rad) from the goal at the end that counts as reached.
     pub goal_tolerance: f64,
@@ -27,7 +49,7 @@ pub struct StreamOptions {
 impl Default for StreamOptions {
     fn default() -> Self {
         StreamOptions {
-            start_tolerance: 0.01,
+            start_tolerance: START_TOLERANCE,
             goal_tolerance: 0.01,
             preflight: false,
         }
@@ -46,36 +68,44 @@ fn robot_error(backend: &dyn Backend, error: &BackendError) -> StreamReport {
     r
 }
 
-/// Streams `plan` to `backend`. `on_start` is called just before the motion begins;
-/// every command sent is appended to `log`.
+/// Streams `plan` to `backend`, within the limits of the backend's profile. `on_start` is
+/// called just before the motion begins; every command sent is appended to `log`.
 pub fn stream(
     plan: &StreamPlan,
     backend: &mut dyn Backend,
-    limits: &JointLimits,
     stop: Arc<AtomicBool>,
     options: &StreamOptions,
     log: &mut CommandLog,
     on_start: &mut dyn FnMut(&Playback),
 ) -> StreamReport {
+    let profile = backend.profile().clone();
+    if plan.robot != profile.name {
+        let message = format!(
+            "not moving: the plan was made for the {} profile but the robot is {} ({} limits); plan again with \"robot\": \"{}\"",
+            plan.robot, profile.name, profile.name, profile.name
+        );
+        return report(backend, Outcome::Refused, message);
+    }
     let reading = match backend.read() {
         Ok(reading) => reading,
         Err(e) => return robot_error(backend, &e),
     };
     let start = plan.start();
     for j in 0..DOF {
-        let offset = reading.measured[j] - start[j];
+        let offset = reading.commanded[j] - start[j];
         if offset.abs().is_nan() || offset.abs() > options.start_tolerance {
             let message = format!(
-                "not moving: joint {} is {:.4} rad from the trajectory's start (measured {:.4}, start {:.4}), more than the tolerance of {} rad; move the arm to the start first",
+                "not moving: joint {} is {:.6} rad from the trajectory's start (last commanded {:.6}, start {:.6}), more than the tolerance of {} rad; plan from the robot's commanded position",
                 j + 1,
                 offset.abs(),
-                reading.measured[j],
+                reading.commanded[j],
                 start[j],
                 options.start_tolerance
             );
             return report(backend, Outcome::Refused, message);
         }
     }
+    let limits = &profile.limits;
     let mut playback = Playback::new(plan, reading.commanded, limits, stop);
     if options.preflight {
         let mut monitor = MotionMonitor::new(limits.clone(), reading.commanded);

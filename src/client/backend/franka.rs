@@ -14,15 +14,16 @@
 
 use super::timing::TimingRecorder;
 use super::{ArmReading, Backend, BackendError, Command, Cycle, MotionRun};
-use crate::core::robot::JointVector;
+use crate::core::robot::{JointVector, RobotProfile};
 use franka::{
     ControllerMode, FrankaError, JointPositions, MAX_CUTOFF_FREQUENCY, RealtimeConfig, Robot,
 };
 use std::time::Instant;
 
-/// A connected Panda.
+/// A connected Panda or FR3.
 pub struct FrankaBackend {
     robot: Robot,
+    profile: RobotProfile,
 }
 
 fn backend_error(error: FrankaError) -> BackendError {
@@ -42,9 +43,15 @@ fn backend_error(error: FrankaError) -> BackendError {
 }
 
 impl FrankaBackend {
-    /// Connects to the robot at `address`. With `realtime` the connection requires a realtime
-    /// kernel and the permission to use realtime scheduling, as libfranka does by default.
-    pub fn connect(address: &str, realtime: bool) -> Result<Self, BackendError> {
+    /// Connects to the robot at `address`, which the operator declares to be a `profile`
+    /// robot (the FCI does not say which arm answers). With `realtime` the connection
+    /// requires a realtime kernel and the permission to use realtime scheduling, as libfranka
+    /// does by default.
+    pub fn connect(
+        address: &str,
+        realtime: bool,
+        profile: RobotProfile,
+    ) -> Result<Self, BackendError> {
         let config = if realtime {
             RealtimeConfig::Enforce
         } else {
@@ -65,13 +72,17 @@ impl FrankaBackend {
         robot
             .set_joint_impedance([3000.0, 3000.0, 3000.0, 2500.0, 2500.0, 2000.0, 2000.0])
             .map_err(backend_error)?;
-        Ok(FrankaBackend { robot })
+        Ok(FrankaBackend { robot, profile })
     }
 }
 
 impl Backend for FrankaBackend {
     fn name(&self) -> &'static str {
         "franka"
+    }
+
+    fn profile(&self) -> &RobotProfile {
+        &self.profile
     }
 
     fn read(&mut self) -> Result<ArmReading, BackendError> {

@@ -14,7 +14,7 @@ pub use monitor::{MotionMonitor, RobotError, Violation};
 pub use sim::SimulatedPanda;
 pub use timing::LoopTiming;
 
-use crate::core::robot::JointVector;
+use crate::core::robot::{JointVector, RobotProfile};
 use thiserror::Error;
 
 /// The arm's state when nothing moves it.
@@ -70,6 +70,11 @@ pub struct MotionRun {
 pub trait Backend {
     /// A short name for reports, e.g. `sim`.
     fn name(&self) -> &'static str;
+
+    /// The robot profile the connected robot is (the simulator's configured one; for the
+    /// real robot, the one the operator declared): its limits are the ones enforced, and a
+    /// plan made for another profile is refused.
+    fn profile(&self) -> &RobotProfile;
 
     /// Reads the arm's state without moving it.
     fn read(&mut self) -> Result<ArmReading, BackendError>;

@@ -1,5 +1,6 @@
-//! `sim`: a simulated Panda that runs the robot's 1 kHz loop and enforces what the robot
-//! enforces on the command stream ([`MotionMonitor`]), failing with the robot's error names.
+//! `sim`: a simulated Panda (or FR3: the profile's limits) that runs the robot's 1 kHz loop
+//! and enforces what the robot enforces on the command stream ([`MotionMonitor`]), failing
+//! with the robot's error names.
 //!
 //! # Behaviour
 //! The loop wakes every millisecond of wall time, reports the arm's state, takes the
@@ -11,28 +12,33 @@
 use super::monitor::MotionMonitor;
 use super::timing::{CYCLE, TimingRecorder};
 use super::{ArmReading, Backend, BackendError, Command, Cycle, MotionRun};
-use crate::core::robot::{JointLimits, JointVector};
+use crate::core::robot::{JointVector, RobotProfile};
 use std::time::Instant;
 
 /// The most cycles one simulated motion may run (ten minutes at 1 kHz).
 pub const MAX_CYCLES: u64 = 600_000;
 
-/// A simulated Panda at rest at a configuration.
+/// A simulated robot of one profile (a Panda or an FR3), at rest at a configuration.
 #[derive(Debug, Clone)]
 pub struct SimulatedPanda {
     position: JointVector,
-    limits: JointLimits,
+    profile: RobotProfile,
 }
 
 impl SimulatedPanda {
-    pub fn new(limits: JointLimits, position: JointVector) -> Self {
-        SimulatedPanda { position, limits }
+    /// A simulated `profile` robot whose last command (and position) is `position`.
+    pub fn new(profile: RobotProfile, position: JointVector) -> Self {
+        SimulatedPanda { position, profile }
     }
 }
 
 impl Backend for SimulatedPanda {
     fn name(&self) -> &'static str {
         "sim"
+    }
+
+    fn profile(&self) -> &RobotProfile {
+        &self.profile
     }
 
     fn read(&mut self) -> Result<ArmReading, BackendError> {
@@ -43,7 +49,7 @@ impl Backend for SimulatedPanda {
     }
 
     fn run(&mut self, controller: &mut dyn FnMut(&Cycle) -> Command) -> MotionRun {
-        let mut monitor = MotionMonitor::new(self.limits.clone(), self.position);
+        let mut monitor = MotionMonitor::new(self.profile.limits.clone(), self.position);
         let mut timing = TimingRecorder::default();
         let started = Instant::now();
         let refuse = |errors: Vec<String>, detail: String| {
