@@ -1,5 +1,6 @@
-//! The `planner` and `link_model` request fields through the real interfaces: the service on
-//! a loopback port with a real HTTP client, and the `panda-planner plan` process.
+//! The `planner`, `link_model`, `robot` and `floor` request fields through the real
+//! interfaces: the service on a loopback port with a real HTTP client, and the
+//! `panda-planner plan` process.
 
 use panda_planner::config::ServeConfig;
 use panda_planner::http::{AppState, serve};
@@ -189,4 +190,38 @@ fn the_cli_takes_the_planner_and_link_model_flags() {
             .unwrap()
             .starts_with("link_model: unknown link model")
     );
+}
+
+#[test]
+fn the_cli_takes_the_robot_and_floor_flags() {
+    // The map2 pair is inside the Panda's ranges; its goal's joint 2 (1.57) is above the
+    // FR3's 1.5133.
+    let (code, problem, stderr) = cli_plan(&["--robot", "fr3"]);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert_eq!(
+        problem["detail"],
+        "goal[1] = 1.57 is above joint 2's upper limit 1.5133"
+    );
+    let (code, problem, _) = cli_plan(&["--link-model", "segments", "--floor", "0.05"]);
+    assert_eq!(code, Some(2));
+    assert!(
+        problem["detail"]
+            .as_str()
+            .unwrap()
+            .starts_with("start is below the floor: link "),
+        "{problem}"
+    );
+    let (code, problem, _) = cli_plan(&["--floor=-1"]);
+    assert_eq!(code, Some(2));
+    assert!(
+        problem["detail"]
+            .as_str()
+            .unwrap()
+            .starts_with("floor.height: floor height -1 m"),
+        "{problem}"
+    );
+    let (code, plan, stderr) = cli_plan(&["--link-model", "segments", "--seed", "2"]);
+    assert_eq!(code, Some(0), "{stderr}");
+    assert_eq!(plan["robot"], "panda");
+    assert_eq!(plan["diagnostics"]["final_check"]["passed"], true);
 }

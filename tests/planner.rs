@@ -4,7 +4,7 @@
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::apf::{ApfParams, ApfPlanner};
 use panda_planner::core::planner::{
-    Outcome, PlanningProblem, ProblemError, Status, Termination, ValidityChecker,
+    Hazard, Outcome, PlanningProblem, ProblemError, Status, Termination, ValidityChecker,
 };
 use panda_planner::core::robot::{JointVector, RobotProfile};
 use panda_planner::core::scene::{COURSE_PAIRS, builtin_map, course_pair};
@@ -78,6 +78,9 @@ fn map1_course_pair_fails_as_the_report_warns_and_says_why() {
                 .diagnostics
                 .contact
                 .expect("a collision names its contact");
+            let Hazard::Box(contact) = contact else {
+                panic!("map1's plate, not {contact}");
+            };
             assert_eq!(contact.obstacle, 0);
             assert!(contact.distance <= 0.0);
         }
@@ -99,7 +102,10 @@ fn map2_course_pair_ends_with_its_cause_and_a_free_partial_path() {
             .diagnostics
             .contact
             .expect("a collision names its contact");
-        assert!(contact.obstacle < 2);
+        assert!(
+            matches!(contact, Hazard::Box(c) if c.obstacle < 2),
+            "{contact}"
+        );
     }
     if outcome.status == Status::Reached {
         assert_eq!(outcome.path.last(), Some(&problem.goal));

@@ -13,7 +13,7 @@ use panda_planner::client::plan::{PlanError, StreamPlan};
 use panda_planner::client::playback::{Ending, Playback};
 use panda_planner::client::report::Outcome;
 use panda_planner::client::sink::{CommandLog, LogFormat};
-use panda_planner::client::stream::{StreamOptions, stream};
+use panda_planner::client::stream::{START_TOLERANCE, StreamOptions, stream};
 use panda_planner::core::robot::{JointVector, RobotProfile};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -26,6 +26,10 @@ fn good_plan() -> StreamPlan {
     .unwrap()
 }
 
+/// Two configurations inside the FR3's joint ranges (joint 6 above 0.8521).
+const FR3_START: [f64; 7] = [-0.5, 0.2, 0.3, -2.0, 0.1, 1.8, 0.5];
+const FR3_GOAL: [f64; 7] = [0.6, -0.3, -0.4, -1.5, 0.3, 2.4, -0.3];
+
 fn positions(log: &CommandLog) -> Vec<JointVector> {
     log.commands().iter().map(|c| c.position).collect()
 }
@@ -34,13 +38,12 @@ fn positions(log: &CommandLog) -> Vec<JointVector> {
 fn a_plan_streams_to_the_sim_and_reaches_the_goal() {
     let plan = good_plan();
     let limits = RobotProfile::panda().limits;
-    let mut sim = SimulatedPanda::new(limits.clone(), plan.start());
+    let mut sim = SimulatedPanda::new(RobotProfile::panda(), plan.start());
     let mut log = CommandLog::default();
     let stop = Arc::new(AtomicBool::new(false));
     let report = stream(
         &plan,
         &mut sim,
-        &limits,
         stop,
         &StreamOptions::default(),
         &mut log,
@@ -55,58 +58,103 @@ fn a_plan_streams_to_the_sim_and_reaches_the_goal() {
     assert!(log.commands().last().unwrap().finished);
 }
 
-#[test]
-fn an_arm_slightly_off_the_start_is_approached_smoothly_first() {
-    let plan = good_plan();
-    let limits = RobotProfile::panda().limits;
-    let mut offset = plan.start();
-    offset[2] += 0.006;
-    let mut sim = SimulatedPanda::new(limits.clone(), offset);
+/// Streams `plan` into a simulated `profile` robot whose last command was `commanded`.
+fn stream_from(
+    plan: &StreamPlan,
+    profile: RobotProfile,
+    commanded: JointVector,
+) -> (panda_planner::client::report::StreamReport, CommandLog) {
+    let mut sim = SimulatedPanda::new(profile, commanded);
     let mut log = CommandLog::default();
     let stop = Arc::new(AtomicBool::new(false));
     let report = stream(
-        &plan,
+        plan,
         &mut sim,
-        &limits,
         stop,
         &StreamOptions::default(),
         &mut log,
         &mut |_| {},
     );
+    (report, log)
+}
+
+#[test]
+fn a_plan_starting_exactly_at_the_commanded_position_streams_without_an_approach() {
+    let plan = good_plan();
+    let (report, log) = stream_from(&plan, RobotProfile::panda(), plan.start());
     assert_eq!(report.outcome, Outcome::Reached, "{}", report.message);
-    assert!(report.commands_sent as usize > plan.setpoints.len());
+    assert_eq!(report.commands_sent as usize, plan.setpoints.len());
+    assert_eq!(positions(&log)[0], plan.start());
+}
+
+#[test]
+fn a_start_within_the_tolerance_begins_exactly_at_the_commanded_position() {
+    let plan = good_plan();
+    let limits = RobotProfile::panda().limits;
+    let mut commanded = plan.start();
+    commanded[2] += 0.5 * START_TOLERANCE;
+    commanded[5] -= 0.9 * START_TOLERANCE;
+    let (report, log) = stream_from(&plan, RobotProfile::panda(), commanded);
+    assert_eq!(report.outcome, Outcome::Reached, "{}", report.message);
     let sent = positions(&log);
-    assert_eq!(sent[0], offset);
+    assert_eq!(
+        sent[0], commanded,
+        "the first command is the commanded position, bit for bit"
+    );
+    assert!(report.commands_sent as usize > plan.setpoints.len());
     assert_within_robot_limits("approach", &sent, &limits);
 }
 
 #[test]
-fn an_arm_away_from_the_start_is_refused_naming_the_joint() {
+fn a_start_offset_of_1e_3_rad_is_refused_naming_the_joint_and_the_difference() {
     let plan = good_plan();
-    let limits = RobotProfile::panda().limits;
-    let mut away = plan.start();
-    away[4] -= 0.25;
-    let mut sim = SimulatedPanda::new(limits.clone(), away);
-    let mut log = CommandLog::default();
-    let stop = Arc::new(AtomicBool::new(false));
-    let report = stream(
-        &plan,
-        &mut sim,
-        &limits,
-        stop,
-        &StreamOptions::default(),
-        &mut log,
-        &mut |_| {},
-    );
+    let mut commanded = plan.start();
+    commanded[4] -= 1e-3;
+    let (report, log) = stream_from(&plan, RobotProfile::panda(), commanded);
     assert_eq!(report.outcome, Outcome::Refused);
     assert!(
         report
             .message
-            .contains("joint 5 is 0.2500 rad from the trajectory's start"),
+            .contains("joint 5 is 0.001000 rad from the trajectory's start"),
+        "{}",
+        report.message
+    );
+    assert!(
+        report.message.contains("tolerance of 0.00005 rad"),
         "{}",
         report.message
     );
     assert!(log.commands().is_empty());
+}
+
+#[test]
+fn a_plan_made_for_another_profile_is_refused_before_anything_moves() {
+    let mut plan = good_plan();
+    plan.robot = "fr3".into();
+    let (report, log) = stream_from(&plan, RobotProfile::panda(), plan.start());
+    assert_eq!(report.outcome, Outcome::Refused);
+    assert!(
+        report
+            .message
+            .contains("the plan was made for the fr3 profile but the robot is panda"),
+        "{}",
+        report.message
+    );
+    assert!(log.commands().is_empty());
+    let fr3 = StreamPlan::new(&plan_through(
+        &[FR3_START, FR3_GOAL],
+        &RobotProfile::fr3().limits,
+    ))
+    .unwrap();
+    assert_eq!(
+        fr3.robot, "panda",
+        "a plan that does not say is the Panda's"
+    );
+    let mut fr3 = fr3;
+    fr3.robot = "fr3".into();
+    let (report, log) = stream_from(&fr3, RobotProfile::fr3(), fr3.start());
+    assert_eq!(report.outcome, Outcome::Reached, "{}", report.message);
+    assert_within_robot_limits("fr3 plan", &positions(&log), &RobotProfile::fr3().limits);
 }
 
 /// Plays `plan` cycle by cycle, raising the stop flag before cycle `stop_at`.
@@ -169,23 +217,14 @@ fn a_stop_in_the_middle_stops_short_of_the_goal() {
 /// Streams a plan timed under wrong limits into the simulator and returns the robot's
 /// error names.
 fn sim_errors(plan: &StreamPlan, preflight: bool) -> (Outcome, Vec<String>, u64) {
-    let limits = RobotProfile::panda().limits;
-    let mut sim = SimulatedPanda::new(limits.clone(), plan.start());
+    let mut sim = SimulatedPanda::new(RobotProfile::panda(), plan.start());
     let mut log = CommandLog::default();
     let options = StreamOptions {
         preflight,
         ..StreamOptions::default()
     };
     let stop = Arc::new(AtomicBool::new(false));
-    let report = stream(
-        plan,
-        &mut sim,
-        &limits,
-        stop,
-        &options,
-        &mut log,
-        &mut |_| {},
-    );
+    let report = stream(plan, &mut sim, stop, &options, &mut log, &mut |_| {});
     (report.outcome, report.robot_errors, report.commands_sent)
 }
 

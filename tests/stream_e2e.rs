@@ -232,13 +232,13 @@ fn a_broken_trajectory_is_refused_by_the_simulator_with_the_robots_error() {
 }
 
 #[test]
-fn an_arm_away_from_the_start_is_refused_before_anything_moves() {
+fn a_start_offset_of_1e_3_rad_is_refused_before_anything_moves() {
     let plan = write_plan(
         "good.json",
         &plan_through(&[START, GOAL], &RobotProfile::panda().limits),
     );
     let mut away = START;
-    away[1] += 0.3;
+    away[1] += 1e-3;
     let output = Command::new(PANDA_STREAM)
         .args(["--backend", "sim", "--plan"])
         .arg(&plan)
@@ -249,11 +249,71 @@ fn an_arm_away_from_the_start_is_refused_before_anything_moves() {
     assert_eq!(output.status.code(), Some(1), "{text}");
     assert!(text.contains("outcome:        refused"), "{text}");
     assert!(
-        text.contains("joint 2 is 0.3000 rad from the trajectory's start"),
+        text.contains("joint 2 is 0.001000 rad from the trajectory's start"),
         "{text}"
     );
     assert!(text.contains("commands sent:  0"), "{text}");
     std::fs::remove_file(&plan).unwrap();
+}
+
+#[test]
+fn a_plan_made_for_another_profile_is_refused_and_streams_to_a_robot_of_its_profile() {
+    let waypoints = [
+        [-0.5, 0.2, 0.3, -2.0, 0.1, 1.8, 0.5],
+        [0.6, -0.3, -0.4, -1.5, 0.3, 2.4, -0.3],
+    ];
+    let received = plan_through(&waypoints, &RobotProfile::fr3().limits);
+    let file = scratch("fr3.json");
+    let document = json!({"status": received.status, "message": received.message,
+        "trajectory": received.trajectory, "robot": "fr3"});
+    std::fs::write(&file, serde_json::to_vec(&document).unwrap()).unwrap();
+    let run = |profile: &str| {
+        let output = Command::new(PANDA_STREAM)
+            .args(["--backend", "sim", "--json", "--profile", profile, "--plan"])
+            .arg(&file)
+            .output()
+            .unwrap();
+        (output.status.code(), report(&output.stdout))
+    };
+    let (code, r) = run("panda");
+    assert_eq!(
+        (code, r["outcome"].as_str()),
+        (Some(1), Some("refused")),
+        "{r}"
+    );
+    assert!(
+        r["message"]
+            .as_str()
+            .unwrap()
+            .contains("the plan was made for the fr3 profile but the robot is panda"),
+        "{r}"
+    );
+    assert_eq!(r["commands_sent"], 0);
+    let (code, r) = run("fr3");
+    assert_eq!(
+        (code, r["outcome"].as_str()),
+        (Some(0), Some("reached")),
+        "{r}"
+    );
+    std::fs::remove_file(&file).unwrap();
+}
+
+#[test]
+fn a_start_tolerance_above_1e_3_rad_is_a_bad_argument() {
+    let output = Command::new(PANDA_STREAM)
+        .args([
+            "--backend",
+            "sim",
+            "--plan",
+            "unused.json",
+            "--start-tolerance",
+            "0.01",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(2));
+    let text = String::from_utf8_lossy(&output.stderr);
+    assert!(text.contains("must be > 0 and <= 0.001"), "{text}");
 }
 
 #[test]
@@ -475,6 +535,8 @@ fn the_franka_backend_reports_a_robot_it_cannot_reach() {
             "franka",
             "--robot",
             "127.0.0.1:9",
+            "--profile",
+            "panda",
             "--no-realtime",
             "--json",
             "--plan",
@@ -512,6 +574,8 @@ fn without_the_franka_feature_the_franka_backend_says_how_to_get_it() {
             "franka",
             "--robot",
             "127.0.0.1:9",
+            "--profile",
+            "panda",
             "--json",
             "--plan",
         ])

@@ -65,6 +65,10 @@ pub fn distance_to_polyline(q: &JointVector, waypoints: &[JointVector]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// A configuration inside the Panda's limits in which the hand is inside Franka's
+/// self-collision capsule of link 1 (by 6 cm even without the margin).
+pub const SELF_COLLIDING: [f64; 7] = [-0.083, -1.557, 2.457, -2.755, 1.098, 1.039, 1.764];
+
 /// Three configurations inside the joint ranges: two segments that are not collinear.
 pub const START: [f64; 7] = [-0.5, 0.2, 0.3, -2.0, 0.1, 1.8, 0.5];
 pub const VIA: [f64; 7] = [0.4, -0.3, 0.1, -1.6, 0.4, 2.2, -0.2];
@@ -81,6 +85,7 @@ pub fn plan_through(waypoints: &[[f64; 7]], limits: &JointLimits) -> ReceivedPla
         message: "made by the test".into(),
         trajectory: Some(TrajectoryReport::new(trajectory.waypoints(), &sampled)),
         trajectory_error: None,
+        robot: None,
     }
 }
 

@@ -4,5 +4,6 @@
 mod concurrency;
 mod endpoints;
 mod errors;
+mod safety;
 mod shutdown;
 mod util;

@@ -11,6 +11,10 @@ use tokio::task::JoinHandle;
 pub const MAP3_START: [f64; 7] = [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707];
 pub const MAP3_GOAL: [f64; 7] = [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707];
 
+/// A configuration inside the Panda's limits in which the hand is inside Franka's
+/// self-collision capsule of link 1 (by 6 cm even without the margin) (the same one as `tests/common`).
+pub const SELF_COLLIDING: [f64; 7] = [-0.083, -1.557, 2.457, -2.755, 1.098, 1.039, 1.764];
+
 /// A service running in this process on an ephemeral port.
 pub struct TestServer {
     pub addr: SocketAddr,

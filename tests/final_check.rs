@@ -1,0 +1,310 @@
+//! The final dense check: many seeded plans through the whole pipeline (built-in maps and
+//! generated scenes, both profiles, with and without the floor) of which none is returned
+//! failing it, re-checked independently; and trajectories made to break each rule, which it
+//! reports with the sample, the check and by how much.
+
+mod common;
+
+use common::{SELF_COLLIDING, assert_within_robot_limits};
+use panda_planner::api::{PlanJob, RequestLimits, parse_plan_request, run_plan};
+use panda_planner::core::collision::LinkModel;
+use panda_planner::core::planner::{Hazard, PlanningProblem, Termination, ValidityChecker};
+use panda_planner::core::robot::{JointVector, RobotProfile};
+use panda_planner::core::scene::{BUILTIN_MAPS, Floor, Scene, builtin_map, course_pair};
+use panda_planner::core::trajectory::final_check::{Quantity, Violation};
+use panda_planner::core::trajectory::{CONTROL_PERIOD, MotionLimits, Trajectory, final_check};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde_json::{Value, json};
+
+fn random_in(limits: &panda_planner::core::robot::JointLimits, rng: &mut ChaCha8Rng) -> [f64; 7] {
+    std::array::from_fn(|j| rng.random_range(limits.lower[j]..=limits.upper[j]))
+}
+
+/// A request body on a map (a built-in name or inline boxes).
+fn request(
+    map: Value,
+    start: [f64; 7],
+    goal: [f64; 7],
+    seed: u64,
+    robot: &str,
+    floor: bool,
+) -> Value {
+    json!({"map": map, "start": start, "goal": goal, "seed": seed, "robot": robot,
+           "floor": floor, "sample_period": 0.01, "timeout_ms": 2000})
+}
+
+/// Boxes in a shell around the arm, like the planners' benchmark.
+fn generated_boxes(rng: &mut ChaCha8Rng, count: usize) -> Value {
+    let boxes: Vec<[f64; 6]> = (0..count)
+        .map(|_| {
+            let radius = rng.random_range(0.35..0.8);
+            let angle = rng.random_range(-3.1..3.1);
+            let (x, y, z) = (
+                radius * f64::cos(angle),
+                radius * f64::sin(angle),
+                rng.random_range(0.0..0.9),
+            );
+            let side = rng.random_range(0.03..0.12);
+            [x, y, z, x + side, y + side, z + side]
+        })
+        .collect();
+    json!({ "boxes": boxes })
+}
+
+/// Checks a reached response's trajectory independently of the final check: every 1 ms
+/// sample inside the profile's limits by the robot's backward differences, and free of
+/// boxes, the floor and self-collision by the plan's own checker.
+fn recheck(job: &PlanJob, body: &Value, label: &str) {
+    let trajectory = body["trajectory"].clone();
+    let waypoints: Vec<JointVector> =
+        serde_json::from_value::<Vec<[f64; 7]>>(trajectory["waypoints"].clone())
+            .unwrap()
+            .into_iter()
+            .map(JointVector::from)
+            .collect();
+    let limits = &job.problem.robot.limits;
+    let timed = Trajectory::new(
+        &waypoints,
+        &MotionLimits::streaming(limits).scaled(job.trajectory.scaling),
+    );
+    let count = (timed.duration() / CONTROL_PERIOD).ceil() as usize + 1;
+    let positions: Vec<JointVector> = (0..count)
+        .map(|k| timed.at(k as f64 * CONTROL_PERIOD).position)
+        .collect();
+    assert_within_robot_limits(label, &positions, limits);
+    let checker = ValidityChecker::new(&job.problem);
+    for (k, q) in positions.iter().enumerate() {
+        assert!(
+            checker.check_state(q).is_free(),
+            "{label}: sample {k} is in contact"
+        );
+    }
+}
+
+#[test]
+fn no_returned_trajectory_fails_the_final_check() {
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    let (mut reached, mut plans) = (0, 0);
+    for round in 0..60u64 {
+        let robot = if round % 3 == 2 { "fr3" } else { "panda" };
+        let floor = round % 2 == 1;
+        let profile = RobotProfile::from_name(robot).unwrap();
+        let map = if round % 4 == 3 {
+            generated_boxes(&mut rng, 10)
+        } else {
+            json!(BUILTIN_MAPS[round as usize % BUILTIN_MAPS.len()].name)
+        };
+        let body = request(
+            map,
+            random_in(&profile.limits, &mut rng),
+            random_in(&profile.limits, &mut rng),
+            round,
+            robot,
+            floor,
+        );
+        let Ok(job) = PlanJob::from_request(
+            parse_plan_request(body.to_string().as_bytes()).unwrap(),
+            &RequestLimits::default(),
+        ) else {
+            continue;
+        };
+        plans += 1;
+        let response = serde_json::to_value(run_plan(
+            &job,
+            &Termination::with_timeout(job.timeout),
+            1000,
+        ))
+        .unwrap();
+        let label = format!("round {round} ({robot}, floor {floor})");
+        assert_ne!(
+            response["status"], "final_check_failed",
+            "{label}: {}",
+            response["message"]
+        );
+        if response["status"] == "reached" {
+            let check = &response["diagnostics"]["final_check"];
+            assert_eq!(check["passed"], true, "{label}");
+            assert_eq!(response["robot"], robot);
+            recheck(&job, &response, &label);
+            reached += 1;
+        }
+    }
+    assert!(
+        plans >= 20 && reached >= 15,
+        "{reached} of {plans} plans reached"
+    );
+}
+
+fn trajectory_through(waypoints: &[[f64; 7]], limits: &MotionLimits) -> Trajectory {
+    let path: Vec<JointVector> = waypoints.iter().map(|&w| w.into()).collect();
+    Trajectory::new(&path, limits)
+}
+
+fn checker(scene: Scene, start: [f64; 7], profile: RobotProfile) -> ValidityChecker {
+    let problem = PlanningProblem::new(
+        profile,
+        scene,
+        LinkModel::CAPSULES,
+        start.into(),
+        start.into(),
+    )
+    .unwrap();
+    ValidityChecker::new(&problem)
+}
+
+#[test]
+fn a_trajectory_through_a_box_fails_at_the_first_sample_in_contact() {
+    // The map1 course pair: the straight motion crosses the plate (notes §5).
+    let pair = course_pair("map1-demo").unwrap();
+    let scene = builtin_map("map1").unwrap().scene();
+    let (above, below) = (pair.start, pair.goal);
+    let panda = RobotProfile::panda();
+    let checker = checker(scene, above, panda.clone());
+    let trajectory = trajectory_through(&[above, below], &MotionLimits::streaming(&panda.limits));
+    let check = final_check(&trajectory, &checker, &panda.limits);
+    let failure = check.failure.expect("the plate is in the way");
+    let Violation::Collision(Hazard::Box(contact)) = failure.violation else {
+        panic!("{failure}");
+    };
+    assert_eq!((failure.check(), contact.obstacle), ("collision", 0));
+    assert!(failure.excess() >= 0.0);
+    let before = trajectory
+        .at((failure.sample - 1) as f64 * CONTROL_PERIOD)
+        .position;
+    assert!(
+        checker.check_state(&before).is_free(),
+        "the sample before is free"
+    );
+    assert!(
+        failure
+            .to_string()
+            .contains(&format!("sample {}", failure.sample))
+    );
+}
+
+#[test]
+fn a_panda_timed_trajectory_breaks_the_fr3_velocity_limit_and_says_by_how_much() {
+    // Inside both profiles' ranges; timed for the Panda, checked as the FR3.
+    let start = [-0.5, 0.2, 0.3, -2.0, 0.1, 1.8, 0.5];
+    let goal = [0.6, -0.9, -0.4, -1.5, 0.3, 2.4, -0.3];
+    let (panda, fr3) = (RobotProfile::panda(), RobotProfile::fr3());
+    let trajectory = trajectory_through(&[start, goal], &MotionLimits::streaming(&panda.limits));
+    let check = final_check(
+        &trajectory,
+        &checker(Scene::default(), start, fr3.clone()),
+        &fr3.limits,
+    );
+    let failure = check
+        .failure
+        .expect("the Panda moves faster than the FR3 may");
+    let Violation::Limit {
+        quantity,
+        joint,
+        value,
+        limit,
+    } = failure.violation
+    else {
+        panic!("{failure}");
+    };
+    assert!(
+        matches!(quantity, Quantity::Velocity | Quantity::Acceleration),
+        "{failure}"
+    );
+    assert_eq!(
+        limit,
+        if quantity == Quantity::Velocity {
+            fr3.limits.velocity[joint - 1]
+        } else {
+            10.0
+        }
+    );
+    assert!(value.abs() > limit && (failure.excess() - (value.abs() - limit)).abs() < 1e-12);
+    // Timed for the FR3 it passes.
+    let timed = trajectory_through(&[start, goal], &MotionLimits::streaming(&fr3.limits));
+    assert!(
+        final_check(
+            &timed,
+            &checker(Scene::default(), start, fr3.clone()),
+            &fr3.limits
+        )
+        .passed()
+    );
+}
+
+#[test]
+fn a_waypoint_outside_the_fr3_range_fails_on_position_naming_the_joint() {
+    let start = [-0.5, 0.2, 0.3, -2.0, 0.1, 1.8, 0.5];
+    let low_wrist = [-0.5, 0.2, 0.3, -2.0, 0.1, 0.5, 0.5];
+    let (panda, fr3) = (RobotProfile::panda(), RobotProfile::fr3());
+    let trajectory = trajectory_through(&[start, low_wrist], &MotionLimits::streaming(&fr3.limits));
+    let check = final_check(
+        &trajectory,
+        &checker(Scene::default(), start, panda),
+        &fr3.limits,
+    );
+    let failure = check.failure.unwrap();
+    assert_eq!(failure.check(), "position");
+    let Violation::Limit { joint, limit, .. } = failure.violation else {
+        unreachable!()
+    };
+    assert_eq!((joint, limit), (6, 0.8521));
+    // The first sample past the limit, at most one cycle of the FR3's joint-6 velocity beyond.
+    let step = fr3.limits.velocity[5] * CONTROL_PERIOD;
+    assert!(
+        failure.sample > 0 && failure.excess() > 0.0 && failure.excess() <= step,
+        "{failure}"
+    );
+}
+
+#[test]
+fn self_collision_and_the_floor_fail_the_check_too() {
+    let panda = RobotProfile::panda();
+    let free = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let limits = MotionLimits::streaming(&panda.limits);
+    let into_itself = trajectory_through(&[free, SELF_COLLIDING], &limits);
+    let check = final_check(
+        &into_itself,
+        &checker(Scene::default(), free, panda.clone()),
+        &panda.limits,
+    );
+    assert_eq!(check.failure.unwrap().check(), "self_collision");
+    let low = [0.0, 1.2, 0.0, -1.0, 0.0, 2.0, 0.785];
+    let floored = Scene::default().with_floor(Some(Floor::COURSE));
+    let check = final_check(
+        &trajectory_through(&[free, low], &limits),
+        &checker(floored, free, panda.clone()),
+        &panda.limits,
+    );
+    let failure = check.failure.unwrap();
+    assert_eq!(failure.check(), "floor", "{failure}");
+    assert!(check.min_floor_clearance.unwrap().value.distance <= 0.0);
+}
+
+#[test]
+fn a_passing_check_names_the_closest_pair_along_the_whole_trajectory() {
+    let scene = builtin_map("map3").unwrap().scene();
+    let start = [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707];
+    let goal = [-1.6, 0.3, 0.7, -1.7, -0.2, 1.9, 0.707];
+    let panda = RobotProfile::panda();
+    let checker = checker(scene, start, panda.clone());
+    let trajectory = trajectory_through(&[start, goal], &MotionLimits::streaming(&panda.limits));
+    let check = final_check(&trajectory, &checker, &panda.limits);
+    assert!(check.passed(), "{:?}", check.failure);
+    let closest = check.min_clearance.unwrap();
+    let brute = (0..check.samples)
+        .map(|k| {
+            checker
+                .check_state(&trajectory.at(k as f64 * CONTROL_PERIOD).position)
+                .clearance
+                .unwrap()
+                .distance
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(closest.value.distance, brute);
+    assert_eq!(closest.t(), closest.sample as f64 * CONTROL_PERIOD);
+    assert_eq!(
+        check.samples,
+        (trajectory.duration() / CONTROL_PERIOD - 1e-9).ceil() as usize + 1
+    );
+}

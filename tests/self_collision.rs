@@ -1,0 +1,274 @@
+//! Self-collision and the floor in the core, for real: Franka's link frames agree with the
+//! course's kinematics; a self-colliding start or goal is refused naming both links; the
+//! motion check never passes through a self-collision; ordinary poses and the course pairs
+//! are accepted; the floor is refused at start and goal, naming the link, and planned around.
+
+mod common;
+
+use common::SELF_COLLIDING;
+use panda_planner::core::collision::self_capsules::SELF_COLLISION_MARGIN;
+use panda_planner::core::collision::{LinkModel, self_clearance};
+use panda_planner::core::planner::apf::ApfParams;
+use panda_planner::core::planner::rrt::{RrtConnect, RrtParams};
+use panda_planner::core::planner::{
+    Hazard, PlanningProblem, ProblemError, Status, Termination, ValidityChecker,
+};
+use panda_planner::core::robot::link_frames::{HAND, link_frames};
+use panda_planner::core::robot::{DOF, JointVector, RobotProfile, forward_kinematics};
+use panda_planner::core::scene::{COURSE_PAIRS, Floor, Scene, builtin_map};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_8, PI};
+use std::time::Duration;
+
+fn random_configuration(rng: &mut ChaCha8Rng) -> JointVector {
+    let limits = RobotProfile::panda().limits;
+    JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]))
+}
+
+fn problem(
+    scene: Scene,
+    start: JointVector,
+    goal: JointVector,
+) -> Result<PlanningProblem, ProblemError> {
+    PlanningProblem::new(
+        RobotProfile::panda(),
+        scene,
+        LinkModel::CAPSULES,
+        start,
+        goal,
+    )
+}
+
+/// A free configuration the tests move from.
+const READY: [f64; 7] = [
+    0.0,
+    -FRAC_PI_4,
+    0.0,
+    -3.0 * FRAC_PI_4,
+    0.0,
+    FRAC_PI_2,
+    FRAC_PI_4,
+];
+
+#[test]
+fn franka_link_frames_follow_the_course_kinematics() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for _ in 0..200 {
+        let q = random_configuration(&mut rng);
+        let arm = forward_kinematics(&q);
+        let frames = link_frames(&q);
+        // Course joint centre i lies on joint i + 1's axis: Franka link i + 1's z axis.
+        for i in 0..DOF {
+            let offset = arm.points[i] - frames.origins[i + 1];
+            let z = frames.rotations[i + 1].column(2);
+            let off_axis = offset - z * z.dot(&offset);
+            assert!(
+                off_axis.norm() < 1e-9,
+                "joint {} centre {} m off its axis",
+                i + 1,
+                off_axis.norm()
+            );
+        }
+        // The hand turns with the course's end-effector frame, and Franka's TCP (0.1034 m out
+        // of the hand) is the course's end effector (0.21 m past the flange's frame) to 0.4 mm.
+        let (rotation, end_effector) = arm.end_effector();
+        assert!((rotation - frames.rotations[HAND]).norm() < 1e-9);
+        let tcp = frames.origins[HAND] + frames.rotations[HAND].column(2) * 0.1034;
+        assert!(
+            (tcp - end_effector).norm() < 5e-4,
+            "{}",
+            (tcp - end_effector).norm()
+        );
+    }
+}
+
+#[test]
+fn a_self_colliding_start_or_goal_is_refused_naming_both_links() {
+    let bad = JointVector::from(SELF_COLLIDING);
+    let free = JointVector::from(READY);
+    let clearance = self_clearance(&bad, SELF_COLLISION_MARGIN);
+    assert!(clearance.distance < 0.0, "{clearance:?}");
+    let (first, second) = clearance.names();
+    for (field, start, goal) in [("start", bad, free), ("goal", free, bad)] {
+        let err = problem(Scene::default(), start, goal).unwrap_err();
+        match &err {
+            ProblemError::SelfCollision {
+                field: f,
+                first: a,
+                second: b,
+                distance,
+                ..
+            } => {
+                assert_eq!((*f, *a, *b), (field, first, second));
+                assert!(*distance < 0.0);
+            }
+            other => panic!("{field}: expected a self-collision, got {other}"),
+        }
+        let message = err.to_string();
+        assert!(
+            message.starts_with(&format!(
+                "{field} is in self-collision: {first} and {second}"
+            )),
+            "{message}"
+        );
+    }
+}
+
+#[test]
+fn ordinary_poses_and_every_course_pair_are_clear_of_self_collision() {
+    let ordinary = [
+        READY,
+        [0.0, 0.0, 0.0, -FRAC_PI_2, 0.0, FRAC_PI_2, FRAC_PI_4],
+        [0.0, -FRAC_PI_8, 0.0, -FRAC_PI_4, 0.0, PI, -FRAC_PI_4],
+    ];
+    for q in ordinary {
+        let c = self_clearance(&JointVector::from(q), SELF_COLLISION_MARGIN);
+        assert!(c.distance > 0.0, "{q:?}: {c:?}");
+    }
+    for pair in &COURSE_PAIRS {
+        for q in [pair.start, pair.goal] {
+            let c = self_clearance(&JointVector::from(q), SELF_COLLISION_MARGIN);
+            assert!(c.distance > 0.0, "{}: {c:?}", pair.name);
+        }
+    }
+}
+
+/// Whether every configuration along the straight motion, at steps of at most 1e-4 rad per
+/// joint (well under a millimetre of capsule motion), is clear of self-collision.
+fn densely_free(from: &JointVector, to: &JointVector) -> bool {
+    let steps = ((to - from).amax() / 1e-4).ceil().max(1.0) as usize;
+    (0..=steps).all(|k| {
+        let q = from + (to - from) * (k as f64 / steps as f64);
+        self_clearance(&q, SELF_COLLISION_MARGIN).distance > 0.0
+    })
+}
+
+#[test]
+fn the_motion_check_never_passes_through_a_self_collision() {
+    let problem = problem(Scene::default(), READY.into(), READY.into()).unwrap();
+    let checker = ValidityChecker::new(&problem);
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let (mut accepted, mut refused) = (0, 0);
+    for _ in 0..10_000 {
+        if accepted >= 25 && refused >= 25 {
+            break;
+        }
+        let from = checker.check_state(&random_configuration(&mut rng));
+        if !from.is_free() {
+            continue;
+        }
+        let to = random_configuration(&mut rng);
+        match checker.check_motion(&from, &to) {
+            Ok(_) => {
+                assert!(
+                    densely_free(&from.q, &to),
+                    "accepted {:?} -> {to:?}",
+                    from.q
+                );
+                accepted += 1;
+            }
+            Err(blocked) => {
+                let Hazard::SelfCollision(c) = blocked.contact else {
+                    panic!(
+                        "only the arm itself is in this scene: {:?}",
+                        blocked.contact
+                    );
+                };
+                assert!(c.distance <= 0.0);
+                assert!(self_clearance(&blocked.q, SELF_COLLISION_MARGIN).distance <= 0.0);
+                refused += 1;
+            }
+        }
+    }
+    assert!(
+        accepted >= 25 && refused >= 25,
+        "{accepted} accepted, {refused} refused"
+    );
+}
+
+#[test]
+fn a_start_or_goal_below_the_floor_is_refused_naming_the_link() {
+    // The map2 course pair starts with the end effector 1.5 cm above the base plane.
+    let pair = COURSE_PAIRS.iter().find(|p| p.name == "map2-demo").unwrap();
+    let scene = builtin_map("map2").unwrap().scene();
+    let floorless = PlanningProblem::new(
+        RobotProfile::panda(),
+        scene.clone(),
+        LinkModel::SEGMENTS,
+        pair.start.into(),
+        pair.goal.into(),
+    );
+    assert!(floorless.is_ok(), "the floor is off by default");
+    let err = PlanningProblem::new(
+        RobotProfile::panda(),
+        scene.with_floor(Some(Floor::COURSE)),
+        LinkModel::SEGMENTS,
+        pair.start.into(),
+        pair.goal.into(),
+    )
+    .unwrap_err();
+    let ProblemError::BelowFloor {
+        field,
+        link,
+        height,
+        depth,
+    } = &err
+    else {
+        panic!("expected the floor, got {err}");
+    };
+    assert_eq!((*field, *height), ("start", 0.05));
+    assert!(
+        link.contains("end_effector") || link.contains("hand"),
+        "{link}"
+    );
+    assert!(*depth > 0.0 && *depth < 0.05, "{depth}");
+    assert!(
+        err.to_string()
+            .starts_with("start is below the floor: link "),
+        "{err}"
+    );
+}
+
+#[test]
+fn planning_goes_around_the_floor_where_the_straight_motion_dips_below_it() {
+    let floor = Floor::new(0.2).unwrap();
+    let scene = Scene::default().with_floor(Some(floor));
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    let mut planned = 0;
+    for _ in 0..20_000 {
+        if planned == 3 {
+            break;
+        }
+        let (start, goal) = (
+            random_configuration(&mut rng),
+            random_configuration(&mut rng),
+        );
+        let Ok(problem) = problem(scene.clone(), start, goal) else {
+            continue;
+        };
+        let checker = ValidityChecker::new(&problem);
+        let blocked = checker.check_motion(&checker.check_state(&start), &goal);
+        if !matches!(blocked, Err(b) if matches!(b.contact, Hazard::Floor { .. })) {
+            continue;
+        }
+        let outcome = RrtConnect::new(RrtParams::default()).unwrap().solve(
+            &problem,
+            &ApfParams::default(),
+            1,
+            &Termination::with_timeout(Duration::from_secs(10)),
+        );
+        assert_eq!(outcome.status, Status::Reached, "{}", outcome.summary());
+        let mut state = checker.check_state(&outcome.path[0]);
+        for q in &outcome.path[1..] {
+            state = checker.check_motion(&state, q).expect("every edge is free");
+            let arm = forward_kinematics(q);
+            assert!(arm.points[1..].iter().all(|p| p.z > floor.height()));
+        }
+        planned += 1;
+    }
+    assert_eq!(
+        planned, 3,
+        "found three start/goal pairs whose straight motion dips below the floor"
+    );
+}
