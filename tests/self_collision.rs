@@ -108,7 +108,7 @@ fn a_self_colliding_start_or_goal_is_refused_naming_both_links() {
         let message = err.to_string();
         assert!(
             message.starts_with(&format!(
-                "{field} is in self-collision: {first} and {second}"
+                "{field} is in self-collision: Franka's capsules of {first} and {second} overlap by "
             )),
             "{message}"
         );

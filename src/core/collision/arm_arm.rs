@@ -8,7 +8,9 @@
 //! self-collision.
 //!
 //! # Cost
-//! One [`link_frames`] and 25 segment–segment distances (the pairs' capsule combinations).
+//! One [`link_frames`], 12 capsule placements, and at most 25 segment–segment distances
+//! (the pairs' capsule combinations); pairs whose bounding spheres are farther apart than
+//! the best clearance so far are skipped.
 
 use super::segment_segment::segment_segment_distance;
 use super::self_capsules::{SELF_CAPSULES, SELF_COLLISION_PAIRS};
@@ -36,35 +38,62 @@ impl SelfClearance {
     }
 }
 
-/// The capsules' axes in the base frame at one configuration.
-fn axes(frames: &LinkFrames) -> [(Vector3<f64>, Vector3<f64>); SELF_CAPSULES.len()] {
+/// One capsule's axis in the base frame, its midpoint, and the radius of a sphere around
+/// the whole capsule (half the axis plus the radius) as a cheap lower bound.
+#[derive(Debug, Clone, Copy)]
+struct PlacedCapsule {
+    a: Vector3<f64>,
+    b: Vector3<f64>,
+    centre: Vector3<f64>,
+    bound: f64,
+    radius: f64,
+}
+
+/// The capsules in the base frame at one configuration, widened by `margin`.
+fn placed(frames: &LinkFrames, margin: f64) -> [PlacedCapsule; SELF_CAPSULES.len()] {
     std::array::from_fn(|i| {
         let c = &SELF_CAPSULES[i];
-        (frames.to_base(c.link, &c.a), frames.to_base(c.link, &c.b))
+        let (a, b) = (frames.to_base(c.link, &c.a), frames.to_base(c.link, &c.b));
+        let radius = c.radius + margin;
+        PlacedCapsule {
+            a,
+            b,
+            centre: (a + b) * 0.5,
+            bound: (c.b - c.a).norm() * 0.5 + radius,
+            radius,
+        }
     })
 }
 
 /// The self-clearance at `q` with every capsule widened by `margin`.
+///
+/// A capsule pair whose bounding spheres are already farther apart than the best clearance
+/// so far cannot beat it and is skipped, so the answer is the exhaustive one.
 pub fn self_clearance(q: &JointVector, margin: f64) -> SelfClearance {
-    let axes = axes(&link_frames(q));
+    let capsules = placed(&link_frames(q), margin);
     let mut best = SelfClearance {
         distance: f64::INFINITY,
         first: 0,
         second: 0,
     };
     for (first, second) in SELF_COLLISION_PAIRS {
-        for (i, a) in SELF_CAPSULES
+        for (i, _) in SELF_CAPSULES
             .iter()
             .enumerate()
             .filter(|(_, c)| c.link == first)
         {
-            for (k, b) in SELF_CAPSULES
+            for (k, _) in SELF_CAPSULES
                 .iter()
                 .enumerate()
                 .filter(|(_, c)| c.link == second)
             {
-                let axis = segment_segment_distance(&axes[i].0, &axes[i].1, &axes[k].0, &axes[k].1);
-                let distance = axis - (a.radius + margin) - (b.radius + margin);
+                let (a, b) = (&capsules[i], &capsules[k]);
+                let lower = (a.centre - b.centre).norm() - a.bound - b.bound;
+                if lower >= best.distance {
+                    continue;
+                }
+                let axis = segment_segment_distance(&a.a, &a.b, &b.a, &b.b);
+                let distance = axis - a.radius - b.radius;
                 if distance < best.distance {
                     best = SelfClearance {
                         distance,
@@ -86,4 +115,58 @@ pub fn self_sweep_radii() -> [f64; crate::core::robot::DOF] {
         .flat_map(|c| [(c.link, c.a), (c.link, c.b)])
         .collect();
     crate::core::robot::link_frames::sweep_radii_of(&endpoints)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::robot::RobotProfile;
+    use rand::{RngExt, SeedableRng};
+
+    /// Every capsule combination of every pair, without the sphere bound.
+    fn exhaustive(q: &JointVector, margin: f64) -> SelfClearance {
+        let capsules = placed(&link_frames(q), margin);
+        let mut best = SelfClearance {
+            distance: f64::INFINITY,
+            first: 0,
+            second: 0,
+        };
+        for (first, second) in SELF_COLLISION_PAIRS {
+            for (i, a) in capsules.iter().enumerate() {
+                for (k, b) in capsules.iter().enumerate() {
+                    if SELF_CAPSULES[i].link != first || SELF_CAPSULES[k].link != second {
+                        continue;
+                    }
+                    let axis = segment_segment_distance(&a.a, &a.b, &b.a, &b.b);
+                    let distance = axis - a.radius - b.radius;
+                    if distance < best.distance {
+                        best = SelfClearance {
+                            distance,
+                            first,
+                            second,
+                        };
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn skipping_by_bounding_spheres_gives_the_exhaustive_answer() {
+        let limits = RobotProfile::panda().limits;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        for _ in 0..2000 {
+            let q =
+                JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]));
+            assert_eq!(self_clearance(&q, 0.03), exhaustive(&q, 0.03));
+        }
+    }
+
+    #[test]
+    fn the_margin_widens_every_capsule() {
+        let q = JointVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+        let (bare, padded) = (self_clearance(&q, 0.0), self_clearance(&q, 0.03));
+        assert!((bare.distance - padded.distance - 0.06).abs() < 1e-12);
+    }
 }

@@ -40,8 +40,9 @@ pub enum ProblemError {
         link: String,
     },
     #[error(
-        "{field} is in self-collision: {first} and {second} come within the {margin} m \
-         margin of Franka's self-collision capsules ({distance:.4} m apart with it)"
+        "{field} is in self-collision: Franka's capsules of {first} and {second} overlap by \
+         {overlap:.4} m (with the {margin} m margin)",
+        overlap = -distance
     )]
     SelfCollision {
         field: &'static str,

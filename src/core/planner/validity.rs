@@ -56,8 +56,8 @@ impl Hazard {
 
 impl std::fmt::Display for Hazard {
     /// What the arm touches, as errors say it: `box 0 (link joint7-end_effector)`,
-    /// `itself (link1 and hand, 0.012 m overlap)` or `the floor at z = 0.05 m (link
-    /// joint7-end_effector)`.
+    /// `itself (Franka's capsules of link1 and hand, -0.0120 m apart with the 0.03 m
+    /// margin)` or `the floor at z = 0.05 m (link joint7-end_effector, -0.0100 m above it)`.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Hazard::Box(c) => write!(f, "box {} (link {})", c.obstacle, LINKS[c.link].name()),
@@ -65,8 +65,8 @@ impl std::fmt::Display for Hazard {
                 let (first, second) = c.names();
                 write!(
                     f,
-                    "itself (links {first} and {second}, self-collision capsules {:.4} m apart \
-                     with the {SELF_COLLISION_MARGIN} m margin)",
+                    "itself (Franka's capsules of {first} and {second}, {:.4} m apart with the \
+                     {SELF_COLLISION_MARGIN} m margin)",
                     c.distance
                 )
             }

@@ -76,15 +76,24 @@ impl LinkFrames {
     }
 }
 
-fn rotation_x(angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
-    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
-}
-
 /// A rotation about z by `angle`.
 pub fn rotation_z(angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
     Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// `parent · RotX(roll) · RotZ(q)`, column by column; `roll` is 0 or ±π/2, whose sine and
+/// cosine are taken exactly.
+fn child_rotation(parent: &Matrix3<f64>, roll: f64, q: f64) -> Matrix3<f64> {
+    let (x, y, z) = (parent.column(0), parent.column(1), parent.column(2));
+    let (y, z) = if roll == 0.0 {
+        (y.into_owned(), z.into_owned())
+    } else {
+        let sign = roll.signum();
+        (z * sign, y * -sign)
+    };
+    let (s, c) = q.sin_cos();
+    Matrix3::from_columns(&[x * c + y * s, y * c - x * s, z])
 }
 
 /// Franka's link frames at `q`.
@@ -94,7 +103,7 @@ pub fn link_frames(q: &JointVector) -> LinkFrames {
     for (i, joint) in JOINT_ORIGINS.iter().enumerate() {
         let parent = rotations[i];
         origins[i + 1] = origins[i] + parent * Vector3::from(joint.xyz);
-        rotations[i + 1] = parent * rotation_x(joint.roll) * rotation_z(q[i]);
+        rotations[i + 1] = child_rotation(&parent, joint.roll, q[i]);
     }
     let flange = rotations[DOF];
     origins[HAND] = origins[DOF] + flange.column(2) * FLANGE_OFFSET;
