@@ -1,8 +1,9 @@
 //! Figures for the safety checks, printed (not asserted):
 //!
 //! 1. How often Franka's self-collision model refuses a uniformly random configuration
-//!    inside the Panda's limits, with and without the 0.03 m margin, and what one
-//!    self-collision query costs (median of batches).
+//!    inside the Panda's limits, with and without the 0.03 m margin, the smallest
+//!    self-clearance of the course pairs, and what one self-collision query costs (median
+//!    of batches).
 //! 2. What the final dense check adds to a plan: on the map3 course pair, with the default
 //!    planner (`auto`, capsules) and with `apf` (segments), the median time of
 //!    `final_check` over the trajectory's 1 ms samples, per sample, and against the whole
@@ -16,6 +17,7 @@ use panda_planner::core::collision::self_capsules::SELF_COLLISION_MARGIN;
 use panda_planner::core::collision::self_clearance;
 use panda_planner::core::planner::{Termination, ValidityChecker};
 use panda_planner::core::robot::{JointVector, RobotProfile};
+use panda_planner::core::scene::COURSE_PAIRS;
 use panda_planner::core::trajectory::{TimedPath, final_check};
 use rand::{RngExt, SeedableRng};
 use serde_json::json;
@@ -51,6 +53,25 @@ fn self_collision_figures(configurations: usize) {
         "uniform random configurations inside the Panda's limits in self-collision: {:.2} % with the {SELF_COLLISION_MARGIN} m margin, {:.2} % without ({configurations} configurations)",
         share(SELF_COLLISION_MARGIN),
         share(0.0)
+    );
+    let (clearance, pair) = COURSE_PAIRS
+        .iter()
+        .flat_map(|pair| {
+            [
+                (pair.start, pair.name, "start"),
+                (pair.goal, pair.name, "goal"),
+            ]
+        })
+        .map(|(q, name, end)| {
+            let c = self_clearance(&JointVector::from(q), SELF_COLLISION_MARGIN);
+            (c, format!("{name} {end}"))
+        })
+        .min_by(|a, b| a.0.distance.total_cmp(&b.0.distance))
+        .expect("there are course pairs");
+    let (first, second) = clearance.names();
+    println!(
+        "smallest self-clearance over the course pairs' starts and goals: {:.4} m ({first} against {second}, {pair})",
+        clearance.distance
     );
     let batch = qs.len().min(1000);
     let per_query = median(31, || {

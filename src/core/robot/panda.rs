@@ -224,8 +224,9 @@ impl RobotProfile {
     /// as `franka_description` ships it (frankaemika/franka_ros,
     /// `franka_description/robots/fr3/joint_limits.yaml` @ 2a7414e: positions and
     /// velocities), with the FR3's acceleration of 10 rad/s² and jerk of 5000 rad/s³ on every
-    /// joint (libfranka's FR3 rate limits). Joint 6's range is [0.8521, 4.2094], not the
-    /// Panda's [−0.0175, 3.7525].
+    /// joint (`kMaxJointAcceleration` and `kMaxJointJerk` of libfranka's FR3
+    /// `include/franka/rate_limiting.h`, whose position-dependent velocity limits cite the
+    /// same FCI page). Joint 6's range is [0.8521, 4.2094], not the Panda's [−0.0175, 3.7525].
     pub fn fr3() -> Self {
         RobotProfile {
             name: "fr3",
