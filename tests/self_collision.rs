@@ -70,6 +70,18 @@ fn franka_link_frames_follow_the_course_kinematics() {
                 off_axis.norm()
             );
         }
+        // The same frames come from the course's forward kinematics without trigonometry.
+        let derived = arm.franka_frames();
+        for link in 0..frames.origins.len() {
+            assert!(
+                (derived.origins[link] - frames.origins[link]).norm() < 1e-12,
+                "link {link}"
+            );
+            assert!(
+                (derived.rotations[link] - frames.rotations[link]).norm() < 1e-12,
+                "link {link}"
+            );
+        }
         // The hand turns with the course's end-effector frame, and Franka's TCP (0.1034 m out
         // of the hand) is the course's end effector (0.21 m past the flange's frame) to 0.4 mm.
         let (rotation, end_effector) = arm.end_effector();

@@ -8,7 +8,8 @@
 //! self-collision.
 //!
 //! # Cost
-//! One [`link_frames`], 12 capsule placements, and at most 25 segment–segment distances
+//! The link frames (free from the course's forward kinematics, [`self_clearance_in`]), 12
+//! capsule placements, and at most 25 segment–segment distances
 //! (the pairs' capsule combinations); pairs whose bounding spheres are farther apart than
 //! the best clearance so far are skipped.
 
@@ -66,11 +67,17 @@ fn placed(frames: &LinkFrames, margin: f64) -> [PlacedCapsule; SELF_CAPSULES.len
 }
 
 /// The self-clearance at `q` with every capsule widened by `margin`.
+pub fn self_clearance(q: &JointVector, margin: f64) -> SelfClearance {
+    self_clearance_in(&link_frames(q), margin)
+}
+
+/// The self-clearance of the arm whose Franka link frames are `frames` (for instance
+/// [`crate::core::robot::ArmState::franka_frames`]), every capsule widened by `margin`.
 ///
 /// A capsule pair whose bounding spheres are already farther apart than the best clearance
 /// so far cannot beat it and is skipped, so the answer is the exhaustive one.
-pub fn self_clearance(q: &JointVector, margin: f64) -> SelfClearance {
-    let capsules = placed(&link_frames(q), margin);
+pub fn self_clearance_in(frames: &LinkFrames, margin: f64) -> SelfClearance {
+    let capsules = placed(frames, margin);
     let mut best = SelfClearance {
         distance: f64::INFINITY,
         first: 0,

@@ -5,7 +5,7 @@
 //! A state is valid when every link keeps a clearance above zero from every box (with the
 //! course's zero-radius links, touching counts as contact), from the floor when the scene has
 //! one, and when no checked pair of Franka's self-collision capsules touches
-//! ([`self_clearance`], margin [`SELF_COLLISION_MARGIN`]). A motion is checked by
+//! ([`self_clearance_in`], margin [`SELF_COLLISION_MARGIN`]). A motion is checked by
 //! conservative advancement: from a configuration with clearance `c` from a box or the
 //! floor, no arm point can reach it before it has moved `c`, and [`sweep_radii`] bounds how
 //! far the arm moves per radian; two links with self-clearance `s` cannot touch before their
@@ -23,7 +23,7 @@ use crate::core::collision::arm_arm::self_sweep_radii;
 use crate::core::collision::self_capsules::SELF_COLLISION_MARGIN;
 use crate::core::collision::{
     Clearance, FloorClearance, LinkModel, Obstacles, SelfClearance, arm_clearance, floor_clearance,
-    self_clearance,
+    self_clearance_in,
 };
 use crate::core::robot::kinematics::sweep_radii;
 use crate::core::robot::{ArmState, DOF, JointVector, LINKS, forward_kinematics};
@@ -209,7 +209,7 @@ impl ValidityChecker {
             q: *q,
             arm,
             clearance,
-            self_clearance: self_clearance(q, SELF_COLLISION_MARGIN),
+            self_clearance: self_clearance_in(&arm.franka_frames(), SELF_COLLISION_MARGIN),
             floor: self
                 .floor
                 .map(|floor| floor_clearance(&arm, self.model, floor)),

@@ -10,6 +10,7 @@
 //! [`ArmState::jacobian_transpose_times`] maps ten forces to joint torques with at most 70
 //! cross products and never builds the 3×7 matrices.
 
+use super::link_frames::{FLANGE_OFFSET, FRANKA_LINK_COUNT, HAND, LinkFrames};
 use super::panda::{CONTROL_POINT_COUNT, ControlPoint, DH, DOF, JointVector, MOUNTS};
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
@@ -59,6 +60,47 @@ impl ArmState {
     /// The end-effector pose: rotation and position in the base frame.
     pub fn end_effector(&self) -> (Matrix3<f64>, Vector3<f64>) {
         (self.rotations[DOF], self.origins[DOF])
+    }
+
+    /// Franka's link frames at this configuration (what
+    /// [`super::link_frames::link_frames`] computes from Franka's joint origins), derived
+    /// from the standard-DH frames without trigonometry.
+    ///
+    /// Franka's link `i` is the modified-DH frame on joint `i`'s axis: it has the rotation of
+    /// standard frame `i` turned back by `−α_i` about x (for `α_i` = ±π/2 a signed swap of
+    /// the y and z columns) and sits on standard frame `i − 1`'s z axis at that row's `d`.
+    /// The course's row 7 folds Franka's flange (0.107 m) and hand (0.103 m, turned by −π/4)
+    /// into one `d` of 0.21 m and one θ offset of −π/4, so link 7 sits at standard frame 6's
+    /// origin turned back by +π/4, and the hand is standard frame 7's rotation at 0.107 m
+    /// along link 7's axis.
+    pub fn franka_frames(&self) -> LinkFrames {
+        let mut rotations = [Matrix3::identity(); FRANKA_LINK_COUNT];
+        let mut origins = [Vector3::zeros(); FRANKA_LINK_COUNT];
+        for link in 1..DOF {
+            let row = &DH[link - 1];
+            let r = &self.rotations[link];
+            let (x, y, z) = (r.column(0), r.column(1), r.column(2));
+            let s = row.sin_alpha;
+            rotations[link] = Matrix3::from_columns(&[
+                x.into_owned(),
+                y * row.cos_alpha - z * s,
+                y * s + z * row.cos_alpha,
+            ]);
+            origins[link] = self.origins[link - 1] + self.rotations[link - 1].column(2) * row.d;
+        }
+        // Link 7: standard frame 7 turned back by the hand's −π/4 (a rotation about z).
+        let r7 = &self.rotations[DOF];
+        let (c, s) = (
+            std::f64::consts::FRAC_1_SQRT_2,
+            std::f64::consts::FRAC_1_SQRT_2,
+        );
+        let (x, y) = (r7.column(0), r7.column(1));
+        rotations[DOF] =
+            Matrix3::from_columns(&[x * c + y * s, y * c - x * s, r7.column(2).into_owned()]);
+        origins[DOF] = self.origins[DOF - 1];
+        rotations[HAND] = *r7;
+        origins[HAND] = origins[DOF] + r7.column(2) * FLANGE_OFFSET;
+        LinkFrames { rotations, origins }
     }
 
     /// The 3×7 linear-velocity Jacobian of one control point.
