@@ -172,12 +172,15 @@ fn the_motion_check_never_passes_through_a_self_collision() {
         }
         let to = random_configuration(&mut rng);
         match checker.check_motion(&from, &to) {
-            Ok(_) => {
+            Ok(end) => {
                 assert!(
                     densely_free(&from.q, &to),
                     "accepted {:?} -> {to:?}",
                     from.q
                 );
+                // The end state's self-clearance is the measured one or a lower bound on it.
+                let measured = self_clearance(&to, SELF_COLLISION_MARGIN).distance;
+                assert!(end.self_clearance.distance <= measured + 1e-12);
                 accepted += 1;
             }
             Err(blocked) => {

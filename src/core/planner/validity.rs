@@ -13,10 +13,14 @@
 //! by [`self_sweep_radii`]), reaches `s`. The check jumps ahead by the least of those
 //! steps, never by more than [`MOTION_RESOLUTION`] of arm displacement when closer than
 //! that. No obstacle thicker than the resolution (map1's plate is 6.35 mm) can be skipped.
+//! The same bound lets a step skip the self-collision query: while the last measured
+//! self-clearance less the links' possible approach since is above half of it, that lower
+//! bound stands in for the measurement.
 //!
 //! # Cost
-//! Far from obstacles a step costs one forward kinematics, one clearance query and one
-//! self-collision query; near them one of each per `MOTION_RESOLUTION` of displacement.
+//! Far from obstacles a step costs one forward kinematics and one clearance query, plus a
+//! self-collision query when the bound has run down; near them one of each per
+//! `MOTION_RESOLUTION` of displacement.
 
 use super::problem::PlanningProblem;
 use crate::core::collision::arm_arm::self_sweep_radii;
@@ -87,7 +91,9 @@ pub struct CheckedState {
     pub arm: ArmState,
     /// The nearest box; `None` when the scene has no boxes.
     pub clearance: Option<Clearance>,
-    /// The nearest checked pair of self-collision capsules.
+    /// The nearest checked pair of self-collision capsules; in a state returned by
+    /// [`ValidityChecker::check_motion`], possibly a lower bound on it (the pair measured last,
+    /// less how far the links may have closed in since).
     pub self_clearance: SelfClearance,
     /// The lowest link above the floor; `None` without a floor.
     pub floor: Option<FloorClearance>,
@@ -203,17 +209,29 @@ impl ValidityChecker {
 
     /// Forward kinematics and clearance at `q`.
     pub fn check_state(&self, q: &JointVector) -> CheckedState {
+        self.state_with(q, |arm| {
+            self_clearance_in(&arm.franka_frames(), SELF_COLLISION_MARGIN)
+        })
+    }
+
+    /// The state at `q` with its box and floor clearances measured and its self-clearance
+    /// from `self_clearance`.
+    fn state_with(
+        &self,
+        q: &JointVector,
+        self_clearance: impl FnOnce(&ArmState) -> SelfClearance,
+    ) -> CheckedState {
         let arm = forward_kinematics(q);
         let clearance = arm_clearance(&arm, &self.obstacles, self.model);
         CheckedState {
             q: *q,
-            arm,
-            clearance,
-            self_clearance: self_clearance_in(&arm.franka_frames(), SELF_COLLISION_MARGIN),
+            self_clearance: self_clearance(&arm),
             floor: self
                 .floor
                 .map(|floor| floor_clearance(&arm, self.model, floor)),
             floor_height: self.floor.map_or(0.0, Floor::height),
+            arm,
+            clearance,
         }
     }
 
@@ -235,6 +253,10 @@ impl ValidityChecker {
                 .sum::<f64>();
         let mut state = *from;
         let mut t = 0.0;
+        // The last self-clearance measured (or `from`'s) and the fraction of the motion where
+        // it holds: the pairs cannot have closed in by more than `relative_sweep` per unit
+        // of motion since, so until that bound has halved it stands in for a measurement.
+        let (mut measured_self, mut measured_at) = (from.self_clearance, 0.0);
         while t < 1.0 {
             let safe_advance = (state.box_or_floor_distance().max(MOTION_RESOLUTION) / sweep)
                 .min(state.self_clearance.distance.max(MOTION_RESOLUTION) / relative_sweep);
@@ -244,7 +266,17 @@ impl ValidityChecker {
                 1.0
             };
             let q = if t < 1.0 { from.q + delta * t } else { *to };
-            state = self.check_state(&q);
+            let bound = measured_self.distance - relative_sweep * (t - measured_at);
+            state = if bound > 0.5 * measured_self.distance && bound > 0.0 {
+                self.state_with(&q, |_| SelfClearance {
+                    distance: bound,
+                    ..measured_self
+                })
+            } else {
+                let measured = self.check_state(&q);
+                (measured_self, measured_at) = (measured.self_clearance, t);
+                measured
+            };
             if let Some(contact) = state.contact() {
                 return Err(Blocked { q, contact });
             }
