@@ -264,7 +264,7 @@ fn planning_goes_around_the_floor_where_the_straight_motion_dips_below_it() {
         };
         let checker = ValidityChecker::new(&problem);
         let blocked = checker.check_motion(&checker.check_state(&start), &goal);
-        if !matches!(blocked, Err(b) if matches!(b.contact, Hazard::Floor { .. })) {
+        if !matches!(blocked, Err(b) if matches!(b.contact, Hazard::Floor(_))) {
             continue;
         }
         let outcome = RrtConnect::new(RrtParams::default()).unwrap().solve(

@@ -1,7 +1,6 @@
 //! `diagnostics.final_check` of a plan response: what the dense check of the trajectory's
 //! 1 ms samples found, in the shape `openapi/openapi.json` documents (`FinalCheck`).
 
-use super::convert::PlanJob;
 use super::plan::ClearanceReport;
 use crate::core::trajectory::CONTROL_PERIOD;
 use crate::core::trajectory::final_check::{AtSample, FinalCheck, Violation};
@@ -75,8 +74,7 @@ pub struct FinalCheckReport {
 }
 
 impl FinalCheckReport {
-    pub fn new(check: &FinalCheck, job: &PlanJob, time: Duration) -> Self {
-        let floor_height = job.problem.scene.floor.map_or(0.0, |f| f.height());
+    pub fn new(check: &FinalCheck, time: Duration) -> Self {
         let failure = check.failure.map(|failure| {
             let (joint, value, limit, contact) = match failure.violation {
                 Violation::Collision(hazard) => {
@@ -114,9 +112,10 @@ impl FinalCheckReport {
                 .min_self_clearance
                 .as_ref()
                 .map(|at| SampleClearance::new(at, ClearanceReport::of_self(&at.value))),
-            min_floor_clearance: check.min_floor_clearance.as_ref().map(|at| {
-                SampleClearance::new(at, ClearanceReport::of_floor(&at.value, floor_height))
-            }),
+            min_floor_clearance: check
+                .min_floor_clearance
+                .as_ref()
+                .map(|at| SampleClearance::new(at, ClearanceReport::of_floor(&at.value))),
             failure,
         }
     }

@@ -1,5 +1,6 @@
 //! `POST /v1/plan` (and `panda-planner plan`): the request, the response, and running one
-//! validated job into a response document.
+//! validated job into a response document: plan, time the path, and run the final check
+//! before any trajectory is returned.
 
 use super::convert::PlanJob;
 use super::final_check::FinalCheckReport;
@@ -181,14 +182,14 @@ impl ClearanceReport {
         }
     }
 
-    pub fn of_floor(c: &FloorClearance, height: f64) -> Self {
+    pub fn of_floor(c: &FloorClearance) -> Self {
         ClearanceReport {
             kind: "floor",
             distance: c.distance,
             link: LINKS[c.link].name(),
             obstacle: None,
             other_link: None,
-            floor_height: Some(height),
+            floor_height: Some(c.floor_height),
             path_index: None,
         }
     }
@@ -197,7 +198,7 @@ impl ClearanceReport {
         match hazard {
             Hazard::Box(c) => Self::of_box(c),
             Hazard::SelfCollision(c) => Self::of_self(c),
-            Hazard::Floor { clearance, height } => Self::of_floor(clearance, *height),
+            Hazard::Floor(c) => Self::of_floor(c),
         }
     }
 }
@@ -320,7 +321,7 @@ fn checked(
 ) -> Timed {
     let started = std::time::Instant::now();
     let check = final_check(trajectory, checker, &job.problem.robot.limits);
-    let report = FinalCheckReport::new(&check, job, started.elapsed());
+    let report = FinalCheckReport::new(&check, started.elapsed());
     let trajectory = match &check.failure {
         None => Ok(TrajectoryReport::new(trajectory.waypoints(), sampled)),
         Some(failure) => Err(format!(

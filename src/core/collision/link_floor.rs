@@ -19,11 +19,12 @@ use crate::core::scene::Floor;
 /// The first link a joint moves (the base column before it is exempt).
 const FIRST_MOVING_LINK: usize = 1;
 
-/// The lowest link and its height above the floor, metres.
+/// The lowest link and its height above the floor, metres, and the floor's height.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FloorClearance {
     pub distance: f64,
     pub link: usize,
+    pub floor_height: f64,
 }
 
 /// The arm's clearance above `floor`.
@@ -31,6 +32,7 @@ pub fn floor_clearance(arm: &ArmState, model: LinkModel, floor: Floor) -> FloorC
     let mut best = FloorClearance {
         distance: f64::INFINITY,
         link: FIRST_MOVING_LINK,
+        floor_height: floor.height(),
     };
     for (index, link) in LINKS.iter().enumerate().skip(FIRST_MOVING_LINK) {
         let lowest = arm.points[link.from].z.min(arm.points[link.to].z);
@@ -39,6 +41,7 @@ pub fn floor_clearance(arm: &ArmState, model: LinkModel, floor: Floor) -> FloorC
             best = FloorClearance {
                 distance,
                 link: index,
+                floor_height: floor.height(),
             };
         }
     }

@@ -135,11 +135,11 @@ impl ProblemError {
                     margin: SELF_COLLISION_MARGIN,
                 }
             }
-            Hazard::Floor { clearance, height } => ProblemError::BelowFloor {
+            Hazard::Floor(c) => ProblemError::BelowFloor {
                 field,
-                link: LINKS[clearance.link].name(),
-                height,
-                depth: -clearance.distance,
+                link: LINKS[c.link].name(),
+                height: c.floor_height,
+                depth: -c.distance,
             },
         }
     }

@@ -41,10 +41,7 @@ pub const MOTION_RESOLUTION: f64 = 0.0005;
 pub enum Hazard {
     Box(Clearance),
     SelfCollision(SelfClearance),
-    Floor {
-        clearance: FloorClearance,
-        height: f64,
-    },
+    Floor(FloorClearance),
 }
 
 impl Hazard {
@@ -53,7 +50,7 @@ impl Hazard {
         match self {
             Hazard::Box(c) => c.distance,
             Hazard::SelfCollision(c) => c.distance,
-            Hazard::Floor { clearance, .. } => clearance.distance,
+            Hazard::Floor(c) => c.distance,
         }
     }
 }
@@ -74,11 +71,12 @@ impl std::fmt::Display for Hazard {
                     c.distance
                 )
             }
-            Hazard::Floor { clearance, height } => write!(
+            Hazard::Floor(c) => write!(
                 f,
-                "the floor at z = {height} m (link {}, {:.4} m above it)",
-                LINKS[clearance.link].name(),
-                clearance.distance
+                "the floor at z = {} m (link {}, {:.4} m above it)",
+                c.floor_height,
+                LINKS[c.link].name(),
+                c.distance
             ),
         }
     }
@@ -97,7 +95,6 @@ pub struct CheckedState {
     pub self_clearance: SelfClearance,
     /// The lowest link above the floor; `None` without a floor.
     pub floor: Option<FloorClearance>,
-    floor_height: f64,
 }
 
 /// A state's clearances without its configuration and arm: what a tree stores per node to
@@ -107,7 +104,6 @@ pub struct StoredClearances {
     clearance: Option<Clearance>,
     self_clearance: SelfClearance,
     floor: Option<FloorClearance>,
-    floor_height: f64,
 }
 
 impl CheckedState {
@@ -117,7 +113,6 @@ impl CheckedState {
             clearance: self.clearance,
             self_clearance: self.self_clearance,
             floor: self.floor,
-            floor_height: self.floor_height,
         }
     }
 
@@ -129,7 +124,6 @@ impl CheckedState {
             clearance: stored.clearance,
             self_clearance: stored.self_clearance,
             floor: stored.floor,
-            floor_height: stored.floor_height,
         }
     }
 
@@ -158,10 +152,7 @@ impl CheckedState {
             return Some(Hazard::SelfCollision(self.self_clearance));
         }
         if let Some(clearance) = self.floor.filter(|c| c.distance <= 0.0) {
-            return Some(Hazard::Floor {
-                clearance,
-                height: self.floor_height,
-            });
+            return Some(Hazard::Floor(clearance));
         }
         self.clearance
             .filter(|c| c.distance <= 0.0)
@@ -229,7 +220,6 @@ impl ValidityChecker {
             floor: self
                 .floor
                 .map(|floor| floor_clearance(&arm, self.model, floor)),
-            floor_height: self.floor.map_or(0.0, Floor::height),
             arm,
             clearance,
         }

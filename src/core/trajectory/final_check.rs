@@ -110,7 +110,7 @@ impl Failure {
         match self.violation {
             Violation::Collision(Hazard::Box(_)) => "collision",
             Violation::Collision(Hazard::SelfCollision(_)) => "self_collision",
-            Violation::Collision(Hazard::Floor { .. }) => "floor",
+            Violation::Collision(Hazard::Floor(_)) => "floor",
             Violation::Limit { quantity, .. } => quantity.as_str(),
         }
     }
