@@ -6,10 +6,10 @@ use super::convert::PlanJob;
 use super::final_check::FinalCheckReport;
 use super::map::MapSpec;
 use super::trajectory::TrajectoryReport;
-use crate::core::collision::{Clearance, FloorClearance, SelfClearance};
+use crate::core::collision::{Clearance, FloorClearance, SelfClearance, arm_clearance};
 use crate::core::planner::apf::{ApfParams, Gain};
 use crate::core::planner::{ClearanceAt, Hazard, Outcome, Status, Termination, ValidityChecker};
-use crate::core::robot::{JointVector, LINKS};
+use crate::core::robot::{JointVector, LINKS, forward_kinematics};
 use crate::core::trajectory::{SampledTrajectory, TimedPath, Trajectory, final_check};
 use serde::{Deserialize, Serialize};
 
@@ -256,6 +256,12 @@ pub struct PlanResponse {
     pub message: String,
     pub path: Vec<[f64; 7]>,
     pub path_rows: PathRows,
+    /// Per row of `path`: the joint-space distance to the goal, ‖q − goal‖ in rad (the
+    /// measure of `tolerance` and `final_error`).
+    pub path_distance_to_goal: Vec<f64>,
+    /// Per row of `path`: the arm's clearance from the nearest box in metres with the plan's
+    /// link model; `null` in a scene without boxes.
+    pub path_clearance: Vec<Option<f64>>,
     /// The timed motion of a `reached` plan; `null` otherwise, with `trajectory_error` saying
     /// why.
     pub trajectory: Option<TrajectoryReport>,
@@ -290,7 +296,7 @@ struct Timed {
 }
 
 /// Times a reached plan and runs the final check on it.
-fn timed_trajectory(job: &PlanJob, outcome: &Outcome) -> Timed {
+fn timed_trajectory(job: &PlanJob, outcome: &Outcome, checker: &ValidityChecker) -> Timed {
     if outcome.status != Status::Reached {
         return Timed {
             trajectory: Err(format!(
@@ -300,10 +306,9 @@ fn timed_trajectory(job: &PlanJob, outcome: &Outcome) -> Timed {
             final_check: None,
         };
     }
-    let checker = ValidityChecker::new(&job.problem);
     let limits = &job.problem.robot.limits;
-    match TimedPath::new(&outcome.path, &checker, limits, &job.trajectory, job.seed) {
-        Ok(timed) => checked(job, &checker, &timed.trajectory, &timed.sampled),
+    match TimedPath::new(&outcome.path, checker, limits, &job.trajectory, job.seed) {
+        Ok(timed) => checked(job, checker, &timed.trajectory, &timed.sampled),
         Err(e) => Timed {
             trajectory: Err(format!("no trajectory: {e}")),
             final_check: None,
@@ -353,10 +358,30 @@ fn verdict(outcome: &Outcome, timed: &Timed) -> (Status, String) {
     }
 }
 
+/// Distance to the goal and clearance from the nearest box at each returned row, for
+/// plotting along the path (the box query alone: self-collision and floor are not plotted).
+fn row_measures(
+    rows: &[[f64; 7]],
+    goal: &JointVector,
+    checker: &ValidityChecker,
+) -> (Vec<f64>, Vec<Option<f64>>) {
+    rows.iter()
+        .map(|row| {
+            let q = JointVector::from(*row);
+            let arm = forward_kinematics(&q);
+            let clearance = arm_clearance(&arm, checker.obstacles(), checker.link_model());
+            ((q - goal).norm(), clearance.map(|c| c.distance))
+        })
+        .unzip()
+}
+
 fn respond(job: &PlanJob, outcome: &Outcome, max_path_rows: usize) -> PlanResponse {
     let d = &outcome.diagnostics;
+    let checker = ValidityChecker::new(&job.problem);
     let path = thin_path(&outcome.path, max_path_rows);
-    let timed = timed_trajectory(job, outcome);
+    let (path_distance_to_goal, path_clearance) =
+        row_measures(&path, &job.problem.goal, &checker);
+    let timed = timed_trajectory(job, outcome, &checker);
     let (status, message) = verdict(outcome, &timed);
     let (trajectory, trajectory_error) = match timed.trajectory {
         Ok(report) => (Some(report), None),
@@ -372,6 +397,8 @@ fn respond(job: &PlanJob, outcome: &Outcome, max_path_rows: usize) -> PlanRespon
             thinned: path.len() < outcome.path.len(),
         },
         path,
+        path_distance_to_goal,
+        path_clearance,
         trajectory,
         trajectory_error,
         diagnostics: DiagnosticsReport {

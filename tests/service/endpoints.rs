@@ -280,3 +280,62 @@ async fn a_vanishing_velocity_scaling_factor_gives_no_trajectory_and_says_why() 
     );
     server.stop().await;
 }
+
+#[tokio::test(flavor = "multi_thread")]
+async fn every_path_row_carries_its_distance_to_the_goal_and_its_clearance() {
+    let mut config = panda_planner::config::ServeConfig::for_tests();
+    config.max_path_rows = 100_000;
+    let server = TestServer::with_config(config).await;
+    let body: Value = server
+        .post_plan(&map3_request())
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(body["path_rows"]["thinned"], false);
+    let rows = body["path"].as_array().unwrap().len();
+    let numbers = |field: &str| -> Vec<f64> {
+        body[field]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    let distance = numbers("path_distance_to_goal");
+    let clearance = numbers("path_clearance");
+    assert_eq!((distance.len(), clearance.len()), (rows, rows));
+    let start_to_goal = MAP3_START
+        .iter()
+        .zip(MAP3_GOAL)
+        .map(|(s, g)| (s - g).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    assert!(
+        (distance[0] - start_to_goal).abs() < 1e-12,
+        "{}",
+        distance[0]
+    );
+    assert_eq!(
+        *distance.last().unwrap(),
+        0.0,
+        "a reached path ends at the goal"
+    );
+    let d = &body["diagnostics"];
+    let lowest = d["min_clearance"]["distance"].as_f64().unwrap();
+    let at = d["min_clearance"]["path_index"].as_u64().unwrap() as usize;
+    assert_eq!(clearance[at], lowest, "the row the diagnostics name");
+    assert!(clearance.iter().all(|&c| c >= lowest), "no row is closer");
+
+    let mut free = map3_request();
+    free["map"] = json!("emptyMap");
+    let body: Value = server.post_plan(&free).await.json().await.unwrap();
+    assert_eq!(body["status"], "reached");
+    let clearance = body["path_clearance"].as_array().unwrap();
+    assert_eq!(clearance.len(), body["path"].as_array().unwrap().len());
+    assert!(
+        clearance.iter().all(Value::is_null),
+        "no boxes, no clearance"
+    );
+    server.stop().await;
+}
