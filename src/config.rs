@@ -4,7 +4,12 @@ use crate::api::RequestLimits;
 use crate::core::scene::Floor;
 use clap::{Args, Parser, ValueEnum};
 use std::net::SocketAddr;
+use std::path::PathBuf;
 use std::time::Duration;
+
+/// Where `scripts/dashboard-assets.sh` installs the dashboard: `web/dist` of this crate, so
+/// `cargo run` from a checkout finds it; images set `PANDA_PLANNER_ASSETS_DIR` instead.
+pub const DEFAULT_ASSETS_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/web/dist");
 
 /// How log lines are written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -57,6 +62,10 @@ pub struct ServeConfig {
     /// 0.3; the course's is 0.05). No floor unless set.
     #[arg(long, env = "PANDA_PLANNER_FLOOR", value_parser = floor_height)]
     pub floor: Option<Floor>,
+    /// The dashboard's installed files (`scripts/dashboard-assets.sh` fills it), served at
+    /// `/` and `/assets/`. When it is missing, `/` says how to install it.
+    #[arg(long, env = "PANDA_PLANNER_ASSETS_DIR", default_value = DEFAULT_ASSETS_DIR)]
+    pub assets_dir: PathBuf,
 }
 
 /// A `--floor` / `PANDA_PLANNER_FLOOR` value: a height in metres.

@@ -5,6 +5,7 @@
 //! same document `POST /v1/plan` answers.
 
 pub mod convert;
+pub mod course_pairs;
 pub mod error;
 pub mod final_check;
 pub mod map;

@@ -1,11 +1,12 @@
-//! The router, built by one function that both the server and the tests call.
+//! The router, built by one function that both the server and the tests call: the API,
+//! the probes and the dashboard (`/` and `/assets/`).
 //!
 //! Layers, outermost first: request id (accepted from or set in `x-request-id`, echoed
 //! back), a tracing span per request carrying that id, CORS, per-route request metrics,
 //! and the body-size limit. Error answers are logged at debug level only: a 503 storm under
 //! overload is counted by the metrics, not written line by line.
 
-use super::routes::{health, maps, metrics, openapi, plan, robot};
+use super::routes::{course_pairs, dashboard, health, maps, metrics, openapi, plan, robot};
 use super::state::AppState;
 use crate::api::{ApiError, ErrorKind};
 use crate::http::metrics::RequestLabels;
@@ -27,10 +28,13 @@ const REQUEST_ID: HeaderName = HeaderName::from_static("x-request-id");
 
 pub fn router(state: AppState) -> Router {
     let routes = Router::new()
+        .route("/", get(dashboard::index))
+        .merge(dashboard::asset_routes(&state.assets_dir))
         .route("/v1/plan", post(plan::plan))
         .route("/v1/maps", get(maps::list))
         .route("/v1/maps/{name}", get(maps::get))
         .route("/v1/robot", get(robot::get))
+        .route("/v1/course-pairs", get(course_pairs::list))
         .route("/healthz", get(health::healthz))
         .route("/readyz", get(health::readyz))
         .route("/metrics", get(metrics::get))

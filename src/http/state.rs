@@ -1,9 +1,11 @@
-//! What every handler shares: limits, the planning pool, metrics and the shutdown flag.
+//! What every handler shares: limits, the dashboard's files, the planning pool, metrics and
+//! the shutdown flag.
 
 use super::metrics::Metrics;
 use super::pool::PlanPool;
 use crate::api::RequestLimits;
 use crate::config::ServeConfig;
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -13,6 +15,8 @@ pub struct Shared {
     pub max_path_rows: usize,
     pub max_body_bytes: usize,
     pub cors_origins: Vec<String>,
+    /// The dashboard's installed files.
+    pub assets_dir: PathBuf,
     pub pool: PlanPool,
     pub metrics: Metrics,
     shutting_down: AtomicBool,
@@ -32,6 +36,7 @@ impl AppState {
             max_path_rows: usize::try_from(config.max_path_rows).unwrap_or(usize::MAX),
             max_body_bytes: config.max_body_bytes,
             cors_origins: config.cors_origins.clone(),
+            assets_dir: config.assets_dir.clone(),
             pool,
             metrics,
             shutting_down: AtomicBool::new(false),

@@ -2,6 +2,7 @@
 //! real HTTP client (reqwest), plus the real binary for signal handling.
 
 mod concurrency;
+mod dashboard;
 mod endpoints;
 mod errors;
 mod safety;

@@ -1,5 +1,7 @@
 //! One file per resource; each handler extracts, converts through `api`, and answers.
 
+pub mod course_pairs;
+pub mod dashboard;
 pub mod health;
 pub mod maps;
 pub mod metrics;
