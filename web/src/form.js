@@ -1,0 +1,209 @@
+// The plan form: a built-in map, course map text (pasted or uploaded) or boxes as JSON;
+// start and goal from a course pair, typed, or set with the joint sliders; the planner's
+// options. It builds the POST /v1/plan body and reports the boxes and the pose to draw.
+// Values go to the service as typed: the service validates, and its problem is shown.
+
+import { getMap } from './api.js';
+import { boxesFromCourseText, boxesFromJson } from './map_preview.js';
+import { JointSliders } from './sliders.js';
+
+const APF_PARAMS = [
+  ['step_size', 'step size α (rad)'],
+  ['attractive_gain', 'attractive gain ζ (1 or 10 values)'],
+  ['repulsive_gain', 'repulsive gain η (1 or 10 values)'],
+  ['influence_distance', 'influence distance ρ0 (m)'],
+  ['conic_threshold', 'conic threshold d (m)'],
+  ['tolerance', 'tolerance (rad)'],
+  ['max_iterations', 'max iterations'],
+  ['minimum_progress', 'minimum progress ε (rad)'],
+  ['walk_size', 'random walk size (rad)'],
+  ['max_random_walks', 'max random walks'],
+];
+const GAINS = new Set(['attractive_gain', 'repulsive_gain']);
+const OPTIONS = ['link_radius', 'seed', 'timeout_ms', 'sample_period',
+  'max_velocity_scaling_factor', 'max_acceleration_scaling_factor'];
+
+/** A form value the page itself refuses (the request is not sent). */
+export class FormError extends Error {}
+
+export class PlanForm {
+  /**
+   * @param {HTMLFormElement} form
+   * @param {{maps: object[], pairs: object[], limits: object}} catalogue
+   * @param {{onBoxes: (boxes: number[][]) => void, onPose: (q: number[]) => void,
+   *          onSubmit: () => void}} events
+   */
+  constructor(form, { maps, pairs, limits }, events) {
+    this.form = form;
+    this.events = events;
+    this.pairs = pairs;
+    this.field = (id) => form.querySelector(`#${id}`);
+    this.mapDescriptions = new Map(maps.map((m) => [m.name, m.description]));
+
+    const mapName = this.field('map-name');
+    mapName.replaceChildren(...maps.map((m) => option(m.name, `${m.name} (${m.box_count} boxes)`)));
+    const pair = this.field('course-pair');
+    pair.append(...pairs.map((p) => option(p.name, `${p.name} — ${p.map}`)));
+
+    const params = this.field('apf-params');
+    params.replaceChildren(...APF_PARAMS.map(([name, text]) => {
+      const label = document.createElement('label');
+      const input = document.createElement('input');
+      input.id = `param-${name}`;
+      input.type = GAINS.has(name) ? 'text' : 'number';
+      input.step = 'any';
+      label.append(`${text} `, input);
+      return label;
+    }));
+
+    this.sliders = new JointSliders(this.field('sliders'), limits, (q) => {
+      this.field(this.sliderTarget()).value = formatJoints(q);
+      this.events.onPose(q);
+    });
+
+    form.addEventListener('change', (event) => this.changed(event.target));
+    form.addEventListener('input', (event) => this.typed(event.target));
+    form.addEventListener('submit', (event) => {
+      event.preventDefault();
+      this.events.onSubmit();
+    });
+    this.field('map-file').addEventListener('change', () => this.readUpload());
+  }
+
+  /** Chooses a course pair: its map, start and goal. */
+  async choosePair(name) {
+    const pair = this.pairs.find((p) => p.name === name);
+    if (!pair) return;
+    this.field('course-pair').value = name;
+    this.form.querySelector('input[name="map-source"][value="builtin"]').checked = true;
+    this.field('map-name').value = pair.map;
+    this.field('start').value = formatJoints(pair.start);
+    this.field('goal').value = formatJoints(pair.goal);
+    this.showMapSource();
+    await this.previewMap();
+    this.syncSliders();
+  }
+
+  mapSource() {
+    return this.form.querySelector('input[name="map-source"]:checked').value;
+  }
+
+  sliderTarget() {
+    return this.form.querySelector('input[name="slider-target"]:checked').value;
+  }
+
+  changed(target) {
+    if (target.name === 'map-source') {
+      this.showMapSource();
+      this.previewMap();
+    } else if (target.id === 'map-name') {
+      this.previewMap();
+    } else if (target.id === 'course-pair') {
+      this.choosePair(target.value);
+    } else if (target.name === 'slider-target') {
+      this.syncSliders();
+    }
+  }
+
+  typed(target) {
+    if (target.id === 'map-text' || target.id === 'map-boxes') this.previewMap();
+    if (target.id === this.sliderTarget()) this.syncSliders();
+  }
+
+  showMapSource() {
+    const source = this.mapSource();
+    for (const div of this.form.querySelectorAll('[data-map-source]')) {
+      div.hidden = div.dataset.mapSource !== source;
+    }
+  }
+
+  async readUpload() {
+    const file = this.field('map-file').files[0];
+    if (!file) return;
+    this.field('map-text').value = await file.text();
+    this.previewMap();
+  }
+
+  /** Draws the boxes of the chosen map. */
+  async previewMap() {
+    const source = this.mapSource();
+    if (source === 'builtin') {
+      const name = this.field('map-name').value;
+      this.field('map-description').textContent = this.mapDescriptions.get(name) || '';
+      const map = await getMap(name);
+      if (this.mapSource() === 'builtin' && this.field('map-name').value === name) this.events.onBoxes(map.boxes);
+    } else if (source === 'text') {
+      this.events.onBoxes(boxesFromCourseText(this.field('map-text').value));
+    } else {
+      this.events.onBoxes(boxesFromJson(this.field('map-boxes').value));
+    }
+  }
+
+  /** Puts the sliders (and the arm) at the configuration they edit, when it parses. */
+  syncSliders() {
+    const q = parseJoints(this.field(this.sliderTarget()).value);
+    if (q.length === 7 && q.every(Number.isFinite)) {
+      this.sliders.set(q);
+      this.events.onPose(q);
+    }
+  }
+
+  /** The POST /v1/plan body, or a FormError for what the page cannot send at all. */
+  request() {
+    const body = {
+      map: this.mapSpec(),
+      start: parseJoints(this.field('start').value),
+      goal: parseJoints(this.field('goal').value),
+    };
+    for (const name of ['planner', 'link_model']) {
+      const value = this.field(name).value;
+      if (value) body[name] = value;
+    }
+    for (const name of OPTIONS) {
+      const value = this.field(name).value;
+      if (value !== '') body[name] = Number(value);
+    }
+    const params = {};
+    for (const [name] of APF_PARAMS) {
+      const value = this.field(`param-${name}`).value.trim();
+      if (value === '') continue;
+      params[name] = GAINS.has(name) && /[\s,]/.test(value) ? parseJoints(value) : Number(value);
+    }
+    if (Object.keys(params).length) body.params = params;
+    return body;
+  }
+
+  mapSpec() {
+    const source = this.mapSource();
+    if (source === 'builtin') return this.field('map-name').value;
+    if (source === 'text') return { text: this.field('map-text').value };
+    const text = this.field('map-boxes').value;
+    try {
+      return { boxes: JSON.parse(text) };
+    } catch (error) {
+      throw new FormError(`boxes: not JSON (${error.message})`);
+    }
+  }
+}
+
+/**
+ * Joint values as typed: numbers separated by commas or spaces (brackets allowed). A word
+ * that is not a number is kept as text, so the service's answer names it.
+ */
+export function parseJoints(text) {
+  return text.split(/[\s,[\]]+/).filter(Boolean).map((word) => {
+    const value = Number(word);
+    return Number.isNaN(value) ? word : value;
+  });
+}
+
+export function formatJoints(q) {
+  return q.map((v) => String(Math.round(v * 1e5) / 1e5)).join(', ');
+}
+
+function option(value, text) {
+  const o = document.createElement('option');
+  o.value = value;
+  o.textContent = text;
+  return o;
+}
