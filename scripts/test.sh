@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every check CI runs: formatting, lints (with and without the real-robot feature), all
-# tests, and the OpenAPI contract test against a live server.
+# tests, the OpenAPI contract test against a live server, and the lab dashboard's page test
+# in headless Chromium.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -13,6 +14,8 @@ cargo test --all-targets
 # The franka backend's own end-to-end test (a robot address that does not answer).
 cargo test --features franka --test stream_e2e franka
 bash scripts/contract-test.sh 100
+# The dashboard in a real browser against the release binary the contract test built.
+bash scripts/dashboard-test.sh
 # Deployment files parse and name real ports, paths, variables and metrics; the scripts
 # pass shellcheck; three replicas behind haproxy survive losing one under load.
 shellcheck -x deploy/*.sh deploy/image/*.sh scripts/*.sh .ci/run

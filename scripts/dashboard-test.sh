@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# The dashboard's page test: headless Chromium (Debian's) driven by playwright-core against
+# the real service binary on an ephemeral loopback port (web/test/dashboard.test.mjs).
+# Its screenshot goes to target/dashboard/page.png.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/dashboard-assets.sh
+cargo build --release --bin panda-planner
+export PANDA_PLANNER_BIN="${PANDA_PLANNER_BIN:-$PWD/target/release/panda-planner}"
+export CHROMIUM="${CHROMIUM:-/usr/bin/chromium}"
+export DASHBOARD_SCREENSHOT="${DASHBOARD_SCREENSHOT:-$PWD/target/dashboard/page.png}"
+node --test --test-reporter=spec web/test/

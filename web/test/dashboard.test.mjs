@@ -1,0 +1,178 @@
+// The dashboard's page test: the real service binary on an ephemeral loopback port, and
+// Debian's Chromium, headless, driven by playwright-core. It loads the page (checking its
+// weight, compression and cache headers), plans the map3 course pair from the form, waits
+// for the animation to play through in real time, checks the status, plots, diagnostics
+// and traces, then plans an invalid goal and checks that the problem is shown inline.
+// Run by scripts/dashboard-test.sh (PANDA_PLANNER_BIN, CHROMIUM, DASHBOARD_SCREENSHOT).
+
+import assert from 'node:assert/strict';
+import { spawn } from 'node:child_process';
+import { mkdirSync } from 'node:fs';
+import { dirname } from 'node:path';
+import { test } from 'node:test';
+import { chromium } from 'playwright-core';
+
+const BINARY = process.env.PANDA_PLANNER_BIN;
+const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
+const SCREENSHOT = process.env.DASHBOARD_SCREENSHOT || 'target/dashboard/page.png';
+/** The page with its meshes must load in less than this many bytes over the wire. */
+const PAGE_BUDGET_BYTES = 3_000_000;
+const MAP3_DEMO = { start: [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707], goal: [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707] };
+
+/** Starts `panda-planner serve` on 127.0.0.1:0; resolves with its URL once it listens. */
+function startService() {
+  assert.ok(BINARY, 'PANDA_PLANNER_BIN names the service binary');
+  const child = spawn(BINARY, ['serve'], {
+    env: { ...process.env, PANDA_PLANNER_ADDR: '127.0.0.1:0', PANDA_PLANNER_LOG: 'info', PANDA_PLANNER_LOG_FORMAT: 'text' },
+    stdio: ['ignore', 'ignore', 'pipe'],
+  });
+  let log = '';
+  return new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error(`the service did not start:\n${log}`)), 20_000);
+    child.stderr.on('data', (chunk) => {
+      log += chunk;
+      const match = /listening on (\d+\.\d+\.\d+\.\d+:\d+)/.exec(log);
+      if (match) {
+        clearTimeout(timer);
+        resolve({ url: `http://${match[1]}`, child });
+      }
+    });
+    child.on('exit', (code) => reject(new Error(`the service exited with ${code}:\n${log}`)));
+  });
+}
+
+async function stopService(child) {
+  const exited = new Promise((resolve) => child.on('exit', (code) => resolve(code)));
+  child.kill('SIGTERM');
+  assert.equal(await exited, 0, 'the service exits 0 on SIGTERM');
+}
+
+/** Every response's URL, headers and bytes on the wire, from the DevTools protocol. */
+async function recordNetwork(page) {
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Network.enable');
+  const responses = new Map();
+  cdp.on('Network.responseReceived', ({ requestId, response }) => {
+    const headers = Object.fromEntries(Object.entries(response.headers).map(([k, v]) => [k.toLowerCase(), v]));
+    responses.set(requestId, { url: response.url, status: response.status, headers, bytes: 0 });
+  });
+  cdp.on('Network.loadingFinished', ({ requestId, encodedDataLength }) => {
+    const r = responses.get(requestId);
+    if (r) r.bytes = encodedDataLength;
+  });
+  return responses;
+}
+
+test('the dashboard plans the map3 course pair and shows it, then shows a refusal inline', { timeout: 110_000 }, async () => {
+  const { url, child } = await startService();
+  const browser = await chromium.launch({
+    executablePath: CHROMIUM,
+    headless: true,
+    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-gpu-sandbox',
+      '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'],
+  });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1440, height: 1000 } });
+    const consoleErrors = [];
+    page.on('console', (message) => { if (message.type() === 'error') consoleErrors.push(message.text()); });
+    page.on('pageerror', (error) => consoleErrors.push(`page error: ${error.message}`));
+    const network = await recordNetwork(page);
+
+    // The page and everything it loads: weight, compression, cache policy.
+    await page.goto(`${url}/`);
+    await page.waitForFunction(() => document.getElementById('load-state').textContent.startsWith('ready'), null, { timeout: 30_000 });
+    await page.waitForLoadState('networkidle');
+    const loaded = [...network.values()];
+    const pageBytes = loaded.reduce((sum, r) => sum + r.bytes, 0);
+    console.log(`page load: ${loaded.length} responses, ${pageBytes} bytes over the wire (budget ${PAGE_BUDGET_BYTES})`);
+    assert.ok(pageBytes < PAGE_BUDGET_BYTES, `the page loads in ${pageBytes} bytes, over the ${PAGE_BUDGET_BYTES} budget`);
+    const assets = loaded.filter((r) => new URL(r.url).pathname.startsWith('/assets/'));
+    const encodings = new Set();
+    assert.ok(assets.some((r) => r.url.endsWith('.stl')), 'the arm is drawn from its STL meshes');
+    assert.ok(assets.some((r) => r.url.endsWith('/three.module.js')), 'three.js is loaded');
+    for (const r of assets) {
+      assert.equal(r.status, 200, r.url);
+      assert.match(r.headers['content-encoding'] ?? 'none', /^(br|gzip)$/, `${r.url} comes compressed`);
+      encodings.add(r.headers['content-encoding']);
+      const versioned = /^\/assets\/(vendor|robot)\//.test(new URL(r.url).pathname);
+      assert.equal(r.headers['cache-control'], versioned ? 'public, max-age=31536000, immutable' : 'no-cache', r.url);
+    }
+    console.log(`assets: ${assets.length} files, ${assets.reduce((sum, r) => sum + r.bytes, 0)} bytes, encoded ${[...encodings].join(', ')}`);
+    const index = loaded.find((r) => new URL(r.url).pathname === '/');
+    assert.match(index.headers['content-encoding'] ?? 'none', /^(br|gzip)$/, 'the page comes compressed');
+    assert.ok(index.headers.etag, 'the page carries an ETag');
+
+    // The URDF's end effector is the service's, at the handout pose (the traces use it).
+    const robot = await (await fetch(`${url}/v1/robot`)).json();
+    const served = robot.control_points.find((p) => p.name === 'end_effector').position;
+    const drawn = await page.evaluate((q) => window.dashboard.panda.endEffectorAt(q), robot.reference_configuration);
+    const offset = Math.hypot(...drawn.map((v, i) => v - served[i]));
+    assert.ok(offset < 1e-3, `the drawn end effector is ${offset} m from the service's`);
+
+    // Plan the map3 course pair from the form, with the potential field (whose path the
+    // student debugs; `auto` would take RRT-Connect's straight line here).
+    await page.selectOption('#course-pair', 'map3-demo');
+    await page.selectOption('#planner', 'apf');
+    assert.equal(await page.inputValue('#map-name'), 'map3');
+    assert.deepEqual((await page.inputValue('#start')).split(',').map(Number), MAP3_DEMO.start);
+    assert.deepEqual((await page.inputValue('#goal')).split(',').map(Number), MAP3_DEMO.goal);
+    const answered = page.waitForResponse((r) => r.url().endsWith('/v1/plan'));
+    await page.click('#plan-button');
+    const plan = await (await answered).json();
+    assert.equal(plan.status, 'reached', plan.message);
+    assert.equal(plan.diagnostics.planner, 'apf');
+
+    // The status in words, and the animation playing through in real time.
+    await page.waitForSelector('#playback[data-playing="true"]', { timeout: 10_000 });
+    const playingSince = Date.now();
+    assert.equal(await page.textContent('#status .status-chip'), 'reached');
+    assert.equal(await page.textContent('#status .status-message'), plan.message);
+    const duration = plan.trajectory.samples.at(-1).t;
+    await page.waitForSelector('#playback[data-playing="false"]', { timeout: (duration + 20) * 1000 });
+    const played = (Date.now() - playingSince) / 1000;
+    assert.ok(played > 0.8 * duration, `the ${duration} s trajectory played in ${played} s`);
+    assert.equal(await page.textContent('#clock'), `${duration.toFixed(2)} / ${duration.toFixed(2)} s`);
+    const shown = await page.evaluate(() => Object.values(window.dashboard.panda.robot.joints)
+      .filter((j) => /^panda_joint[1-7]$/.test(j.name)).map((j) => j.angle));
+    shown.forEach((q, j) => assert.ok(Math.abs(q - MAP3_DEMO.goal[j]) < 1e-9, `joint ${j + 1} ends at the goal`));
+
+    // Plots: positions and velocities over time (7 joints each), distance and clearance along the path.
+    for (const id of ['plot-positions', 'plot-velocities', 'plot-distance', 'plot-clearance']) {
+      assert.equal(await page.locator(`#${id} canvas`).count(), 1, `${id} is drawn`);
+    }
+    assert.equal(await page.locator('#plot-positions .u-legend .u-series').count(), 8);
+    assert.equal(await page.locator('#plot-velocities .u-legend .u-series').count(), 8);
+    assert.equal(plan.path_distance_to_goal.length, plan.path.length);
+    assert.equal(plan.path_clearance.length, plan.path.length);
+
+    // The diagnostics table says what the response says.
+    const table = Object.fromEntries(await page.$$eval('#diagnostics tr', (rows) =>
+      rows.map((tr) => [tr.querySelector('th').textContent, tr.querySelector('td').textContent])));
+    assert.equal(table.iterations, String(plan.diagnostics.iterations));
+    assert.equal(table.planner, plan.diagnostics.planner);
+    assert.equal(table.seed, String(plan.diagnostics.seed));
+    assert.match(table['minimum clearance'], /mm, link .+, box 0 at path row \d+/);
+    assert.equal(table['param step_size'], String(plan.diagnostics.params.step_size));
+
+    // Two end-effector traces in the scene: the planner's path and the timed trajectory.
+    assert.equal(await page.evaluate(() => window.dashboard.view.traces.children.length), 2);
+    assert.deepEqual(consoleErrors, [], 'no console errors while loading and planning');
+    mkdirSync(dirname(SCREENSHOT), { recursive: true });
+    await page.screenshot({ path: SCREENSHOT, fullPage: true });
+
+    // An invalid goal: the service's problem is shown inline, with its detail.
+    await page.fill('#goal', '1.2, 0.4, -0.7, -1.5, 0.2, -1.57, 0.707');
+    const refused = page.waitForResponse((r) => r.url().endsWith('/v1/plan'));
+    await page.click('#plan-button');
+    assert.equal((await refused).status(), 422);
+    await page.waitForSelector('#problem:not([hidden])');
+    assert.equal(await page.textContent('#problem .problem-detail'), "goal[5] = -1.57 is below joint 6's lower limit -0.0175");
+    assert.match(await page.textContent('#problem strong'), /^422 Invalid request value$/);
+    // Chromium logs every non-2xx fetch as an error; that one line is the only new one.
+    assert.deepEqual(consoleErrors.map((e) => e.replace(/\(.*\)$/, '').trim()),
+      ['Failed to load resource: the server responded with a status of 422']);
+  } finally {
+    await browser.close();
+    await stopService(child);
+  }
+});
