@@ -1,5 +1,6 @@
 # panda-planner: the planning service in a small image.
 #
+#   bash scripts/dashboard-assets.sh      # once: the dashboard's files into web/dist
 #   docker build -t panda-planner .
 #   docker run --rm -p 8080:8080 panda-planner
 #
@@ -35,6 +36,10 @@ FROM ${RUNTIME_IMAGE}
 RUN useradd --uid 10001 --user-group --no-create-home --home-dir /nonexistent \
         --shell /usr/sbin/nologin panda
 COPY --from=builder /out/panda-planner /usr/local/bin/panda-planner
+# The dashboard's files as scripts/dashboard-assets.sh installed them in the build context
+# (the build itself is offline): three.js, urdf-loader, uPlot, the Panda meshes, the page.
+COPY web/dist /usr/local/share/panda-planner/web
+ENV PANDA_PLANNER_ASSETS_DIR=/usr/local/share/panda-planner/web
 USER 10001:10001
 # Listen on every interface inside the container; every other setting is a
 # PANDA_PLANNER_* variable too (`docker run --rm panda-planner serve --help` lists them).

@@ -3,7 +3,8 @@
 #   1. makes the local base images (deploy/image/make-bases.sh; kept when they exist),
 #   2. builds the Dockerfile with buildah from them, offline,
 #   3. runs the image with podman, port 8080 published on 127.0.0.1:$PORT, and checks the
-#      image's HEALTHCHECK, /healthz, /readyz, a real plan, /metrics and the user,
+#      image's HEALTHCHECK, /healthz, /readyz, a real plan, /metrics, the dashboard page
+#      and one of its meshes (compressed, cached as immutable), and the user,
 #   4. sends a plan that is still running, stops the container (SIGTERM to PID 1), and
 #      checks that the plan was answered and the service exited 0.
 # Prints how long each phase took.
@@ -40,6 +41,9 @@ cleanup() {
     fi
 }
 trap cleanup EXIT
+
+step "dashboard assets in the build context"
+timed "dashboard assets" bash scripts/dashboard-assets.sh
 
 step "local base images"
 timed "base images" bash deploy/image/make-bases.sh
@@ -80,6 +84,17 @@ run_checks() {
     echo "POST /v1/plan map3: $status, $rows path rows, planning $(jq .diagnostics.planning_time_ms <<<"$answer") ms"
     curl -fsS "$URL/metrics" | grep -q "^panda_planner_plans_total{status=\"$status\"} 1" || fail "/metrics does not count the plan"
     echo "/metrics: panda_planner_plans_total{status=\"$status\"} 1"
+
+    # The dashboard: the page, and one Panda mesh compressed with its cache policy.
+    local page package headers
+    page=$(curl -fsS --compressed "$URL/")
+    grep -q 'type="importmap"' <<<"$page" || fail "GET / is not the dashboard page (assets missing from the image?)"
+    package=$(sed -n 's/.*name="robot-package" content="\([^"]*\)".*/\1/p' <<<"$page")
+    headers=$(curl -fsS -o /dev/null -D - -H 'accept-encoding: br, gzip' \
+        "$URL$package/robots/panda_description/meshes/collision/link0.stl" | tr -d '\r')
+    grep -qiE '^content-encoding: (br|gzip)$' <<<"$headers" || fail "the mesh is not served compressed"
+    grep -qi '^cache-control: public, max-age=31536000, immutable$' <<<"$headers" || fail "the mesh's cache policy"
+    echo "GET /: the dashboard; $package/.../link0.stl: $(grep -i '^content-encoding' <<<"$headers")"
 
     local uid
     # shellcheck disable=SC2016 # an awk program, run in the container
