@@ -51,6 +51,7 @@ put() {
   if ! cmp -s "$1" "$dest/$2"; then
     mkdir -p "$(dirname "$dest/$2")"
     cp -p "$1" "$dest/$2"
+    chmod 0644 "$dest/$2" # readable by the image's unprivileged user, whatever SRC's mode
     rm -f "$dest/$2.gz" "$dest/$2.br"
   fi
 }
