@@ -17,7 +17,7 @@ export class JointSliders {
       input.type = 'range';
       input.min = String(lower);
       input.max = String(limits.upper[j]);
-      input.step = '0.001';
+      input.step = 'any';
       input.id = `slider-q${j + 1}`;
       input.setAttribute('aria-label', `joint ${j + 1} (rad)`);
       const value = document.createElement('output');

@@ -2,7 +2,8 @@
 // Debian's Chromium, headless, driven by playwright-core. It loads the page (checking its
 // weight, compression and cache headers), plans the map3 course pair from the form, waits
 // for the animation to play through in real time, checks the status, plots, diagnostics
-// and traces, then plans an invalid goal and checks that the problem is shown inline.
+// and traces, then plans an invalid goal and checks that the problem is shown inline, and
+// last drives the sliders and the other two map inputs (pasted, uploaded, JSON boxes).
 // Run by scripts/dashboard-test.sh (PANDA_PLANNER_BIN, CHROMIUM, DASHBOARD_SCREENSHOT).
 
 import assert from 'node:assert/strict';
@@ -171,6 +172,28 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
     // Chromium logs every non-2xx fetch as an error; that one line is the only new one.
     assert.deepEqual(consoleErrors.map((e) => e.replace(/\(.*\)$/, '').trim()),
       ['Failed to load resource: the server responded with a status of 422']);
+
+    // The sliders move the start (or the goal), and the arm follows them live.
+    await page.locator('#slider-q1').fill('0.5');
+    assert.match(await page.inputValue('#start'), /^0\.5, 0\.4, 0\.7, /);
+    assert.equal(await page.evaluate(() => window.dashboard.panda.robot.joints.panda_joint1.angle), 0.5);
+    await page.check('input[name="slider-target"][value="goal"]');
+    // The goal is still the refused one: its q6 = -1.57 shows at the slider's lower end.
+    assert.equal(await page.inputValue('#slider-q6'), '-0.0175', 'the sliders show the goal');
+    assert.equal(await page.inputValue('#slider-q1'), '1.2');
+
+    // A course map file, pasted or uploaded, and boxes as JSON are drawn as they are given.
+    const drawnBoxes = () => page.evaluate(() => window.dashboard.view.boxes.children.length / 2);
+    await page.check('input[name="map-source"][value="text"]');
+    await page.fill('#map-text', '# two boxes\nblock 0.3 -0.2 0.0 0.5 0.2 0.3\nblock -0.5 -0.5 0 -0.4 0.5 1\n');
+    assert.equal(await drawnBoxes(), 2);
+    await page.setInputFiles('#map-file', { name: 'lab.txt', mimeType: 'text/plain', buffer: Buffer.from('block 0.3 -0.2 0.0 0.5 0.2 0.3\n') });
+    await page.waitForFunction(() => document.getElementById('map-text').value.startsWith('block 0.3'));
+    assert.equal(await drawnBoxes(), 1);
+    await page.check('input[name="map-source"][value="boxes"]');
+    await page.fill('#map-boxes', '[[0.2, -0.1, 0.05, 0.6, 0.1, 0.45], [0, 0.5, 0, 0.1, 0.6, 0.1], [0, -0.6, 0, 0.1, -0.5, 0.1]]');
+    assert.equal(await drawnBoxes(), 3);
+    assert.equal(consoleErrors.length, 1, 'no new console errors');
   } finally {
     await browser.close();
     await stopService(child);
