@@ -92,7 +92,10 @@ async fn record_request(State(state): State<AppState>, request: Request, next: N
     let route = request
         .extensions()
         .get::<MatchedPath>()
-        .map_or_else(|| "unmatched".to_string(), |p| p.as_str().to_string());
+        .map(|p| p.as_str())
+        .or_else(|| dashboard::asset_route(request.uri().path()))
+        .unwrap_or("unmatched")
+        .to_string();
     let method = request.method().to_string();
     let response = next.run(request).await;
     let labels = RequestLabels {

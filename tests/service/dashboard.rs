@@ -163,6 +163,16 @@ async fn assets_are_cached_by_directory_and_compressed_when_a_twin_exists() {
     );
     let (status, _) = problem(server.get("/assets/elsewhere/main.js").await).await;
     assert_eq!(status, 404);
+    let metrics = server.get("/metrics").await.text().await.unwrap();
+    for counted in [
+        r#"route="/assets/app/{path}",method="GET",status="200"} 1"#,
+        r#"route="/assets/vendor/{path}",method="GET",status="200"} 1"#,
+        r#"route="/assets/vendor/{path}",method="GET",status="404"} 1"#,
+        r#"route="/assets/robot/{path}",method="GET",status="200"} 1"#,
+        r#"route="unmatched",method="GET",status="404"} 1"#,
+    ] {
+        assert!(metrics.contains(counted), "{counted} in\n{metrics}");
+    }
     server.stop().await;
 }
 

@@ -31,13 +31,53 @@ pub const REVALIDATE: &str = "no-cache";
 /// The command that installs the asset directory, as the fallback page names it.
 pub const INSTALL_COMMAND: &str = "bash scripts/dashboard-assets.sh";
 
-/// The asset routes: our page modules under `/assets/app`, third-party packages under
-/// `/assets/vendor`, the robot description under `/assets/robot`.
+/// One subdirectory of the asset directory, served under `/assets/<name>/`.
+struct AssetDir {
+    name: &'static str,
+    /// Its label in the request metrics.
+    route: &'static str,
+    cache_policy: &'static str,
+}
+
+/// Our page modules, the third-party packages and the robot description.
+const ASSET_DIRS: [AssetDir; 3] = [
+    AssetDir {
+        name: "app",
+        route: "/assets/app/{path}",
+        cache_policy: REVALIDATE,
+    },
+    AssetDir {
+        name: "vendor",
+        route: "/assets/vendor/{path}",
+        cache_policy: IMMUTABLE,
+    },
+    AssetDir {
+        name: "robot",
+        route: "/assets/robot/{path}",
+        cache_policy: IMMUTABLE,
+    },
+];
+
+/// The asset routes, one per [`ASSET_DIRS`] entry.
 pub fn asset_routes(dir: &Path) -> Router<AppState> {
-    Router::new()
-        .nest_service("/assets/app", files(dir.join("app"), REVALIDATE))
-        .nest_service("/assets/vendor", files(dir.join("vendor"), IMMUTABLE))
-        .nest_service("/assets/robot", files(dir.join("robot"), IMMUTABLE))
+    ASSET_DIRS.iter().fold(Router::new(), |router, asset| {
+        router.nest_service(
+            &format!("/assets/{}", asset.name),
+            files(dir.join(asset.name), asset.cache_policy),
+        )
+    })
+}
+
+/// The metrics label of a request for an asset (nested services carry no `MatchedPath`).
+pub fn asset_route(path: &str) -> Option<&'static str> {
+    let rest = path.strip_prefix("/assets/")?;
+    ASSET_DIRS
+        .iter()
+        .find(|asset| {
+            rest.strip_prefix(asset.name)
+                .is_some_and(|tail| tail.starts_with('/'))
+        })
+        .map(|asset| asset.route)
 }
 
 /// `GET /`: the page, or instructions when it is not installed.
@@ -143,6 +183,21 @@ fn escape_html(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn asset_requests_are_labelled_by_directory() {
+        assert_eq!(
+            asset_route("/assets/vendor/three@1/a.js"),
+            Some("/assets/vendor/{path}")
+        );
+        assert_eq!(
+            asset_route("/assets/app/main.js"),
+            Some("/assets/app/{path}")
+        );
+        assert_eq!(asset_route("/assets/application/x"), None);
+        assert_eq!(asset_route("/assets/robot"), None);
+        assert_eq!(asset_route("/v1/robot"), None);
+    }
 
     #[test]
     fn the_install_page_escapes_the_directory_name() {
