@@ -8,7 +8,11 @@ import URDFLoader from 'urdf-loader';
 
 const JOINTS = ['panda_joint1', 'panda_joint2', 'panda_joint3', 'panda_joint4',
   'panda_joint5', 'panda_joint6', 'panda_joint7'];
-/** The tool centre point: the course's end effector is 0.21 m past the flange, this 0.2104 m. */
+/**
+ * The URDF's tool centre point, 0.2104 m along joint 7's axis past its frame; the course's
+ * end effector (the service's) is 0.21 m, so the two agree within half a millimetre (the
+ * page test checks 1 mm at the handout pose).
+ */
 const END_EFFECTOR_FRAME = 'panda_hand_tcp';
 const FINGER_OPENING = 0.02;
 

@@ -108,6 +108,7 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
     const served = robot.control_points.find((p) => p.name === 'end_effector').position;
     const drawn = await page.evaluate((q) => window.dashboard.panda.endEffectorAt(q), robot.reference_configuration);
     const offset = Math.hypot(...drawn.map((v, i) => v - served[i]));
+    console.log(`end effector at the handout pose: drawn ${offset.toFixed(6)} m from the service's`);
     assert.ok(offset < 1e-3, `the drawn end effector is ${offset} m from the service's`);
 
     // Plan the map3 course pair from the form, with the potential field (whose path the
