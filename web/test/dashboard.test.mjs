@@ -2,8 +2,9 @@
 // Debian's Chromium, headless, driven by playwright-core. It loads the page (checking its
 // weight, compression and cache headers), plans the map3 course pair from the form, waits
 // for the animation to play through in real time, checks the status, plots, diagnostics
-// and traces, then plans an invalid goal and checks that the problem is shown inline, and
-// last drives the sliders and the other two map inputs (pasted, uploaded, JSON boxes).
+// and traces, then plans an invalid goal and checks that the problem is shown inline,
+// drives the sliders and the other map inputs (pasted, uploaded, JSON boxes), and last
+// plans a pair the field cannot finish, which plays its path rows with no trajectory.
 // Run by scripts/dashboard-test.sh (PANDA_PLANNER_BIN, CHROMIUM, DASHBOARD_SCREENSHOT).
 
 import assert from 'node:assert/strict';
@@ -194,6 +195,22 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
     await page.check('input[name="map-source"][value="boxes"]');
     await page.fill('#map-boxes', '[[0.2, -0.1, 0.05, 0.6, 0.1, 0.45], [0, 0.5, 0, 0.1, 0.6, 0.1], [0, -0.6, 0, 0.1, -0.5, 0.1]]');
     assert.equal(await drawnBoxes(), 3);
+
+    // A plan the field cannot finish (map1's plate) has no trajectory: the page steps
+    // through its path rows instead and says why there are no velocities.
+    await page.selectOption('#course-pair', 'map1-demo');
+    await page.waitForFunction(() => window.dashboard.view.boxes.children.length === 2, null, { timeout: 5_000 });
+    const stopped = page.waitForResponse((r) => r.url().endsWith('/v1/plan'));
+    await page.click('#plan-button');
+    const failed = await (await stopped).json();
+    assert.notEqual(failed.status, 'reached');
+    assert.equal(failed.trajectory, null);
+    await page.waitForFunction((status) => document.querySelector('#status .status-chip')?.textContent === status.replace('_', ' '), failed.status);
+    assert.equal(await page.textContent('#status .status-message'), failed.message);
+    assert.match(await page.textContent('#plot-velocities'), /^no timed trajectory, so no velocities: no trajectory: the plan ended with status /);
+    await page.waitForSelector('#playback[data-playing="false"]', { timeout: 30_000 });
+    const rows = failed.path.length;
+    assert.equal(await page.textContent('#clock'), `${((rows - 1) * 0.01).toFixed(2)} / ${((rows - 1) * 0.01).toFixed(2)} s`);
     assert.equal(consoleErrors.length, 1, 'no new console errors');
   } finally {
     await browser.close();
