@@ -379,8 +379,7 @@ fn respond(job: &PlanJob, outcome: &Outcome, max_path_rows: usize) -> PlanRespon
     let d = &outcome.diagnostics;
     let checker = ValidityChecker::new(&job.problem);
     let path = thin_path(&outcome.path, max_path_rows);
-    let (path_distance_to_goal, path_clearance) =
-        row_measures(&path, &job.problem.goal, &checker);
+    let (path_distance_to_goal, path_clearance) = row_measures(&path, &job.problem.goal, &checker);
     let timed = timed_trajectory(job, outcome, &checker);
     let (status, message) = verdict(outcome, &timed);
     let (trajectory, trajectory_error) = match timed.trajectory {
@@ -477,7 +476,7 @@ mod tests {
         assert_eq!(failure.contact.unwrap().obstacle, Some(0));
         assert!(timed.trajectory.is_err());
         // The planner's own path passes.
-        let passing = timed_trajectory(&job, &outcome);
+        let passing = timed_trajectory(&job, &outcome, &checker);
         assert_eq!(verdict(&outcome, &passing).0, Status::Reached);
         assert!(passing.final_check.unwrap().passed && passing.trajectory.is_ok());
     }
