@@ -7,7 +7,7 @@
 export function showStatus(element, plan) {
   element.className = `status ${plan.status}`;
   element.replaceChildren(
-    span('status-chip', plan.status.replace('_', ' ')),
+    span('status-chip', plan.status.replaceAll('_', ' ')),
     document.createTextNode(' '),
     span('status-message', plan.message),
   );
@@ -21,6 +21,7 @@ export function showDiagnostics(tbody, plan) {
   const d = plan.diagnostics;
   const rows = [
     ['status', plan.status],
+    ['robot', plan.robot],
     ['planner', d.planner],
     ['stages', d.stages.map((s) => `${s.stage}: ${s.status}, ${s.iterations} iterations, ${ms(s.time_ms)}`).join('; ')],
     ['iterations', d.iterations],
@@ -33,7 +34,14 @@ export function showDiagnostics(tbody, plan) {
     ['planning time', ms(d.planning_time_ms)],
     ['seed', d.seed],
     ['link model', `${d.link_model}, radius + ${d.link_radius} m`],
+    ['floor', d.floor == null ? 'none' : `${d.floor} m`],
   ];
+  if (d.final_check) {
+    const f = d.final_check;
+    const closest = [f.min_clearance, f.min_self_clearance, f.min_floor_clearance].filter(Boolean)
+      .map((c) => `${clearance(c)} at ${c.t.toFixed(3)} s`).join('; ');
+    rows.push(['final check', `${f.passed ? 'passed' : 'failed'}: ${f.samples} samples in ${ms(f.time_ms)}${closest ? `; closest ${closest}` : ''}`]);
+  }
   if (plan.trajectory) {
     const t = plan.trajectory;
     rows.push(['trajectory', `${t.duration.toFixed(3)} s, ${t.waypoints.length} waypoints, ${t.samples.length} samples every ${t.sample_period} s`]);
@@ -54,10 +62,15 @@ export function showDiagnostics(tbody, plan) {
   }));
 }
 
+/** A clearance report: to a box, between two links (`self`) or to the floor. */
 function clearance(c) {
   if (!c) return 'no boxes';
   const at = c.path_index == null ? '' : ` at path row ${c.path_index}`;
-  return `${(c.distance * 1000).toFixed(1)} mm, link ${c.link}, box ${c.box}${at}`;
+  const what = {
+    self: `links ${c.link} and ${c.other_link}`,
+    floor: `link ${c.link} above the floor at ${c.floor_height} m`,
+  }[c.kind] ?? `link ${c.link}, box ${c.box}`;
+  return `${(c.distance * 1000).toFixed(1)} mm, ${what}${at}`;
 }
 
 function ms(value) {

@@ -1,6 +1,6 @@
 // The plan form: a built-in map, course map text (pasted or uploaded) or boxes as JSON;
-// start and goal from a course pair, typed, or set with the joint sliders; the planner's
-// options. It builds the POST /v1/plan body and reports the boxes and the pose to draw.
+// start and goal from a course pair, typed, or set with the joint sliders (bounded by the
+// chosen robot profile's limits); the robot, floor and planner options. It builds the POST /v1/plan body and reports the boxes and the pose to draw.
 // Values go to the service as typed: the service validates, and its problem is shown.
 
 import { getMap } from './api.js';
@@ -29,11 +29,11 @@ export class FormError extends Error {}
 export class PlanForm {
   /**
    * @param {HTMLFormElement} form
-   * @param {{maps: object[], pairs: object[], limits: object}} catalogue
+   * @param {{maps: object[], pairs: object[], profiles: string[], limitsOf: (profile: string) => object}} catalogue
    * @param {{onBoxes: (boxes: number[][]) => void, onPose: (q: number[]) => void,
    *          onSubmit: () => void}} events
    */
-  constructor(form, { maps, pairs, limits }, events) {
+  constructor(form, { maps, pairs, profiles, limitsOf }, events) {
     this.form = form;
     this.events = events;
     this.pairs = pairs;
@@ -42,6 +42,8 @@ export class PlanForm {
 
     const mapName = this.field('map-name');
     mapName.replaceChildren(...maps.map((m) => option(m.name, `${m.name} (${m.box_count} boxes)`)));
+    this.limitsOf = limitsOf;
+    this.field('robot').replaceChildren(...profiles.map((name, i) => option(name, i === 0 ? `${name} (default)` : name)));
     const pair = this.field('course-pair');
     pair.append(...pairs.map((p) => option(p.name, `${p.name} — ${p.map}`)));
 
@@ -56,7 +58,7 @@ export class PlanForm {
       return label;
     }));
 
-    this.sliders = new JointSliders(this.field('sliders'), limits, (q) => {
+    this.sliders = new JointSliders(this.field('sliders'), limitsOf(profiles[0]), (q) => {
       this.field(this.sliderTarget()).value = formatJoints(q);
       this.events.onPose(q);
     });
@@ -101,6 +103,9 @@ export class PlanForm {
     } else if (target.id === 'course-pair') {
       this.choosePair(target.value);
     } else if (target.name === 'slider-target') {
+      this.syncSliders();
+    } else if (target.id === 'robot') {
+      this.sliders.setLimits(this.limitsOf(target.value));
       this.syncSliders();
     }
   }
@@ -155,7 +160,7 @@ export class PlanForm {
       start: parseJoints(this.field('start').value),
       goal: parseJoints(this.field('goal').value),
     };
-    for (const name of ['planner', 'link_model']) {
+    for (const name of ['robot', 'planner', 'link_model']) {
       const value = this.field(name).value;
       if (value) body[name] = value;
     }
@@ -163,6 +168,8 @@ export class PlanForm {
       const value = this.field(name).value;
       if (value !== '') body[name] = Number(value);
     }
+    const floor = this.field('floor_height').value;
+    if (floor !== '') body.floor = { height: Number(floor) };
     const params = {};
     for (const [name] of APF_PARAMS) {
       const value = this.field(`param-${name}`).value.trim();

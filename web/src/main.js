@@ -5,7 +5,7 @@
 import { getCoursePairs, getMaps, getRobot, postPlan, ProblemError } from './api.js';
 import { showDiagnostics, showStatus } from './diagnostics.js';
 import { FormError, PlanForm } from './form.js';
-import { jointLimits } from './limits.js';
+import { jointLimits, profileNames } from './limits.js';
 import { Playback } from './playback.js';
 import { Plots } from './plots.js';
 import { loadPanda } from './robot.js';
@@ -27,7 +27,7 @@ async function start() {
     getMaps(), getCoursePairs(), getRobot(), loadPanda(packageUrl),
   ]);
   view.add(panda.robot);
-  const limits = jointLimits(robotDocument);
+  const limitsOf = (profile) => jointLimits(robotDocument, profile);
   const plots = new Plots({
     positions: $('plot-positions'), velocities: $('plot-velocities'),
     distance: $('plot-distance'), clearance: $('plot-clearance'),
@@ -40,10 +40,11 @@ async function start() {
     view.render();
     showPose(panda, q);
   };
-  const form = new PlanForm($('plan-form'), { maps: maps.maps, pairs: pairs.pairs, limits }, {
+  const catalogue = { maps: maps.maps, pairs: pairs.pairs, profiles: profileNames(robotDocument), limitsOf };
+  const form = new PlanForm($('plan-form'), catalogue, {
     onBoxes: (boxes) => view.setBoxes(boxes),
     onPose: pose,
-    onSubmit: () => plan(form, player, limits),
+    onSubmit: () => plan(form, player, limitsOf),
   });
   await form.choosePair(pairs.pairs.some((p) => p.name === FIRST_PAIR) ? FIRST_PAIR : pairs.pairs[0].name);
   $('plan-button').disabled = false;
@@ -52,7 +53,7 @@ async function start() {
   window.dashboard = { panda, view, player };
 }
 
-async function plan(form, player, limits) {
+async function plan(form, player, limitsOf) {
   const problem = $('problem');
   problem.hidden = true;
   let request;
@@ -68,7 +69,7 @@ async function plan(form, player, limits) {
   try {
     const result = await postPlan(request);
     $('load-state').textContent = `planned in ${result.diagnostics.planning_time_ms.toFixed(1)} ms`;
-    showResult(result, player, limits);
+    showResult(result, player, limitsOf(result.robot));
   } catch (error) {
     if (!(error instanceof ProblemError)) throw error;
     $('load-state').textContent = `refused (HTTP ${error.status})`;

@@ -31,6 +31,14 @@ export class JointSliders {
     });
   }
 
+  /** Bounds the sliders by other limits (another robot profile's). */
+  setLimits(limits) {
+    this.inputs.forEach(({ input }, j) => {
+      input.min = String(limits.lower[j]);
+      input.max = String(limits.upper[j]);
+    });
+  }
+
   values() {
     return this.inputs.map(({ input }) => Number(input.value));
   }

@@ -153,6 +153,8 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
       rows.map((tr) => [tr.querySelector('th').textContent, tr.querySelector('td').textContent])));
     assert.equal(table.iterations, String(plan.diagnostics.iterations));
     assert.equal(table.planner, plan.diagnostics.planner);
+    assert.equal(table.robot, plan.robot);
+    assert.match(table['final check'], /^passed: \d+ samples/);
     assert.equal(table.seed, String(plan.diagnostics.seed));
     assert.match(table['minimum clearance'], /mm, link .+, box 0 at path row \d+/);
     assert.equal(table['param step_size'], String(plan.diagnostics.params.step_size));
@@ -184,6 +186,13 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
     assert.equal(await page.inputValue('#slider-q6'), '-0.0175', 'the sliders show the goal');
     assert.equal(await page.inputValue('#slider-q1'), '1.2');
 
+    // Another robot profile bounds the sliders by its own limits.
+    const fr3 = robot.profiles.find((p) => p.name === 'fr3');
+    await page.selectOption('#robot', 'fr3');
+    assert.equal(await page.getAttribute('#slider-q4', 'min'), String(fr3.joint_limits.lower[3]));
+    await page.selectOption('#robot', robot.name);
+    assert.equal(await page.getAttribute('#slider-q4', 'min'), String(robot.joint_limits.lower[3]));
+
     // A course map file, pasted or uploaded, and boxes as JSON are drawn as they are given.
     const drawnBoxes = () => page.evaluate(() => window.dashboard.view.boxes.children.length / 2);
     await page.check('input[name="map-source"][value="text"]');
@@ -205,7 +214,7 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
     const failed = await (await stopped).json();
     assert.notEqual(failed.status, 'reached');
     assert.equal(failed.trajectory, null);
-    await page.waitForFunction((status) => document.querySelector('#status .status-chip')?.textContent === status.replace('_', ' '), failed.status);
+    await page.waitForFunction((status) => document.querySelector('#status .status-chip')?.textContent === status.replaceAll('_', ' '), failed.status);
     assert.equal(await page.textContent('#status .status-message'), failed.message);
     assert.match(await page.textContent('#plot-velocities'), /^no timed trajectory, so no velocities: no trajectory: the plan ended with status /);
     await page.waitForSelector('#playback[data-playing="false"]', { timeout: 30_000 });
