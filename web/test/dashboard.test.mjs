@@ -139,6 +139,19 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
       .filter((j) => /^panda_joint[1-7]$/.test(j.name)).map((j) => j.angle));
     shown.forEach((q, j) => assert.ok(Math.abs(q - MAP3_DEMO.goal[j]) < 1e-9, `joint ${j + 1} ends at the goal`));
 
+    // Scrub to a sample: the clock and the arm show it; Play and Pause toggle the playback.
+    const middle = plan.trajectory.samples[Math.floor(plan.trajectory.samples.length / 2)];
+    await page.locator('#scrub').fill(String(middle.t));
+    assert.equal(await page.textContent('#clock'), `${middle.t.toFixed(2)} / ${duration.toFixed(2)} s`);
+    const scrubbed = await page.evaluate(() => window.dashboard.panda.robot.joints.panda_joint1.angle);
+    assert.ok(Math.abs(scrubbed - middle.position[0]) < 1e-9, `q1 at ${middle.t} s is ${scrubbed}`);
+    await page.click('#play');
+    await page.waitForSelector('#playback[data-playing="true"]');
+    await page.click('#play');
+    await page.waitForSelector('#playback[data-playing="false"]');
+    assert.equal(await page.textContent('#play'), 'Play');
+    await page.locator('#scrub').fill(String(duration));
+
     // Plots: positions and velocities over time (7 joints each), distance and clearance along the path.
     for (const id of ['plot-positions', 'plot-velocities', 'plot-distance', 'plot-clearance']) {
       assert.equal(await page.locator(`#${id} canvas`).count(), 1, `${id} is drawn`);
