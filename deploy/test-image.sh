@@ -106,9 +106,10 @@ timed "run and HTTP checks" run_checks
 
 step "SIGTERM with a plan in flight"
 stop_checks() {
-    # A plan on the empty map that runs to its deadline keeps a worker busy while the
-    # container is stopped; the service must answer it before it exits.
-    local long='{"map":"emptyMap","start":[0,0,0,-1.5,0,1.5,0.7],"goal":[1,0.5,0.5,-1.2,0.3,1.9,0.2],"timeout_ms":2000,"params":{"step_size":1e-9,"minimum_progress":0,"max_iterations":1000000000}}'
+    # A potential-field plan on the empty map that runs to its deadline (steps of 1e-9 rad)
+    # keeps a worker busy while the container is stopped; the service must answer it, as a
+    # timeout, before it exits.
+    local long='{"map":"emptyMap","planner":"apf","start":[0,0,0,-1.5,0,1.5,0.7],"goal":[1,0.5,0.5,-1.2,0.3,1.9,0.2],"timeout_ms":2000,"params":{"step_size":1e-9,"minimum_progress":0,"max_iterations":1000000000}}'
     curl -sS -o "$BASES_DIR/inflight.json" -w '%{http_code}' -X POST "$URL/v1/plan" \
         -H 'content-type: application/json' -d "$long" >"$BASES_DIR/inflight.code" &
     local client=$!
@@ -123,6 +124,8 @@ stop_checks() {
     echo "in-flight plan: HTTP $code, status $(jq -r .status "$BASES_DIR/inflight.json" 2>/dev/null)"
     echo "container exit code $exit_code after $((SECONDS - stop_start)) s"
     [[ "$code" == 200 ]] || fail "the plan in flight was not answered (HTTP $code)"
+    [[ "$(jq -r .status "$BASES_DIR/inflight.json")" == timeout ]] ||
+        fail "the plan in flight did not run to its deadline"
     [[ "$exit_code" == 0 ]] || fail "exit code $exit_code after SIGTERM"
 }
 timed "graceful stop" stop_checks
