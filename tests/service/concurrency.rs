@@ -143,12 +143,7 @@ async fn a_client_that_hangs_up_cancels_its_plan_and_frees_the_worker() {
         metrics.contains(r#"panda_planner_plans_total{status="cancelled"} 1"#),
         "{metrics}"
     );
-    let body: Value = server
-        .post_plan(&map3_request())
-        .await
-        .json()
-        .await
-        .unwrap();
+    let body = server.plan_ok(&map3_request()).await;
     assert_eq!(body["status"], "reached");
     server.stop().await;
 }

@@ -27,18 +27,13 @@ async fn map3_course_pair_reaches_the_goal_with_path_and_diagnostics() {
 #[tokio::test(flavor = "multi_thread")]
 async fn inline_boxes_and_course_text_give_the_same_plan_as_the_builtin_map() {
     let server = TestServer::start().await;
-    let by_name: Value = server
-        .post_plan(&map3_request())
-        .await
-        .json()
-        .await
-        .unwrap();
+    let by_name = server.plan_ok(&map3_request()).await;
     let mut boxes = map3_request();
     boxes["map"] = json!({ "boxes": [[0.2, -0.1, 0.05, 0.6, 0.1, 0.45]] });
-    let by_boxes: Value = server.post_plan(&boxes).await.json().await.unwrap();
+    let by_boxes = server.plan_ok(&boxes).await;
     let mut text = map3_request();
     text["map"] = json!({ "text": "# map3\nblock 0.2 -0.1  0.05  0.6  0.1  0.45\n" });
-    let by_text: Value = server.post_plan(&text).await.json().await.unwrap();
+    let by_text = server.plan_ok(&text).await;
     assert_eq!(by_name["path"], by_boxes["path"]);
     assert_eq!(by_name["path"], by_text["path"]);
     server.stop().await;
@@ -49,12 +44,7 @@ async fn long_paths_are_thinned_keeping_first_and_last_rows() {
     let mut config = panda_planner::config::ServeConfig::for_tests();
     config.max_path_rows = 10;
     let server = TestServer::with_config(config).await;
-    let body: Value = server
-        .post_plan(&map3_request())
-        .await
-        .json()
-        .await
-        .unwrap();
+    let body = server.plan_ok(&map3_request()).await;
     let rows = &body["path_rows"];
     assert_eq!(rows["returned"], 10);
     assert_eq!(rows["thinned"], true);
@@ -71,8 +61,8 @@ async fn same_seed_same_path_and_seed_is_reported() {
     let server = TestServer::start().await;
     let mut request = map3_request();
     request["seed"] = json!(42);
-    let a: Value = server.post_plan(&request).await.json().await.unwrap();
-    let b: Value = server.post_plan(&request).await.json().await.unwrap();
+    let a = server.plan_ok(&request).await;
+    let b = server.plan_ok(&request).await;
     assert_eq!(a["path"], b["path"]);
     assert_eq!(a["diagnostics"]["seed"], 42);
     server.stop().await;
@@ -235,7 +225,7 @@ async fn every_course_pair_answers_what_the_in_process_planner_answers() {
     for pair in &COURSE_PAIRS {
         let request =
             json!({ "map": pair.map, "start": pair.start, "goal": pair.goal, "planner": "apf" });
-        let body: Value = server.post_plan(&request).await.json().await.unwrap();
+        let body = server.plan_ok(&request).await;
         let problem = PlanningProblem::course(pair).unwrap();
         let outcome = ApfPlanner::new(ApfParams::default()).unwrap().solve(
             &problem,
@@ -286,12 +276,7 @@ async fn every_path_row_carries_its_distance_to_the_goal_and_its_clearance() {
     let mut config = panda_planner::config::ServeConfig::for_tests();
     config.max_path_rows = 100_000;
     let server = TestServer::with_config(config).await;
-    let body: Value = server
-        .post_plan(&map3_request())
-        .await
-        .json()
-        .await
-        .unwrap();
+    let body = server.plan_ok(&map3_request()).await;
     assert_eq!(body["path_rows"]["thinned"], false);
     let rows = body["path"].as_array().unwrap().len();
     let numbers = |field: &str| -> Vec<f64> {
@@ -329,7 +314,7 @@ async fn every_path_row_carries_its_distance_to_the_goal_and_its_clearance() {
 
     let mut free = map3_request();
     free["map"] = json!("emptyMap");
-    let body: Value = server.post_plan(&free).await.json().await.unwrap();
+    let body = server.plan_ok(&free).await;
     assert_eq!(body["status"], "reached");
     let clearance = body["path_clearance"].as_array().unwrap();
     assert_eq!(clearance.len(), body["path"].as_array().unwrap().len());

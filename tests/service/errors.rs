@@ -288,12 +288,9 @@ async fn bad_requests_do_not_disturb_a_plan_running_beside_them() {
     assert_eq!(response.status(), 200);
     let body: Value = response.json().await.unwrap();
     assert_eq!(body["status"], "timeout");
-    let good: Value = server
-        .post_plan(&json!({ "map": "map3", "start": MAP3_START, "goal": MAP3_GOAL }))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let good = server
+        .plan_ok(&json!({ "map": "map3", "start": MAP3_START, "goal": MAP3_GOAL }))
+        .await;
     assert_eq!(good["status"], "reached");
     server.stop().await;
 }

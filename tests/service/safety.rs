@@ -100,7 +100,7 @@ async fn an_fr3_plan_is_timed_within_the_fr3_limits_and_says_its_profile() {
     let server = TestServer::start().await;
     let body =
         json!({"map": "map3", "start": MAP3_START, "goal": MAP3_GOAL, "robot": "fr3", "seed": 3});
-    let plan: Value = server.post_plan(&body).await.json().await.unwrap();
+    let plan = server.plan_ok(&body).await;
     assert_eq!(
         (plan["status"].as_str(), plan["robot"].as_str()),
         (Some("reached"), Some("fr3")),
@@ -173,12 +173,7 @@ async fn the_floor_is_refused_per_request_and_by_the_servers_setting() {
         200,
         "a request may turn it off"
     );
-    let plan: Value = server
-        .post_plan(&map3_request())
-        .await
-        .json()
-        .await
-        .unwrap();
+    let plan = server.plan_ok(&map3_request()).await;
     assert_eq!(plan["diagnostics"]["floor"], 0.05);
     let lowest = &plan["diagnostics"]["final_check"]["min_floor_clearance"];
     assert_eq!(lowest["kind"], "floor");

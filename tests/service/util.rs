@@ -57,6 +57,13 @@ impl TestServer {
             .expect("request sent")
     }
 
+    /// Posts a plan request that must be answered `200`, and returns the response body.
+    pub async fn plan_ok(&self, body: &Value) -> Value {
+        let response = self.post_plan(body).await;
+        assert_eq!(response.status(), 200, "plan request {body}");
+        response.json().await.expect("a JSON plan response")
+    }
+
     pub async fn get(&self, path: &str) -> reqwest::Response {
         self.client
             .get(self.url(path))

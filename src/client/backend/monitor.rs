@@ -122,12 +122,7 @@ impl MotionMonitor {
         let jerk = (acceleration - previous_acceleration) / DT;
         let limits = &self.limits;
         for j in 0..DOF {
-            if !(q[j] >= limits.lower[j] && q[j] <= limits.upper[j]) {
-                let limit = if q[j] < limits.lower[j] {
-                    limits.lower[j]
-                } else {
-                    limits.upper[j]
-                };
+            if let Some(limit) = limits.position_bound_broken(j, q[j]) {
                 return Err(violation(
                     RobotError::PositionLimits,
                     j,

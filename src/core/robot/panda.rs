@@ -175,6 +175,18 @@ pub struct JointLimits {
 }
 
 impl JointLimits {
+    /// The bound of joint `j` (0-based) that `value` lies beyond, or `None` inside the range.
+    /// NaN lies beyond the upper bound, so it never passes.
+    pub fn position_bound_broken(&self, j: usize, value: f64) -> Option<f64> {
+        if value < self.lower[j] {
+            Some(self.lower[j])
+        } else if value > self.upper[j] || value.is_nan() {
+            Some(self.upper[j])
+        } else {
+            None
+        }
+    }
+
     /// Clamps every joint into its position range.
     pub fn clamp(&self, q: &mut JointVector) {
         for j in 0..DOF {
@@ -265,5 +277,15 @@ mod tests {
         }
         assert_eq!(RobotProfile::from_name("ur5"), None);
         assert_eq!(RobotProfile::fr3().limits.lower[5], 0.8521);
+    }
+
+    #[test]
+    fn a_broken_position_bound_is_named_and_the_bounds_themselves_pass() {
+        let limits = RobotProfile::fr3().limits;
+        assert_eq!(limits.position_bound_broken(5, 0.8521), None);
+        assert_eq!(limits.position_bound_broken(5, 4.2094), None);
+        assert_eq!(limits.position_bound_broken(5, 0.85), Some(0.8521));
+        assert_eq!(limits.position_bound_broken(5, 4.3), Some(4.2094));
+        assert_eq!(limits.position_bound_broken(5, f64::NAN), Some(4.2094));
     }
 }

@@ -203,12 +203,7 @@ fn limit_violation(
     limits: &JointLimits,
 ) -> Option<Violation> {
     for j in 0..DOF {
-        if !(q[j] >= limits.lower[j] && q[j] <= limits.upper[j]) {
-            let limit = if q[j] < limits.lower[j] {
-                limits.lower[j]
-            } else {
-                limits.upper[j]
-            };
+        if let Some(limit) = limits.position_bound_broken(j, q[j]) {
             return Some(Violation::Limit {
                 quantity: Quantity::Position,
                 joint: j + 1,
