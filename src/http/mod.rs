@@ -14,11 +14,15 @@ pub use router::router;
 pub use state::AppState;
 
 use crate::config::ServeConfig;
+use axum::serve::ListenerExt;
 use std::future::Future;
 use tokio::net::TcpListener;
 
 /// Serves until `shutdown` resolves: then readiness turns 503 and plans are refused, the
 /// listener closes, in-flight requests finish, and the pool's threads are joined.
+///
+/// Accepted connections have Nagle's algorithm off: a plan answer's last partial segment
+/// goes out at once instead of waiting for the client to acknowledge the ones before it.
 pub async fn serve(
     listener: TcpListener,
     state: AppState,
@@ -26,6 +30,11 @@ pub async fn serve(
 ) -> std::io::Result<()> {
     let app = router(state.clone());
     let flag = state.clone();
+    let listener = listener.tap_io(|tcp| {
+        if let Err(error) = tcp.set_nodelay(true) {
+            tracing::warn!(%error, "could not turn Nagle's algorithm off on a connection");
+        }
+    });
     axum::serve(listener, app)
         .with_graceful_shutdown(async move {
             shutdown.await;
