@@ -130,6 +130,17 @@ fn report(stdout: &[u8]) -> Value {
     })
 }
 
+/// `panda-stream --json` exited 1 with a `refused` report whose message contains `because`.
+fn assert_refused(code: Option<i32>, r: &Value, because: &str) {
+    assert_eq!(
+        (code, r["outcome"].as_str()),
+        (Some(1), Some("refused")),
+        "{r}"
+    );
+    let message = r["message"].as_str().unwrap();
+    assert!(message.contains(because), "{r}");
+}
+
 #[test]
 fn panda_stream_takes_the_services_plans_to_the_goal_in_the_simulator() {
     let service = Service::start();
@@ -276,17 +287,10 @@ fn a_plan_made_for_another_profile_is_refused_and_streams_to_a_robot_of_its_prof
         (output.status.code(), report(&output.stdout))
     };
     let (code, r) = run("panda");
-    assert_eq!(
-        (code, r["outcome"].as_str()),
-        (Some(1), Some("refused")),
-        "{r}"
-    );
-    assert!(
-        r["message"]
-            .as_str()
-            .unwrap()
-            .contains("the plan was made for the fr3 profile but the robot is panda"),
-        "{r}"
+    assert_refused(
+        code,
+        &r,
+        "the plan was made for the fr3 profile but the robot is panda",
     );
     assert_eq!(r["commands_sent"], 0);
     let (code, r) = run("fr3");
@@ -332,18 +336,10 @@ fn an_unreachable_service_is_reported() {
         .arg(format!("--goal={}", joints(&GOAL)))
         .output()
         .unwrap();
-    let r = report(&output.stdout);
-    assert_eq!(
-        (output.status.code(), r["outcome"].as_str()),
-        (Some(1), Some("refused")),
-        "{r}"
-    );
-    assert!(
-        r["message"]
-            .as_str()
-            .unwrap()
-            .starts_with("cannot reach the planning service at http://127.0.0.1:9/v1/plan"),
-        "{r}"
+    assert_refused(
+        output.status.code(),
+        &report(&output.stdout),
+        "cannot reach the planning service at http://127.0.0.1:9/v1/plan",
     );
 }
 
