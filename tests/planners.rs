@@ -13,47 +13,28 @@ use panda_planner::core::planner::{
 };
 use panda_planner::core::robot::kinematics::sweep_radii;
 use panda_planner::core::robot::{DOF, JointVector, RobotProfile, forward_kinematics};
-use panda_planner::core::scene::{BoxObstacle, Scene, builtin_map};
+use panda_planner::core::scene::{BoxObstacle, Scene, builtin_map, course_pair};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
-/// The pairs these tests plan, from `MEAM520-LAB4-NOTES.md` §5: the two official demo pairs
-/// (map1, map2) and the Fall 2023 student pairs for map3 and map4 (orlando21lara
+/// The course pairs these tests plan (`MEAM520-LAB4-NOTES.md` §5): the two official demo
+/// pairs (map1, map2) and the Fall 2023 student pairs for map3 and map4 (orlando21lara
 /// `rrt_demo.py`), which are inside the joint limits and collision-free at both ends with
 /// both link models (checked by the first test).
-const PAIRS: [(&str, [f64; 7], [f64; 7]); 4] = [
-    (
-        "map1",
-        [0.0, -1.0, 0.0, -2.0, 0.0, 1.57, 0.0],
-        [-1.2, 1.57, 1.57, -2.07, -1.57, 1.57, 0.7],
-    ),
-    (
-        "map2",
-        [0.0, 0.4, 0.0, -2.5, 0.0, 2.7, 0.707],
-        [1.9, 1.57, -1.57, -1.57, 1.57, 1.57, 0.707],
-    ),
-    (
-        "map3",
-        [-0.7407, -0.264, -0.9245, -2.0476, -0.2632, 1.862, -0.8108],
-        [0.5696, 0.364, 0.108, -1.778, -0.00035, 2.118, 1.427],
-    ),
-    (
-        "map4",
-        [
-            0.01967448,
-            0.04546567,
-            -0.02241544,
-            -2.53605974,
-            0.03051571,
-            2.5404769,
-            0.72864662,
-        ],
-        [-0.0178, -0.1318, 0.0198, -1.2949, 0.0298, 2.3562, 0.7534],
-    ),
-];
+const PAIR_NAMES: [&str; 4] = ["map1-demo", "map2-demo", "map3-student-2", "map4-student-2"];
+
+/// The map, start and goal of the `index`-th of [`PAIR_NAMES`].
+fn pair(index: usize) -> (&'static str, [f64; 7], [f64; 7]) {
+    let pair = course_pair(PAIR_NAMES[index]).expect("a course pair");
+    (pair.map, pair.start, pair.goal)
+}
+
+fn pairs() -> impl Iterator<Item = (&'static str, [f64; 7], [f64; 7])> {
+    (0..PAIR_NAMES.len()).map(pair)
+}
 
 /// Largest arm displacement between two configurations the dense re-check looks at, metres:
 /// well under map1's 6.35 mm plate, the thinnest box of the course maps.
@@ -129,7 +110,7 @@ fn assert_reaches(problem: &PlanningProblem, outcome: &Outcome, what: &str) {
 
 #[test]
 fn the_pairs_are_inside_the_limits_and_collision_free_with_both_link_models() {
-    for (map, start, goal) in PAIRS {
+    for (map, start, goal) in pairs() {
         for model in [LinkModel::SEGMENTS, LinkModel::CAPSULES] {
             problem(map, start, goal, model);
         }
@@ -138,7 +119,7 @@ fn the_pairs_are_inside_the_limits_and_collision_free_with_both_link_models() {
 
 #[test]
 fn auto_solves_every_pair_with_both_link_models_on_collision_free_paths() {
-    for (map, start, goal) in PAIRS {
+    for (map, start, goal) in pairs() {
         for model in [LinkModel::SEGMENTS, LinkModel::CAPSULES] {
             let problem = problem(map, start, goal, model);
             let outcome = plan(PlannerChoice::Auto, &problem, 1);
@@ -155,7 +136,7 @@ fn auto_solves_every_pair_with_both_link_models_on_collision_free_paths() {
 
 #[test]
 fn rrt_connect_solves_every_pair_on_collision_free_paths() {
-    for (map, start, goal) in PAIRS {
+    for (map, start, goal) in pairs() {
         let problem = problem(map, start, goal, LinkModel::CAPSULES);
         let outcome = plan(PlannerChoice::RrtConnect, &problem, 3);
         assert_reaches(&problem, &outcome, &format!("rrt_connect on {map}"));
@@ -167,7 +148,7 @@ fn rrt_connect_solves_every_pair_on_collision_free_paths() {
 
 #[test]
 fn the_same_seed_gives_the_same_path() {
-    let (map, start, goal) = PAIRS[1];
+    let (map, start, goal) = pair(1);
     for choice in [PlannerChoice::Auto, PlannerChoice::RrtConnect] {
         let problem = problem(map, start, goal, LinkModel::CAPSULES);
         let first = plan(choice, &problem, 7);
@@ -182,7 +163,7 @@ fn the_same_seed_gives_the_same_path() {
 
 #[test]
 fn auto_hands_over_to_rrt_connect_when_the_field_stops_and_says_so() {
-    let (map, start, goal) = PAIRS[1];
+    let (map, start, goal) = pair(1);
     let problem = problem(map, start, goal, LinkModel::SEGMENTS);
     let field = ApfPlanner::new(ApfParams::default()).unwrap().solve(
         &problem,
@@ -256,7 +237,7 @@ fn auto_keeps_the_potential_field_path_where_the_field_reaches() {
 
 #[test]
 fn rrt_connect_stops_at_the_deadline_and_on_cancellation_with_a_free_partial_path() {
-    let (map, start, goal) = PAIRS[1];
+    let (map, start, goal) = pair(1);
     let problem = problem(map, start, goal, LinkModel::CAPSULES);
     let planner = RrtConnect::new(RrtParams::default()).unwrap();
     let apf = ApfParams::default();
@@ -279,7 +260,7 @@ fn rrt_connect_stops_at_the_deadline_and_on_cancellation_with_a_free_partial_pat
 
 #[test]
 fn shortcutting_shortens_the_path_and_keeps_it_free() {
-    let (map, start, goal) = PAIRS[0];
+    let (map, start, goal) = pair(0);
     let problem = problem(map, start, goal, LinkModel::SEGMENTS);
     let apf = ApfParams::default();
     let solve = |shortcut_attempts| {
@@ -353,7 +334,7 @@ fn auto_solves_a_thousand_box_scene_on_a_collision_free_path() {
 
 #[test]
 fn the_dense_recheck_refuses_the_straight_line_through_map1s_plate() {
-    let (map, start, goal) = PAIRS[0];
+    let (map, start, goal) = pair(0);
     let problem = problem(map, start, goal, LinkModel::SEGMENTS);
     let straight = [problem.start, problem.goal];
     let refused = std::panic::catch_unwind(|| assert_collision_free(&problem, &straight, "line"));
