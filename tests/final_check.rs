@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{SELF_COLLIDING, assert_within_robot_limits};
+use common::{SELF_COLLIDING, assert_every_sample_free, assert_within_robot_limits};
 use panda_planner::api::{PlanJob, RequestLimits, parse_plan_request, run_plan};
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::{Hazard, PlanningProblem, Termination, ValidityChecker};
@@ -73,13 +73,7 @@ fn recheck(job: &PlanJob, body: &Value, label: &str) {
         .map(|k| timed.at(k as f64 * CONTROL_PERIOD).position)
         .collect();
     assert_within_robot_limits(label, &positions, limits);
-    let checker = ValidityChecker::new(&job.problem);
-    for (k, q) in positions.iter().enumerate() {
-        assert!(
-            checker.check_state(q).is_free(),
-            "{label}: sample {k} is in contact"
-        );
-    }
+    assert_every_sample_free(label, &positions, &ValidityChecker::new(&job.problem));
 }
 
 #[test]

@@ -11,7 +11,7 @@ use panda_planner::core::scene::builtin_map;
 use panda_planner::core::trajectory::{Scaling, TimedPath, TrajectoryOptions};
 mod common;
 
-use common::assert_within_robot_limits;
+use common::{assert_every_sample_free, assert_within_robot_limits};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -178,12 +178,7 @@ fn shortcuts_never_cut_through_map1s_plate() {
     }
     let positions: Vec<JointVector> = timed.sampled.samples.iter().map(|s| s.position).collect();
     assert_within_robot_limits("map1 detour", &positions, &limits);
-    for (k, q) in positions.iter().enumerate() {
-        assert!(
-            checker.check_state(q).is_free(),
-            "sample {k} touches the plate"
-        );
-    }
+    assert_every_sample_free("map1 detour", &positions, &checker);
 }
 
 #[test]

@@ -8,10 +8,21 @@ pub mod service;
 
 use panda_planner::api::trajectory::TrajectoryReport;
 use panda_planner::client::plan::ReceivedPlan;
+use panda_planner::core::planner::ValidityChecker;
 use panda_planner::core::robot::{DOF, JointLimits, JointVector, RobotProfile};
 use panda_planner::core::trajectory::{
     CONTROL_PERIOD, MotionLimits, SampledTrajectory, Trajectory,
 };
+
+/// Checks that `checker` finds every one of `positions` free (no box, floor or self contact).
+pub fn assert_every_sample_free(label: &str, positions: &[JointVector], checker: &ValidityChecker) {
+    for (k, q) in positions.iter().enumerate() {
+        assert!(
+            checker.check_state(q).is_free(),
+            "{label}: sample {k} is in contact"
+        );
+    }
+}
 
 /// Checks what the robot checks on a 1 kHz command stream, which holds the first command
 /// before it and the last after it: positions within range, and backward-difference
