@@ -22,6 +22,6 @@ schemathesis run "http://$addr/openapi.json" \
   --phases examples,coverage,fuzzing \
   --suppress-health-check too_slow,filter_too_much \
   --request-timeout 30 \
-  --workers 2
+  --workers 1
 kill -TERM "$server"
 wait "$server"
