@@ -1,22 +1,24 @@
 //! `cargo bench --bench service`: the HTTP service against the same plan in-process.
 //!
 //! The map3 course pair is planned (path, trajectory and diagnostics: `run_plan`, then the
-//! JSON body) in-process and through real servers on loopback ports by 1, 2 and 16
-//! concurrent reqwest clients, against one and against two planning workers. This machine's
-//! speed drifts by tens of percent over a minute (a shared VM), so the measurements run in
-//! interleaved rounds and every ratio is taken within a round; the figures printed are
-//! medians over the rounds. Printed: plans per second, latency percentiles over all rounds,
-//! the HTTP overhead at one client over the in-process median, the throughput ratio of two
-//! workers to one at 16 clients, and beside them what bounds those two figures on the
-//! machine at hand: the fixed cost of a loopback HTTP round trip, and the throughput ratio
-//! of two planning threads to one with no HTTP at all.
+//! JSON body) in-process, and through the real `panda-planner serve` process on a loopback
+//! port, driven by `wrk` (installed by `scripts/setup.sh`) with 1, 2 and 16 connections,
+//! against one and against two planning workers. `wrk` is a separate process that takes a
+//! few percent of one core, as a load generator on another machine would take none; the
+//! bench prints that share so the reader can judge it. This machine's speed drifts by tens
+//! of percent over a minute (a shared VM), so the measurements run in interleaved rounds
+//! and every ratio is taken within a round; the figures printed are medians over the
+//! rounds. Printed: plans per second and latency percentiles, the HTTP overhead at one
+//! client over the in-process median, the throughput ratio of two workers to one at 16
+//! clients, and beside them what bounds those two figures on the machine at hand: the fixed
+//! cost of a loopback HTTP round trip, and the throughput ratio of two planning threads to
+//! one with no HTTP at all.
 
 use panda_planner::api::{PlanJob, RequestLimits, parse_plan_request, run_plan};
-use panda_planner::config::ServeConfig;
 use panda_planner::core::planner::Termination;
-use panda_planner::http::{AppState, serve};
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-use tokio::net::TcpListener;
 
 const BODY: &str = r#"{"map":"map3","start":[-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707],"goal":[1.2,0.4,-0.7,-1.5,0.2,1.8,0.707]}"#;
 const ROUNDS: usize = 7;
@@ -24,15 +26,18 @@ const RUN_FOR: Duration = Duration::from_secs(2);
 const IN_PROCESS_PLANS: usize = 60;
 const WORKERS: [u16; 2] = [1, 2];
 const CLIENTS: [usize; 3] = [1, 2, 16];
-
-fn percentile(sorted: &[f64], p: f64) -> f64 {
-    sorted[((sorted.len() - 1) as f64 * p).round() as usize]
-}
+const WRK_SCRIPT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/wrk_report.lua");
 
 fn median(values: &[f64]) -> f64 {
     let mut sorted = values.to_vec();
     sorted.sort_by(f64::total_cmp);
     sorted[sorted.len() / 2]
+}
+
+fn range(values: &[f64]) -> (f64, f64) {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    (sorted[0], sorted[sorted.len() - 1])
 }
 
 /// Median seconds of `run_plan` plus serialising the response, on this thread, and the
@@ -74,92 +79,116 @@ fn in_process_throughput(job: &PlanJob, threads: usize) -> f64 {
     plans as f64 / started.elapsed().as_secs_f64()
 }
 
-/// Median seconds of a loopback HTTP round trip (`GET /healthz`): the fixed cost every plan
-/// request pays besides planning and moving its body.
-async fn round_trip_seconds(plan_url: &str) -> f64 {
-    let client = reqwest::Client::new();
-    let health = plan_url.replace("/v1/plan", "/healthz");
-    let mut round_trips = Vec::new();
-    for _ in 0..1000 {
-        let sent = Instant::now();
-        client
-            .get(&health)
-            .send()
-            .await
-            .unwrap()
-            .bytes()
-            .await
-            .unwrap();
-        round_trips.push(sent.elapsed().as_secs_f64());
-    }
-    median(&round_trips)
+/// A `panda-planner serve` process on an ephemeral loopback port, in its default
+/// configuration but for the worker count and a queue deep enough for 16 clients.
+struct Server {
+    child: Child,
+    base_url: String,
 }
 
-struct Load {
-    plans_per_second: f64,
-    latencies: Vec<f64>,
-}
-
-/// `clients` loops posting the plan for [`RUN_FOR`]; like a load generator, each reads the
-/// whole body and drops it.
-async fn load(url: &str, clients: usize) -> Load {
-    let started = Instant::now();
-    let tasks: Vec<_> = (0..clients)
-        .map(|_| {
-            let url = url.to_string();
-            tokio::spawn(async move {
-                let client = reqwest::Client::new();
-                let mut latencies = Vec::new();
-                while started.elapsed() < RUN_FOR {
-                    let sent = Instant::now();
-                    let mut response = client
-                        .post(&url)
-                        .header("content-type", "application/json")
-                        .body(BODY)
-                        .send()
-                        .await
-                        .unwrap();
-                    assert_eq!(response.status(), 200);
-                    while response.chunk().await.unwrap().is_some() {}
-                    latencies.push(sent.elapsed().as_secs_f64());
-                }
-                latencies
+impl Server {
+    fn start(workers: u16) -> Self {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_panda-planner"))
+            .arg("serve")
+            .env("PANDA_PLANNER_ADDR", "127.0.0.1:0")
+            .env("PANDA_PLANNER_WORKERS", workers.to_string())
+            .env("PANDA_PLANNER_QUEUE_PER_WORKER", "16")
+            .env("PANDA_PLANNER_LOG", "info")
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("start panda-planner serve");
+        let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
+        let addr = lines
+            .by_ref()
+            .map_while(Result::ok)
+            .find_map(|line| {
+                let (_, rest) = line.split_once("listening on ")?;
+                Some(rest.split_whitespace().next()?.to_string())
             })
-        })
+            .expect("the server logs the address it listens on");
+        // Keep draining the log so that the server never blocks on a full pipe.
+        std::thread::spawn(move || lines.for_each(drop));
+        Server {
+            child,
+            base_url: format!("http://{addr}"),
+        }
+    }
+
+    /// Seconds of CPU (user and system) the server process has used so far.
+    fn cpu_seconds(&self) -> f64 {
+        proc_cpu_seconds(&self.child.id().to_string(), false)
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Seconds of CPU from `/proc/<pid>/stat`: the process's own user and system time, or
+/// with `reaped_children` that of its children it has waited for.
+fn proc_cpu_seconds(pid: &str, reaped_children: bool) -> f64 {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).expect("read /proc stat");
+    // The fields after the parenthesised command name, from the third (state) on: utime and
+    // stime are the 14th and 15th, cutime and cstime the 16th and 17th.
+    let fields: Vec<&str> = stat[stat.rfind(')').unwrap() + 2..]
+        .split_whitespace()
         .collect();
-    let mut latencies = Vec::new();
-    for task in tasks {
-        latencies.extend(task.await.unwrap());
+    let first = if reaped_children { 13 } else { 11 };
+    let ticks = fields[first].parse::<f64>().unwrap() + fields[first + 1].parse::<f64>().unwrap();
+    ticks / 100.0
+}
+
+/// One wrk run: throughput, latency percentiles, and the CPU wrk itself took.
+struct Run {
+    plans_per_second: f64,
+    latency_seconds: [f64; 3],
+    load_generator_cores: f64,
+}
+
+/// `connections` wrk connections (one wrk thread) posting `body`, or GETting when it is
+/// `None`, for [`RUN_FOR`]. Panics on any error answer or socket error.
+fn wrk(url: &str, connections: usize, body: Option<&str>) -> Run {
+    let mut command = Command::new("wrk");
+    command
+        .args(["--threads", "1", "--connections", &connections.to_string()])
+        .args(["--duration", &format!("{}s", RUN_FOR.as_secs())])
+        .args(["--timeout", "10s", "--script", WRK_SCRIPT, url]);
+    if let Some(body) = body {
+        command.args(["--", body]);
     }
-    Load {
-        plans_per_second: latencies.len() as f64 / started.elapsed().as_secs_f64(),
-        latencies,
+    let children_cpu_before = proc_cpu_seconds("self", true);
+    let output = command.output().unwrap_or_else(|e| {
+        panic!("run wrk (install it with `bash scripts/setup.sh`): {e}");
+    });
+    let cpu = proc_cpu_seconds("self", true) - children_cpu_before;
+    assert!(output.status.success(), "wrk failed: {output:?}");
+    let report = String::from_utf8(output.stdout).unwrap();
+    let line = report.lines().last().expect("wrk printed its report");
+    let report: serde_json::Value = serde_json::from_str(line).expect("wrk's JSON report");
+    let number = |key: &str| report[key].as_f64().unwrap();
+    assert_eq!(number("not_ok"), 0.0, "answers outside 2xx: {line}");
+    assert_eq!(number("socket_errors"), 0.0, "socket errors: {line}");
+    Run {
+        plans_per_second: number("requests") / number("seconds"),
+        latency_seconds: ["p50_us", "p90_us", "p99_us"].map(|key| number(key) / 1e6),
+        load_generator_cores: cpu / number("seconds"),
     }
 }
 
-async fn server(workers: u16) -> String {
-    let mut config = ServeConfig::for_tests();
-    config.workers = Some(workers);
-    config.queue_per_worker = 16;
-    let listener = TcpListener::bind(config.addr).await.unwrap();
-    let addr = listener.local_addr().unwrap();
-    tokio::spawn(serve(
-        listener,
-        AppState::new(&config),
-        std::future::pending(),
-    ));
-    format!("http://{addr}/v1/plan")
-}
-
-/// Everything measured for one (workers, clients) cell, over all rounds.
+/// Everything measured for one (workers, clients) cell, one entry per round.
 #[derive(Default)]
 struct Cell {
     plans_per_second: Vec<f64>,
-    latencies: Vec<f64>,
+    latency_seconds: [Vec<f64>; 3],
+    load_generator_cores: Vec<f64>,
+    server_cores: Vec<f64>,
 }
 
-#[tokio::main]
-async fn main() {
+fn main() {
     if !std::env::args().any(|a| a == "--bench") {
         println!(
             "benchmark: run it with `cargo bench --bench {}`",
@@ -172,7 +201,7 @@ async fn main() {
         &RequestLimits::default(),
     )
     .unwrap();
-    let urls = [server(WORKERS[0]).await, server(WORKERS[1]).await];
+    let servers = WORKERS.map(Server::start);
     in_process(&job);
     let mut in_process_medians = Vec::new();
     let mut overheads = Vec::new();
@@ -188,19 +217,25 @@ async fn main() {
         in_process_medians.push(seconds);
         ceilings.push(in_process_throughput(&job, 2) / in_process_throughput(&job, 1));
         let mut at_16 = [0.0; 2];
-        for (w, url) in urls.iter().enumerate() {
+        for (w, server) in servers.iter().enumerate() {
+            let url = format!("{}/v1/plan", server.base_url);
             for (c, &clients) in CLIENTS.iter().enumerate() {
-                let mut run = load(url, clients).await;
-                run.latencies.sort_by(f64::total_cmp);
+                let cpu_before = server.cpu_seconds();
+                let run = wrk(&url, clients, Some(BODY));
                 if w == 0 && clients == 1 {
-                    overheads.push(percentile(&run.latencies, 0.5) / seconds - 1.0);
+                    overheads.push(run.latency_seconds[0] / seconds - 1.0);
                 }
                 if clients == 16 {
                     at_16[w] = run.plans_per_second;
                 }
                 let cell = &mut cells[w * CLIENTS.len() + c];
                 cell.plans_per_second.push(run.plans_per_second);
-                cell.latencies.extend(run.latencies);
+                for (all, latency) in cell.latency_seconds.iter_mut().zip(run.latency_seconds) {
+                    all.push(latency);
+                }
+                cell.load_generator_cores.push(run.load_generator_cores);
+                cell.server_cores
+                    .push((server.cpu_seconds() - cpu_before) / RUN_FOR.as_secs_f64());
             }
         }
         scalings.push(at_16[1] / at_16[0]);
@@ -211,30 +246,25 @@ async fn main() {
         median(&in_process_medians) * 1e3
     );
     println!(
-        "\n| workers | clients | plans/s (median of rounds) | p50 ms | p90 ms | p99 ms |\n|---|---|---|---|---|---|"
+        "\n| workers | clients | plans/s | p50 ms | p90 ms | p99 ms | server cores | wrk cores |\n|---|---|---|---|---|---|---|---|"
     );
     for (w, workers) in WORKERS.iter().enumerate() {
         for (c, clients) in CLIENTS.iter().enumerate() {
-            let cell = &mut cells[w * CLIENTS.len() + c];
-            cell.latencies.sort_by(f64::total_cmp);
-            let ms = |p| percentile(&cell.latencies, p) * 1e3;
+            let cell = &cells[w * CLIENTS.len() + c];
+            let [p50, p90, p99] = cell.latency_seconds.each_ref().map(|l| median(l) * 1e3);
             println!(
-                "| {workers} | {clients} | {:.1} | {:.2} | {:.2} | {:.2} |",
+                "| {workers} | {clients} | {:.1} | {p50:.2} | {p90:.2} | {p99:.2} | {:.2} | {:.3} |",
                 median(&cell.plans_per_second),
-                ms(0.5),
-                ms(0.9),
-                ms(0.99)
+                median(&cell.server_cores),
+                median(&cell.load_generator_cores),
             );
         }
     }
-    let range = |values: &[f64]| {
-        let mut sorted = values.to_vec();
-        sorted.sort_by(f64::total_cmp);
-        (sorted[0], sorted[sorted.len() - 1])
-    };
+    println!("(every figure is the median over the rounds)");
+    let health = wrk(&format!("{}/healthz", servers[0].base_url), 1, None);
     println!(
         "fixed cost: a loopback GET /healthz round trip, p50 {:.3} ms",
-        round_trip_seconds(&urls[0]).await * 1e3
+        health.latency_seconds[0] * 1e3
     );
     let (low, high) = range(&overheads);
     println!(
