@@ -17,7 +17,8 @@
 //!
 //! # Cost
 //! A round is one or more motion checks plus a linear nearest-neighbour scan of each tree it
-//! touches. Trees are allocated once at `max_nodes`; the sampling loop allocates nothing.
+//! touches. Trees grow by doubling up to `max_nodes` (so a plan pays for the nodes it adds,
+//! not for the cap); otherwise the sampling loop allocates nothing.
 
 pub mod motion;
 pub mod params;

@@ -23,12 +23,14 @@ pub struct Tree {
 }
 
 impl Tree {
-    /// A tree holding only `root`, with room for `capacity` nodes.
+    /// A tree holding only `root`, which may grow to `capacity` nodes. Its storage grows
+    /// as nodes are added: most plans need a few hundred nodes of the 100 000 allowed, and
+    /// reserving them all would take 29 MB per plan for both trees.
     pub fn new(root: &CheckedState, capacity: usize) -> Self {
         let mut tree = Tree {
-            configurations: Vec::with_capacity(capacity),
-            clearances: Vec::with_capacity(capacity),
-            parents: Vec::with_capacity(capacity),
+            configurations: Vec::new(),
+            clearances: Vec::new(),
+            parents: Vec::new(),
             capacity,
         };
         tree.push(root, 0);
