@@ -20,6 +20,11 @@ use std::io::{BufRead, BufReader};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+/// The service binary's allocator (`src/main.rs`), so that the in-process figure is the same
+/// code the server runs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 const BODY: &str = r#"{"map":"map3","start":[-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707],"goal":[1.2,0.4,-0.7,-1.5,0.2,1.8,0.707]}"#;
 const ROUNDS: usize = 7;
 const RUN_FOR: Duration = Duration::from_secs(2);
