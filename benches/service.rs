@@ -11,8 +11,8 @@
 //! rounds. Printed: plans per second and latency percentiles, the HTTP overhead at one
 //! client over the in-process median, the throughput ratio of two workers to one at 16
 //! clients, and beside them what bounds those two figures on the machine at hand: the fixed
-//! cost of a loopback HTTP round trip, and the throughput ratio of two planning threads to
-//! one with no HTTP at all.
+//! cost of a loopback HTTP round trip, the cost of waking a thread that slept through a
+//! plan, and the throughput ratio of two planning threads to one with no HTTP at all.
 
 use panda_planner::api::{PlanJob, RequestLimits, parse_plan_request, run_plan};
 use panda_planner::core::planner::Termination;
@@ -26,9 +26,13 @@ use std::time::{Duration, Instant};
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 const BODY: &str = r#"{"map":"map3","start":[-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707],"goal":[1.2,0.4,-0.7,-1.5,0.2,1.8,0.707]}"#;
+/// The same plan answered with 1 s trajectory samples: a body of a few kB, so that the
+/// difference shows what moving the default 300 kB answer costs.
+const SPARSE_BODY: &str = r#"{"map":"map3","start":[-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707],"goal":[1.2,0.4,-0.7,-1.5,0.2,1.8,0.707],"sample_period":1.0}"#;
 const ROUNDS: usize = 7;
 const RUN_FOR: Duration = Duration::from_secs(2);
 const IN_PROCESS_PLANS: usize = 60;
+const WAKE_UPS: usize = 200;
 const WORKERS: [u16; 2] = [1, 2];
 const CLIENTS: [usize; 3] = [1, 2, 16];
 const WRK_SCRIPT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/wrk_report.lua");
@@ -82,6 +86,30 @@ fn in_process_throughput(job: &PlanJob, threads: usize) -> f64 {
         handles.into_iter().map(|h| h.join().unwrap()).sum()
     });
     plans as f64 / started.elapsed().as_secs_f64()
+}
+
+/// Median seconds for a thread blocked on a channel to run again after another thread,
+/// busy for `busy` (one plan's time), sends to it. An answer over HTTP pays two such
+/// wake-ups (the planning thread, then the async worker that writes the answer) that an
+/// in-process loop never pays; on a VM a vCPU that idled has to be resumed by the host.
+fn wake_up_seconds(busy: Duration) -> f64 {
+    let (sender, receiver) = std::sync::mpsc::channel::<Instant>();
+    let sleeper = std::thread::spawn(move || {
+        let delays: Vec<f64> = receiver
+            .iter()
+            .map(|sent| sent.elapsed().as_secs_f64())
+            .collect();
+        median(&delays)
+    });
+    for _ in 0..WAKE_UPS {
+        let started = Instant::now();
+        while started.elapsed() < busy {
+            std::hint::spin_loop();
+        }
+        sender.send(Instant::now()).unwrap();
+    }
+    drop(sender);
+    sleeper.join().unwrap()
 }
 
 /// A `panda-planner serve` process on an ephemeral loopback port, in its default
@@ -201,17 +229,22 @@ fn main() {
         );
         return;
     }
-    let job = PlanJob::from_request(
-        parse_plan_request(BODY.as_bytes()).unwrap(),
-        &RequestLimits::default(),
-    )
-    .unwrap();
+    let [job, sparse_job] = [BODY, SPARSE_BODY].map(|body| {
+        PlanJob::from_request(
+            parse_plan_request(body.as_bytes()).unwrap(),
+            &RequestLimits::default(),
+        )
+        .unwrap()
+    });
     let servers = WORKERS.map(Server::start);
     in_process(&job);
     let mut in_process_medians = Vec::new();
     let mut overheads = Vec::new();
+    let mut sparse_overheads = Vec::new();
+    let mut sparse_bytes = 0;
     let mut scalings = Vec::new();
     let mut ceilings = Vec::new();
+    let mut wake_ups = Vec::new();
     let mut cells: Vec<Cell> = (0..WORKERS.len() * CLIENTS.len())
         .map(|_| Cell::default())
         .collect();
@@ -221,6 +254,15 @@ fn main() {
         body_bytes = bytes;
         in_process_medians.push(seconds);
         ceilings.push(in_process_throughput(&job, 2) / in_process_throughput(&job, 1));
+        wake_ups.push(wake_up_seconds(Duration::from_secs_f64(seconds)));
+        let (sparse_seconds, bytes) = in_process(&sparse_job);
+        sparse_bytes = bytes;
+        let sparse = wrk(
+            &format!("{}/v1/plan", servers[0].base_url),
+            1,
+            Some(SPARSE_BODY),
+        );
+        sparse_overheads.push(sparse.latency_seconds[0] / sparse_seconds - 1.0);
         let mut at_16 = [0.0; 2];
         for (w, server) in servers.iter().enumerate() {
             let url = format!("{}/v1/plan", server.base_url);
@@ -271,10 +313,24 @@ fn main() {
         "fixed cost: a loopback GET /healthz round trip, p50 {:.3} ms",
         health.latency_seconds[0] * 1e3
     );
+    let (low, high) = range(&wake_ups);
+    println!(
+        "waking a thread that slept through one plan: p50 {:.3} ms (rounds {:.3} .. {:.3} ms; paid twice per answer)",
+        median(&wake_ups) * 1e3,
+        low * 1e3,
+        high * 1e3
+    );
     let (low, high) = range(&overheads);
     println!(
         "\nHTTP overhead at one client over in-process, p50: {:+.1}% (rounds {:+.1}% .. {:+.1}%; target ≤ 10%)",
         median(&overheads) * 100.0,
+        low * 100.0,
+        high * 100.0
+    );
+    let (low, high) = range(&sparse_overheads);
+    println!(
+        "the same at 1 s samples ({sparse_bytes} B body): {:+.1}% (rounds {:+.1}% .. {:+.1}%)",
+        median(&sparse_overheads) * 100.0,
         low * 100.0,
         high * 100.0
     );
