@@ -28,6 +28,10 @@ pub struct ServeConfig {
     /// Planning threads (default: one per core).
     #[arg(long, env = "PANDA_PLANNER_WORKERS", value_parser = clap::value_parser!(u16).range(1..=1024))]
     pub workers: Option<u16>,
+    /// Threads of the async runtime, which accept connections, read requests and write
+    /// answers; plans never run on them (default: one per 8 cores, at least one).
+    #[arg(long, env = "PANDA_PLANNER_ASYNC_THREADS", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub async_threads: Option<u16>,
     /// Requests that may wait for a worker, per worker; beyond them the answer is 503.
     #[arg(long, env = "PANDA_PLANNER_QUEUE_PER_WORKER", default_value_t = 4)]
     pub queue_per_worker: u16,
@@ -68,6 +72,11 @@ pub struct ServeConfig {
     pub assets_dir: PathBuf,
 }
 
+/// The cores this process may use (cgroup quotas included).
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
 /// A `--floor` / `PANDA_PLANNER_FLOOR` value: a height in metres.
 fn floor_height(text: &str) -> Result<Floor, String> {
     let height: f64 = text
@@ -93,7 +102,18 @@ impl ServeConfig {
     pub fn worker_count(&self) -> usize {
         match self.workers {
             Some(n) => usize::from(n),
-            None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            None => cores(),
+        }
+    }
+
+    /// Async runtime threads: the configured count, or one per 8 cores (at least one). The
+    /// async side of a plan takes a few percent of the core that planned it, so more
+    /// threads would only contend with the planning threads for the cores: on 2 cores, one
+    /// async thread instead of two gave 1-12 % more throughput with two workers.
+    pub fn async_thread_count(&self) -> usize {
+        match self.async_threads {
+            Some(n) => usize::from(n),
+            None => cores().div_ceil(8),
         }
     }
 

@@ -76,6 +76,7 @@ pub async fn shutdown_signal() {
 pub fn serve_blocking(config: ServeConfig) -> Result<(), String> {
     crate::telemetry::init(config.log_format, &config.log)?;
     let runtime = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(config.async_thread_count())
         .enable_all()
         .build()
         .map_err(|e| format!("cannot start the async runtime: {e}"))?;
@@ -85,7 +86,12 @@ pub fn serve_blocking(config: ServeConfig) -> Result<(), String> {
             .map_err(|e| format!("cannot listen on {}: {e}", config.addr))?;
         let addr = listener.local_addr().map_err(|e| e.to_string())?;
         let state = AppState::new(&config);
-        tracing::info!(%addr, workers = state.pool.workers(), "listening on {addr}");
+        tracing::info!(
+            %addr,
+            workers = state.pool.workers(),
+            async_threads = config.async_thread_count(),
+            "listening on {addr}"
+        );
         serve(listener, state, shutdown_signal())
             .await
             .map_err(|e| e.to_string())

@@ -7,4 +7,5 @@ mod endpoints;
 mod errors;
 mod safety;
 mod shutdown;
+mod threads;
 mod util;
