@@ -16,8 +16,11 @@
 
 use panda_planner::api::{PlanJob, RequestLimits, parse_plan_request, run_plan};
 use panda_planner::core::planner::Termination;
-use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, Stdio};
+#[path = "../tests/common/process.rs"]
+mod process;
+
+use process::ServeProcess;
+use std::process::Command;
 use std::time::{Duration, Instant};
 
 /// The service binary's allocator (`src/main.rs`), so that the in-process figure is the same
@@ -43,10 +46,11 @@ fn median(values: &[f64]) -> f64 {
     sorted[sorted.len() / 2]
 }
 
-fn range(values: &[f64]) -> (f64, f64) {
+/// The median, lowest and highest of per-round figures, each times `scale`.
+fn spread(values: &[f64], scale: f64) -> [f64; 3] {
     let mut sorted = values.to_vec();
     sorted.sort_by(f64::total_cmp);
-    (sorted[0], sorted[sorted.len() - 1])
+    [median(values), sorted[0], sorted[sorted.len() - 1]].map(|v| v * scale)
 }
 
 /// Median seconds of `run_plan` plus serialising the response, on this thread, and the
@@ -114,51 +118,18 @@ fn wake_up_seconds(busy: Duration) -> f64 {
 
 /// A `panda-planner serve` process on an ephemeral loopback port, in its default
 /// configuration but for the worker count and a queue deep enough for 16 clients.
-struct Server {
-    child: Child,
-    base_url: String,
+fn server(workers: u16) -> ServeProcess {
+    ServeProcess::start(&[
+        "--workers",
+        &workers.to_string(),
+        "--queue-per-worker",
+        "16",
+    ])
 }
 
-impl Server {
-    fn start(workers: u16) -> Self {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_panda-planner"))
-            .arg("serve")
-            .env("PANDA_PLANNER_ADDR", "127.0.0.1:0")
-            .env("PANDA_PLANNER_WORKERS", workers.to_string())
-            .env("PANDA_PLANNER_QUEUE_PER_WORKER", "16")
-            .env("PANDA_PLANNER_LOG", "info")
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("start panda-planner serve");
-        let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
-        let addr = lines
-            .by_ref()
-            .map_while(Result::ok)
-            .find_map(|line| {
-                let (_, rest) = line.split_once("listening on ")?;
-                Some(rest.split_whitespace().next()?.to_string())
-            })
-            .expect("the server logs the address it listens on");
-        // Keep draining the log so that the server never blocks on a full pipe.
-        std::thread::spawn(move || lines.for_each(drop));
-        Server {
-            child,
-            base_url: format!("http://{addr}"),
-        }
-    }
-
-    /// Seconds of CPU (user and system) the server process has used so far.
-    fn cpu_seconds(&self) -> f64 {
-        proc_cpu_seconds(&self.child.id().to_string(), false)
-    }
-}
-
-impl Drop for Server {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
+/// Seconds of CPU (user and system) a server process has used so far.
+fn server_cpu_seconds(server: &ServeProcess) -> f64 {
+    proc_cpu_seconds(&server.child.id().to_string(), false)
 }
 
 /// Seconds of CPU from `/proc/<pid>/stat`: the process's own user and system time, or
@@ -236,7 +207,7 @@ fn main() {
         )
         .unwrap()
     });
-    let servers = WORKERS.map(Server::start);
+    let servers = WORKERS.map(server);
     in_process(&job);
     let mut in_process_medians = Vec::new();
     let mut overheads = Vec::new();
@@ -258,16 +229,16 @@ fn main() {
         let (sparse_seconds, bytes) = in_process(&sparse_job);
         sparse_bytes = bytes;
         let sparse = wrk(
-            &format!("{}/v1/plan", servers[0].base_url),
+            &format!("http://{}/v1/plan", servers[0].addr),
             1,
             Some(SPARSE_BODY),
         );
         sparse_overheads.push(sparse.latency_seconds[0] / sparse_seconds - 1.0);
         let mut at_16 = [0.0; 2];
         for (w, server) in servers.iter().enumerate() {
-            let url = format!("{}/v1/plan", server.base_url);
+            let url = format!("http://{}/v1/plan", server.addr);
             for (c, &clients) in CLIENTS.iter().enumerate() {
-                let cpu_before = server.cpu_seconds();
+                let cpu_before = server_cpu_seconds(server);
                 let run = wrk(&url, clients, Some(BODY));
                 if w == 0 && clients == 1 {
                     overheads.push(run.latency_seconds[0] / seconds - 1.0);
@@ -282,7 +253,7 @@ fn main() {
                 }
                 cell.load_generator_cores.push(run.load_generator_cores);
                 cell.server_cores
-                    .push((server.cpu_seconds() - cpu_before) / RUN_FOR.as_secs_f64());
+                    .push((server_cpu_seconds(server) - cpu_before) / RUN_FOR.as_secs_f64());
             }
         }
         scalings.push(at_16[1] / at_16[0]);
@@ -308,40 +279,29 @@ fn main() {
         }
     }
     println!("(every figure is the median over the rounds)");
-    let health = wrk(&format!("{}/healthz", servers[0].base_url), 1, None);
+    let health = wrk(&format!("http://{}/healthz", servers[0].addr), 1, None);
     println!(
         "fixed cost: a loopback GET /healthz round trip, p50 {:.3} ms",
         health.latency_seconds[0] * 1e3
     );
-    let (low, high) = range(&wake_ups);
+    let [mid, low, high] = spread(&wake_ups, 1e3);
     println!(
-        "waking a thread that slept through one plan: p50 {:.3} ms (rounds {:.3} .. {:.3} ms; paid twice per answer)",
-        median(&wake_ups) * 1e3,
-        low * 1e3,
-        high * 1e3
+        "waking a thread that slept through one plan: p50 {mid:.3} ms (rounds {low:.3} .. {high:.3} ms; paid twice per answer)"
     );
-    let (low, high) = range(&overheads);
+    let [mid, low, high] = spread(&overheads, 100.0);
     println!(
-        "\nHTTP overhead at one client over in-process, p50: {:+.1}% (rounds {:+.1}% .. {:+.1}%; target ≤ 10%)",
-        median(&overheads) * 100.0,
-        low * 100.0,
-        high * 100.0
+        "\nHTTP overhead at one client over in-process, p50: {mid:+.1}% (rounds {low:+.1}% .. {high:+.1}%; target ≤ 10%)"
     );
-    let (low, high) = range(&sparse_overheads);
+    let [mid, low, high] = spread(&sparse_overheads, 100.0);
     println!(
-        "the same at 1 s samples ({sparse_bytes} B body): {:+.1}% (rounds {:+.1}% .. {:+.1}%)",
-        median(&sparse_overheads) * 100.0,
-        low * 100.0,
-        high * 100.0
+        "the same at 1 s samples ({sparse_bytes} B body): {mid:+.1}% (rounds {low:+.1}% .. {high:+.1}%)"
     );
-    let (low, high) = range(&scalings);
+    let [mid, low, high] = spread(&scalings, 1.0);
     println!(
-        "two workers / one worker at 16 clients: {:.2}× (rounds {low:.2}× .. {high:.2}×; target ≥ 1.7×)",
-        median(&scalings)
+        "two workers / one worker at 16 clients: {mid:.2}× (rounds {low:.2}× .. {high:.2}×; target ≥ 1.7×)"
     );
-    let (low, high) = range(&ceilings);
+    let [mid, low, high] = spread(&ceilings, 1.0);
     println!(
-        "the machine's own ceiling, two planning threads in-process / one: {:.2}× (rounds {low:.2}× .. {high:.2}×)",
-        median(&ceilings)
+        "the machine's own ceiling, two planning threads in-process / one: {mid:.2}× (rounds {low:.2}× .. {high:.2}×)"
     );
 }

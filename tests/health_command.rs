@@ -1,48 +1,15 @@
 //! `panda-planner health`, the image's HEALTHCHECK, against real processes on loopback: it
 //! passes on a serving service and fails, saying why, on a refusal or on silence.
 
-use std::io::{BufRead, BufReader, Read, Write};
+#[path = "common/process.rs"]
+mod process;
+
+use process::ServeProcess;
+use std::io::{Read, Write};
 use std::net::TcpListener;
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_panda-planner");
-
-/// The real service on an ephemeral loopback port; killed on drop.
-struct Service {
-    child: Child,
-    addr: String,
-}
-
-impl Service {
-    fn start() -> Service {
-        let mut child = Command::new(BIN)
-            .args(["serve", "--addr", "127.0.0.1:0", "--log", "info"])
-            .env_remove("PANDA_PLANNER_ADDR")
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("the binary starts");
-        let stderr = child.stderr.take().expect("stderr is piped");
-        let mut lines = BufReader::new(stderr).lines();
-        let addr = lines
-            .by_ref()
-            .map_while(Result::ok)
-            .find_map(|line| {
-                let (_, rest) = line.split_once("listening on ")?;
-                Some(rest.split_whitespace().next()?.to_string())
-            })
-            .expect("the service logs its address");
-        // Keep draining the log so that the service never blocks on a full pipe.
-        std::thread::spawn(move || lines.for_each(drop));
-        Service { child, addr }
-    }
-}
-
-impl Drop for Service {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
 
 fn health(args: &[&str]) -> Output {
     Command::new(BIN)
@@ -55,7 +22,7 @@ fn health(args: &[&str]) -> Output {
 
 #[test]
 fn passes_on_a_serving_service_given_by_flag_or_by_variable() {
-    let service = Service::start();
+    let service = ServeProcess::start(&[]);
     let by_flag = health(&["--addr", &service.addr]);
     assert!(by_flag.status.success(), "{by_flag:?}");
 

@@ -5,6 +5,8 @@ mod concurrency;
 mod dashboard;
 mod endpoints;
 mod errors;
+#[path = "../common/process.rs"]
+mod process;
 mod safety;
 mod shutdown;
 mod threads;

@@ -1,6 +1,7 @@
 //! The real binary: SIGTERM finishes the plan in flight, refuses new work, exits 0.
 
-use crate::util::{ServeProcess, endless_request};
+use crate::process::ServeProcess;
+use crate::util::endless_request;
 use std::process::Command;
 use std::time::Duration;
 

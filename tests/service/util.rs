@@ -1,12 +1,9 @@
-//! Helpers: start a server on 127.0.0.1:0 with a given configuration, in this process or as
-//! the real binary, and request bodies.
+//! Helpers: start a server on 127.0.0.1:0 with a given configuration, and request bodies.
 
 use panda_planner::config::ServeConfig;
 use panda_planner::http::{AppState, serve};
 use serde_json::{Value, json};
-use std::io::{BufRead, BufReader};
 use std::net::SocketAddr;
-use std::process::{Child, Command, ExitStatus, Stdio};
 use tokio::net::TcpListener;
 use tokio::sync::oneshot;
 use tokio::task::JoinHandle;
@@ -17,58 +14,6 @@ pub const MAP3_GOAL: [f64; 7] = [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707];
 /// A configuration inside the Panda's limits in which the hand is inside Franka's
 /// self-collision capsule of link 1 (by 6 cm even without the margin) (the same one as `tests/common`).
 pub const SELF_COLLIDING: [f64; 7] = [-0.083, -1.557, 2.457, -2.755, 1.098, 1.039, 1.764];
-
-/// The real `panda-planner serve` binary on an ephemeral loopback port, with info logs.
-pub struct ServeProcess {
-    pub child: Child,
-    pub addr: String,
-    logs: Option<std::thread::JoinHandle<Vec<String>>>,
-}
-
-impl ServeProcess {
-    /// Starts the binary with `args` after `serve --addr 127.0.0.1:0` and waits until it
-    /// logs the address it listens on.
-    pub fn start(args: &[&str]) -> Self {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_panda-planner"))
-            .args(["serve", "--addr", "127.0.0.1:0"])
-            .args(args)
-            .env("PANDA_PLANNER_LOG", "info")
-            .stderr(Stdio::piped())
-            .stdout(Stdio::null())
-            .spawn()
-            .expect("start panda-planner");
-        let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
-        let addr = loop {
-            let line = lines
-                .next()
-                .expect("the server logs before exiting")
-                .unwrap();
-            if let Some(rest) = line.split("listening on ").nth(1) {
-                break rest.split_whitespace().next().unwrap().to_string();
-            }
-        };
-        let logs = std::thread::spawn(move || lines.map_while(Result::ok).collect());
-        ServeProcess {
-            child,
-            addr,
-            logs: Some(logs),
-        }
-    }
-
-    /// Waits for the process to exit: its status and the log lines after the address.
-    pub fn wait(mut self) -> (ExitStatus, String) {
-        let status = self.child.wait().unwrap();
-        let logs = self.logs.take().unwrap().join().unwrap().join("\n");
-        (status, logs)
-    }
-}
-
-impl Drop for ServeProcess {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
 
 /// A service running in this process on an ephemeral port.
 pub struct TestServer {
