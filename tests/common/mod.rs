@@ -4,7 +4,6 @@
 #![allow(dead_code)] // each test crate uses its own subset
 
 pub mod detours;
-pub mod process;
 pub mod service;
 
 use panda_planner::api::trajectory::TrajectoryReport;
