@@ -12,7 +12,8 @@
 //! client over the in-process median, the throughput ratio of two workers to one at 16
 //! clients, and beside them what bounds those two figures on the machine at hand: the fixed
 //! cost of a loopback HTTP round trip, the cost of waking a thread that slept through a
-//! plan, and the throughput ratio of two planning threads to one with no HTTP at all.
+//! plan, the share of one in-process thread's rate that one saturated worker reaches, and
+//! the throughput ratio of two planning threads to one with no HTTP at all.
 
 use panda_planner::api::{PlanJob, RequestLimits, parse_plan_request, run_plan};
 use panda_planner::core::planner::Termination;
@@ -215,6 +216,7 @@ fn main() {
     let mut sparse_bytes = 0;
     let mut scalings = Vec::new();
     let mut ceilings = Vec::new();
+    let mut saturated_shares = Vec::new();
     let mut wake_ups = Vec::new();
     let mut cells: Vec<Cell> = (0..WORKERS.len() * CLIENTS.len())
         .map(|_| Cell::default())
@@ -224,7 +226,8 @@ fn main() {
         let (seconds, bytes) = in_process(&job);
         body_bytes = bytes;
         in_process_medians.push(seconds);
-        ceilings.push(in_process_throughput(&job, 2) / in_process_throughput(&job, 1));
+        let one_thread = in_process_throughput(&job, 1);
+        ceilings.push(in_process_throughput(&job, 2) / one_thread);
         wake_ups.push(wake_up_seconds(Duration::from_secs_f64(seconds)));
         let (sparse_seconds, bytes) = in_process(&sparse_job);
         sparse_bytes = bytes;
@@ -245,6 +248,9 @@ fn main() {
                 }
                 if clients == 16 {
                     at_16[w] = run.plans_per_second;
+                    if w == 0 {
+                        saturated_shares.push(run.plans_per_second / one_thread);
+                    }
                 }
                 let cell = &mut cells[w * CLIENTS.len() + c];
                 cell.plans_per_second.push(run.plans_per_second);
@@ -299,6 +305,10 @@ fn main() {
     let [mid, low, high] = spread(&scalings, 1.0);
     println!(
         "two workers / one worker at 16 clients: {mid:.2}× (rounds {low:.2}× .. {high:.2}×; target ≥ 1.7×)"
+    );
+    let [mid, low, high] = spread(&saturated_shares, 100.0);
+    println!(
+        "one worker at 16 clients / one planning thread in-process: {mid:.1}% of the rate (rounds {low:.1}% .. {high:.1}%)"
     );
     let [mid, low, high] = spread(&ceilings, 1.0);
     println!(
