@@ -54,6 +54,13 @@ fn spread(values: &[f64], scale: f64) -> [f64; 3] {
     [median(values), sorted[0], sorted[sorted.len() - 1]].map(|v| v * scale)
 }
 
+/// What a planning worker does for one request: `run_plan` (with the service's default
+/// 1000 path rows), then the JSON body. Returns the plan's status and the body.
+fn plan_and_serialize(job: &PlanJob) -> (&'static str, Vec<u8>) {
+    let response = run_plan(job, &Termination::with_timeout(job.timeout), 1000);
+    (response.status, serde_json::to_vec(&response).unwrap())
+}
+
 /// Median seconds of `run_plan` plus serialising the response, on this thread, and the
 /// body's size in bytes.
 fn in_process(job: &PlanJob) -> (f64, usize) {
@@ -61,9 +68,9 @@ fn in_process(job: &PlanJob) -> (f64, usize) {
     let seconds: Vec<f64> = (0..IN_PROCESS_PLANS)
         .map(|_| {
             let started = Instant::now();
-            let response = run_plan(job, &Termination::with_timeout(job.timeout), 1000);
-            assert_eq!(response.status, "reached");
-            bytes = std::hint::black_box(serde_json::to_vec(&response).unwrap()).len();
+            let (status, body) = plan_and_serialize(job);
+            assert_eq!(status, "reached");
+            bytes = std::hint::black_box(body).len();
             started.elapsed().as_secs_f64()
         })
         .collect();
@@ -80,8 +87,7 @@ fn in_process_throughput(job: &PlanJob, threads: usize) -> f64 {
                 scope.spawn(|| {
                     let mut plans = 0;
                     while started.elapsed() < RUN_FOR {
-                        let response = run_plan(job, &Termination::with_timeout(job.timeout), 1000);
-                        std::hint::black_box(serde_json::to_vec(&response).unwrap());
+                        std::hint::black_box(plan_and_serialize(job));
                         plans += 1;
                     }
                     plans
