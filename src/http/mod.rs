@@ -75,8 +75,9 @@ pub async fn shutdown_signal() {
 /// Runs the service from a configuration until SIGTERM or Ctrl-C.
 pub fn serve_blocking(config: ServeConfig) -> Result<(), String> {
     crate::telemetry::init(config.log_format, &config.log)?;
+    let async_threads = config.async_thread_count();
     let runtime = tokio::runtime::Builder::new_multi_thread()
-        .worker_threads(config.async_thread_count())
+        .worker_threads(async_threads)
         .enable_all()
         .build()
         .map_err(|e| format!("cannot start the async runtime: {e}"))?;
@@ -89,7 +90,7 @@ pub fn serve_blocking(config: ServeConfig) -> Result<(), String> {
         tracing::info!(
             %addr,
             workers = state.pool.workers(),
-            async_threads = config.async_thread_count(),
+            async_threads,
             "listening on {addr}"
         );
         serve(listener, state, shutdown_signal())
