@@ -8,15 +8,17 @@
 #   web/dist/vendor/<package>@<version>/      the files the page loads from three,
 #                                             urdf-loader and uplot (npm ci, web/package-lock.json)
 #   web/dist/robot/example-robot-data@<v>/    the Panda URDF and collision meshes of PyPI's
-#                                             example-robot-data (Apache-2.0 panda_description)
+#                                             example-robot-data (Apache-2.0 panda_description),
+#                                             pinned with its hash in web/robot-requirements.txt
 #
 # Every file gets a .gz twin, and a .br twin when Debian's brotli is installed (this script
-# installs it, and node/npm, when missing). Nothing here is committed: web/dist and
+# installs it, and node/npm and pip, when missing). Nothing here is committed: web/dist and
 # web/node_modules are ignored by git.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-EXAMPLE_ROBOT_DATA_VERSION=6.0.0
+robot_requirements=web/robot-requirements.txt
+EXAMPLE_ROBOT_DATA_VERSION="$(sed -n 's/^example-robot-data==\([^ ]*\) .*/\1/p' "$robot_requirements")"
 dest=web/dist
 panda=robots/panda_description
 
@@ -26,6 +28,7 @@ apt_install() {
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "$@" >/dev/null
 }
 command -v npm >/dev/null 2>&1 || apt_install nodejs npm
+python3 -m pip --version >/dev/null 2>&1 || apt_install python3-pip
 command -v brotli >/dev/null 2>&1 || apt_install brotli ||
   echo "dashboard-assets: brotli is not available; serving gzip only" >&2
 
@@ -85,8 +88,8 @@ put "$modules/uplot/dist/uPlot.min.css" "vendor/$uplot/dist/uPlot.min.css"
 robot_dir="$dest/robot/$robot"
 if [ ! -f "$robot_dir/$panda/urdf/panda.urdf" ]; then
   wheel_dir="$(mktemp -d)"
-  python3 -m pip download --quiet --disable-pip-version-check --no-deps \
-    "example-robot-data==$EXAMPLE_ROBOT_DATA_VERSION" -d "$wheel_dir"
+  python3 -m pip download --quiet --disable-pip-version-check --no-deps --require-hashes \
+    -r "$robot_requirements" -d "$wheel_dir"
   python3 - "$wheel_dir" "$robot_dir" "$panda" <<'EOF'
 import pathlib, sys, zipfile
 wheel_dir, robot_dir, panda = sys.argv[1:]

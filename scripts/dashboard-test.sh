@@ -5,6 +5,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/dashboard-assets.sh
+# playwright-core (web/package-lock.json) runs on Node.js 20 or newer; Debian bookworm's own
+# nodejs is 18, so a machine that has only that one is told so instead of failing obscurely.
+node -e 'process.exit(Number(process.versions.node.split(".")[0]) >= 20 ? 0 : 1)' || {
+  echo "dashboard-test: the page test needs Node.js 20 or newer (playwright-core); found $(node --version)" >&2
+  exit 1
+}
 cargo build --release --bin panda-planner
 export PANDA_PLANNER_BIN="${PANDA_PLANNER_BIN:-$PWD/target/release/panda-planner}"
 export CHROMIUM="${CHROMIUM:-/usr/bin/chromium}"

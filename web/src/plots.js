@@ -7,12 +7,17 @@ import uPlot from 'uplot';
 export const JOINT_COLORS = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2'];
 const HEIGHT = 210;
 
-/** Dashed horizontal lines at fixed values: `[{value, color}]`. */
+/**
+ * Dashed horizontal lines at fixed values: `[{value, color}]`. The values last drawn are
+ * listed in the chart's `data-guides` attribute, so that a reader of the page (its test)
+ * can tell which limits are on the canvas.
+ */
 function guides(lines) {
   return {
     hooks: {
       draw: [(u) => {
         const { ctx, bbox } = u;
+        const drawn = [];
         ctx.save();
         ctx.lineWidth = devicePixelRatio;
         ctx.setLineDash([6 * devicePixelRatio, 4 * devicePixelRatio]);
@@ -24,8 +29,10 @@ function guides(lines) {
           ctx.moveTo(bbox.left, y);
           ctx.lineTo(bbox.left + bbox.width, y);
           ctx.stroke();
+          drawn.push(value);
         }
         ctx.restore();
+        u.root.dataset.guides = JSON.stringify(drawn);
       }],
     },
   };

@@ -5,6 +5,7 @@
 // and traces, then plans an invalid goal and checks that the problem is shown inline,
 // drives the sliders and the other map inputs (pasted, uploaded, JSON boxes), and last
 // plans a pair the field cannot finish, which plays its path rows with no trajectory.
+// Any request that leaves the service fails the test (the page works with no internet).
 // Run by scripts/dashboard-test.sh (PANDA_PLANNER_BIN, CHROMIUM, DASHBOARD_SCREENSHOT).
 
 import assert from 'node:assert/strict';
@@ -79,11 +80,19 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
     page.on('console', (message) => { if (message.type() === 'error') consoleErrors.push(message.text()); });
     page.on('pageerror', (error) => consoleErrors.push(`page error: ${error.message}`));
     const network = await recordNetwork(page);
+    // The page must work with no internet: any request leaving the service is refused and
+    // remembered.
+    const outside = [];
+    await page.route((requested) => requested.origin !== url, (route) => {
+      outside.push(route.request().url());
+      return route.abort('internetdisconnected');
+    });
 
     // The page and everything it loads: weight, compression, cache policy.
     await page.goto(`${url}/`);
     await page.waitForFunction(() => document.getElementById('load-state').textContent.startsWith('ready'), null, { timeout: 30_000 });
     await page.waitForLoadState('networkidle');
+    assert.deepEqual(outside, [], 'the page asks for nothing outside the service');
     const loaded = [...network.values()];
     const pageBytes = loaded.reduce((sum, r) => sum + r.bytes, 0);
     console.log(`page load: ${loaded.length} responses, ${pageBytes} bytes over the wire (budget ${PAGE_BUDGET_BYTES})`);
@@ -158,6 +167,12 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
     }
     assert.equal(await page.locator('#plot-positions .u-legend .u-series').count(), 8);
     assert.equal(await page.locator('#plot-velocities .u-legend .u-series').count(), 8);
+    // Each joint's limits are drawn: both position bounds, and ± the velocity limit.
+    const drawnGuides = async (id) => JSON.parse(await page.getAttribute(`#${id} .uplot`, 'data-guides')).sort((a, b) => a - b);
+    const limits = robot.joint_limits;
+    const byValue = (a, b) => a - b;
+    assert.deepEqual(await drawnGuides('plot-positions'), [...limits.lower, ...limits.upper].sort(byValue));
+    assert.deepEqual(await drawnGuides('plot-velocities'), limits.velocity.flatMap((v) => [v, -v]).sort(byValue));
     assert.equal(plan.path_distance_to_goal.length, plan.path.length);
     assert.equal(plan.path_clearance.length, plan.path.length);
 
@@ -234,6 +249,7 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
     const rows = failed.path.length;
     assert.equal(await page.textContent('#clock'), `${((rows - 1) * 0.01).toFixed(2)} / ${((rows - 1) * 0.01).toFixed(2)} s`);
     assert.equal(consoleErrors.length, 1, 'no new console errors');
+    assert.deepEqual(outside, [], 'the page asked for nothing outside the service while planning');
   } finally {
     await browser.close();
     await stopService(child);
