@@ -1,19 +1,26 @@
 //! Self-collision and the floor in the core, for real: Franka's link frames agree with the
-//! course's kinematics; a self-colliding start or goal is refused naming both links; the
+//! course's kinematics; a self-colliding start or goal is refused naming both links (the
+//! hand folded onto link 5 among them); no unchecked link pair overlaps where the checked
+//! ones accept, but the one the pair list names; the
 //! motion check never passes through a self-collision; ordinary poses and the course pairs
 //! are accepted; the floor is refused at start and goal, naming the link, and planned around.
 
 mod common;
 
 use common::SELF_COLLIDING;
-use panda_planner::core::collision::self_capsules::SELF_COLLISION_MARGIN;
+use panda_planner::core::collision::segment_segment::segment_segment_distance;
+use panda_planner::core::collision::self_capsules::{
+    SELF_CAPSULES, SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS,
+};
 use panda_planner::core::collision::{LinkModel, self_clearance};
 use panda_planner::core::planner::apf::ApfParams;
 use panda_planner::core::planner::rrt::{RrtConnect, RrtParams};
 use panda_planner::core::planner::{
     Hazard, PlanningProblem, ProblemError, Status, Termination, ValidityChecker,
 };
-use panda_planner::core::robot::link_frames::{HAND, link_frames};
+use panda_planner::core::robot::link_frames::{
+    FRANKA_LINK_COUNT, FRANKA_LINK_NAMES, HAND, LinkFrames, link_frames,
+};
 use panda_planner::core::robot::{DOF, JointVector, RobotProfile, forward_kinematics};
 use panda_planner::core::scene::{COURSE_PAIRS, Floor, Scene, builtin_map};
 use rand::{RngExt, SeedableRng};
@@ -125,6 +132,80 @@ fn a_self_colliding_start_or_goal_is_refused_naming_both_links() {
             "{message}"
         );
     }
+}
+
+/// The bare distance (no margin: the robot's own model) between links `a` and `b`.
+fn bare_pair_distance(frames: &LinkFrames, a: usize, b: usize) -> f64 {
+    let mut nearest = f64::INFINITY;
+    for ca in SELF_CAPSULES.iter().filter(|c| c.link == a) {
+        for cb in SELF_CAPSULES.iter().filter(|c| c.link == b) {
+            let axis_distance = segment_segment_distance(
+                &frames.to_base(a, &ca.a),
+                &frames.to_base(a, &ca.b),
+                &frames.to_base(b, &cb.a),
+                &frames.to_base(b, &cb.b),
+            );
+            nearest = nearest.min(axis_distance - ca.radius - cb.radius);
+        }
+    }
+    nearest
+}
+
+#[test]
+fn no_unchecked_link_pair_overlaps_in_an_accepted_configuration_but_link1_and_link3() {
+    // The pair list's claim (self_capsules.rs): in every configuration the checked pairs
+    // accept, no other non-adjacent pair's bare capsules overlap, except link1 against
+    // link3, whose capsules both wrap the joint-2 housing.
+    let mut link1_link3_overlaps = 0;
+    for profile in [RobotProfile::panda(), RobotProfile::fr3()] {
+        let limits = &profile.limits;
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        for _ in 0..20_000 {
+            let q =
+                JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]));
+            if self_clearance(&q, SELF_COLLISION_MARGIN).distance <= 0.0 {
+                continue;
+            }
+            let frames = link_frames(&q);
+            for a in 0..FRANKA_LINK_COUNT {
+                for b in a + 2..FRANKA_LINK_COUNT {
+                    if SELF_COLLISION_PAIRS.contains(&(a, b)) {
+                        continue;
+                    }
+                    let distance = bare_pair_distance(&frames, a, b);
+                    if (a, b) == (1, 3) {
+                        link1_link3_overlaps += usize::from(distance <= 0.0);
+                        continue;
+                    }
+                    assert!(
+                        distance > 0.0,
+                        "{}: unchecked {} and {} overlap by {:.4} m at {q:?}",
+                        profile.name,
+                        FRANKA_LINK_NAMES[a],
+                        FRANKA_LINK_NAMES[b],
+                        -distance
+                    );
+                }
+            }
+        }
+    }
+    // The one exception is real, which is why the claim names it.
+    assert!(link1_link3_overlaps > 0);
+}
+
+#[test]
+fn the_hand_folded_onto_link5_is_refused_naming_both() {
+    // Joint 6 just above the Panda's lower limit: Franka's MoveIt pairs accept this pose,
+    // yet the hand's bare capsule overlaps link 5's by about 4 cm.
+    let folded = JointVector::from([2.037, 1.022, 0.356, -2.505, 2.456, -0.015, -1.034]);
+    assert!(bare_pair_distance(&link_frames(&folded), 5, HAND) < -0.03);
+    let err = problem(Scene::default(), JointVector::from(READY), folded).unwrap_err();
+    assert!(
+        err.to_string().starts_with(
+            "goal is in self-collision: Franka's capsules of link5 and hand overlap by "
+        ),
+        "{err}"
+    );
 }
 
 #[test]

@@ -196,7 +196,7 @@ async fn robot_reports_every_profile_and_the_self_collision_model() {
     assert_eq!(robot["self_collision"]["margin"], 0.03);
     assert_eq!(
         robot["self_collision"]["pairs"].as_array().unwrap().len(),
-        14
+        15
     );
     let fr3: Value = server
         .get("/v1/robot?profile=fr3")

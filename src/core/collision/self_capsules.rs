@@ -13,8 +13,15 @@
 //! - **Pairs**: Franka's MoveIt configuration (moveit/panda_moveit_config,
 //!   `config/arm.xacro` and `config/hand.xacro` @ 1881101) checks the `_sc` capsules of
 //!   links 0, 1 and 2 against links 5, 6 and 7, link 3 against link 7, and the hand against
-//!   links 0 to 3; every other pair is disabled (adjacent links, and pairs the kinematics
-//!   keep apart). Those are the [`SELF_COLLISION_PAIRS`].
+//!   links 0 to 3, and disables every other pair (adjacent links, and pairs it takes the
+//!   kinematics to keep apart). The [`SELF_COLLISION_PAIRS`] are those and one more, link 5
+//!   against the hand: with joint 6 near the Panda's lower limit the hand folds onto link 5,
+//!   and their bare capsules (the robot's own model, no margin) overlap by up to 4 cm in
+//!   about 3 % of the configurations inside the Panda's limits, so the kinematics do not
+//!   keep that pair apart. Of the other non-adjacent pairs only link 1 against link 3
+//!   overlaps: both capsules wrap the joint-2 housing, so their bare capsules overlap in a
+//!   quarter of all configurations, which the arm reaches without a reflex; it stays
+//!   unchecked. `tests/self_collision.rs` samples both profiles' ranges for these claims.
 //! - **Margin**: [`SELF_COLLISION_MARGIN`] = 0.03 m is added to every capsule's radius, the
 //!   `safety_distance` `franka_robot.xacro` passes to both macros. The robot's internal
 //!   model is the capsules without it, so a configuration accepted here keeps every checked
@@ -29,7 +36,7 @@ pub const SELF_COLLISION_MARGIN: f64 = 0.03;
 
 /// The checked link pairs (indices into [`crate::core::robot::link_frames::FRANKA_LINK_NAMES`]),
 /// the base-side link first.
-pub const SELF_COLLISION_PAIRS: [(usize, usize); 14] = [
+pub const SELF_COLLISION_PAIRS: [(usize, usize); 15] = [
     (0, 5),
     (0, 6),
     (0, 7),
@@ -44,6 +51,7 @@ pub const SELF_COLLISION_PAIRS: [(usize, usize); 14] = [
     (1, HAND),
     (2, HAND),
     (3, HAND),
+    (5, HAND),
 ];
 
 /// One capsule fixed in a Franka link: the axis from `a` to `b` in the link's frame, and its
