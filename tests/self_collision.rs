@@ -151,6 +151,13 @@ fn bare_pair_distance(frames: &LinkFrames, a: usize, b: usize) -> f64 {
     nearest
 }
 
+/// Link pairs at least two apart in the chain that [`SELF_COLLISION_PAIRS`] leaves out.
+fn unchecked_non_adjacent_pairs() -> impl Iterator<Item = (usize, usize)> {
+    (0..FRANKA_LINK_COUNT)
+        .flat_map(|a| (a + 2..FRANKA_LINK_COUNT).map(move |b| (a, b)))
+        .filter(|pair| !SELF_COLLISION_PAIRS.contains(pair))
+}
+
 #[test]
 fn no_unchecked_link_pair_overlaps_in_an_accepted_configuration_but_link1_and_link3() {
     // The pair list's claim (self_capsules.rs): in every configuration the checked pairs
@@ -167,25 +174,20 @@ fn no_unchecked_link_pair_overlaps_in_an_accepted_configuration_but_link1_and_li
                 continue;
             }
             let frames = link_frames(&q);
-            for a in 0..FRANKA_LINK_COUNT {
-                for b in a + 2..FRANKA_LINK_COUNT {
-                    if SELF_COLLISION_PAIRS.contains(&(a, b)) {
-                        continue;
-                    }
-                    let distance = bare_pair_distance(&frames, a, b);
-                    if (a, b) == (1, 3) {
-                        link1_link3_overlaps += usize::from(distance <= 0.0);
-                        continue;
-                    }
-                    assert!(
-                        distance > 0.0,
-                        "{}: unchecked {} and {} overlap by {:.4} m at {q:?}",
-                        profile.name,
-                        FRANKA_LINK_NAMES[a],
-                        FRANKA_LINK_NAMES[b],
-                        -distance
-                    );
+            for (a, b) in unchecked_non_adjacent_pairs() {
+                let distance = bare_pair_distance(&frames, a, b);
+                if (a, b) == (1, 3) {
+                    link1_link3_overlaps += usize::from(distance <= 0.0);
+                    continue;
                 }
+                assert!(
+                    distance > 0.0,
+                    "{}: unchecked {} and {} overlap by {:.4} m at {q:?}",
+                    profile.name,
+                    FRANKA_LINK_NAMES[a],
+                    FRANKA_LINK_NAMES[b],
+                    -distance
+                );
             }
         }
     }

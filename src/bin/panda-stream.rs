@@ -91,7 +91,8 @@ struct Args {
     robot: Option<String>,
     /// The robot's profile, panda or fr3: the limits enforced, and the only profile a plan
     /// may be made for. The simulator defaults to panda; with --backend franka the operator
-    /// must say which arm is connected (the FCI does not).
+    /// must say which arm is connected, and the connection is refused when the robot's FCI
+    /// version says it is the other one.
     #[arg(long, env = "PANDA_STREAM_PROFILE", value_parser = profile,
           required_if_eq("backend", "franka"))]
     profile: Option<RobotProfile>,

@@ -13,10 +13,11 @@
 //! connected.
 
 use super::timing::TimingRecorder;
-use super::{ArmReading, Backend, BackendError, Command, Cycle, MotionRun};
+use super::{ArmReading, Backend, BackendError, Command, Cycle, MotionRun, confirm_profile};
 use crate::core::robot::{JointVector, RobotProfile};
 use franka::{
-    ControllerMode, FrankaError, JointPositions, MAX_CUTOFF_FREQUENCY, RealtimeConfig, Robot,
+    ControllerMode, FciVersion, FrankaError, JointPositions, MAX_CUTOFF_FREQUENCY, RealtimeConfig,
+    Robot,
 };
 use std::time::Instant;
 
@@ -44,9 +45,10 @@ fn backend_error(error: FrankaError) -> BackendError {
 
 impl FrankaBackend {
     /// Connects to the robot at `address`, which the operator declares to be a `profile`
-    /// robot (the FCI does not say which arm answers). With `realtime` the connection
-    /// requires a realtime kernel and the permission to use realtime scheduling, as libfranka
-    /// does by default.
+    /// robot, and refuses the connection when the robot says otherwise: the FCI protocol
+    /// version it negotiates names the arm (5: the Panda, 10: the FR3). With `realtime` the
+    /// connection requires a realtime kernel and the permission to use realtime scheduling,
+    /// as libfranka does by default.
     pub fn connect(
         address: &str,
         realtime: bool,
@@ -63,6 +65,11 @@ impl FrankaBackend {
             )),
             other => backend_error(other),
         })?;
+        let (reported, reported_by) = match robot.fci_version() {
+            FciVersion::V5 => ("panda", "FCI protocol version 5 (a Panda)"),
+            FciVersion::V10 => ("fr3", "FCI protocol version 10 (an FR3)"),
+        };
+        confirm_profile(&profile, reported, reported_by)?;
         robot
             .set_collision_behavior(
                 [20.0; 7], [20.0; 7], [10.0; 7], [10.0; 7], [20.0; 6], [20.0; 6], [10.0; 6],

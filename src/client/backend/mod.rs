@@ -54,9 +54,37 @@ pub enum BackendError {
     /// The robot could not be reached or the connection dropped.
     #[error("connection to the robot: {0}")]
     Connection(String),
+    /// The connected robot says it is another arm than the operator declared.
+    #[error(
+        "the robot reports {reported_by}, not the {declared} profile given; stream with --profile {reported}"
+    )]
+    OtherProfile {
+        declared: &'static str,
+        reported: &'static str,
+        /// What the robot said, e.g. `FCI protocol version 10 (an FR3)`.
+        reported_by: &'static str,
+    },
     /// Anything else the robot library reported.
     #[error("robot: {0}")]
     Other(String),
+}
+
+/// Accepts the operator's `declared` profile only if it is the `reported` one the robot
+/// identified itself as (`reported_by` says how).
+pub fn confirm_profile(
+    declared: &RobotProfile,
+    reported: &'static str,
+    reported_by: &'static str,
+) -> Result<(), BackendError> {
+    if declared.name == reported {
+        Ok(())
+    } else {
+        Err(BackendError::OtherProfile {
+            declared: declared.name,
+            reported,
+            reported_by,
+        })
+    }
 }
 
 /// How a motion went: the loop's timing, and whether the robot accepted every command.
@@ -72,8 +100,8 @@ pub trait Backend {
     fn name(&self) -> &'static str;
 
     /// The robot profile the connected robot is (the simulator's configured one; for the
-    /// real robot, the one the operator declared): its limits are the ones enforced, and a
-    /// plan made for another profile is refused.
+    /// real robot, the one the operator declared and the robot confirmed): its limits are the
+    /// ones enforced, and a plan made for another profile is refused.
     fn profile(&self) -> &RobotProfile;
 
     /// Reads the arm's state without moving it.
@@ -81,4 +109,27 @@ pub trait Backend {
 
     /// Runs one motion in the robot's 1 kHz loop, asking `controller` for each command.
     fn run(&mut self, controller: &mut dyn FnMut(&Cycle) -> Command) -> MotionRun;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_declared_profile_is_confirmed_only_by_the_same_robot() {
+        assert_eq!(
+            confirm_profile(&RobotProfile::panda(), "panda", "FCI protocol version 5"),
+            Ok(())
+        );
+        let refused = confirm_profile(
+            &RobotProfile::panda(),
+            "fr3",
+            "FCI protocol version 10 (an FR3)",
+        )
+        .unwrap_err();
+        assert_eq!(
+            refused.to_string(),
+            "the robot reports FCI protocol version 10 (an FR3), not the panda profile given; stream with --profile fr3"
+        );
+    }
 }
