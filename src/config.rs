@@ -63,7 +63,7 @@ pub struct ServeConfig {
     #[arg(long, env = "PANDA_PLANNER_LOG", default_value = "info")]
     pub log: String,
     /// A floor for every plan that does not set `floor` itself: its height in metres (0 to
-    /// 0.3; the course's is 0.05). No floor unless set.
+    /// 0.14; the course's is 0.05). No floor unless set.
     #[arg(long, env = "PANDA_PLANNER_FLOOR", value_parser = floor_height)]
     pub floor: Option<Floor>,
     /// The dashboard's installed files (`scripts/dashboard-assets.sh` fills it), served at

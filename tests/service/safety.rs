@@ -58,12 +58,12 @@ async fn bad_profiles_and_floors_are_refused_naming_the_field_and_rule() {
         (
             with("floor", json!({"height": -0.1})),
             422,
-            "floor.height: floor height -0.1 m: must be a finite number >= 0 and <= 0.3",
+            "floor.height: floor height -0.1 m: must be a finite number >= 0 and <= 0.14",
         ),
         (
             with("floor", json!({"height": 2.0})),
             422,
-            "floor.height: floor height 2 m: must be a finite number >= 0 and <= 0.3",
+            "floor.height: floor height 2 m: must be a finite number >= 0 and <= 0.14",
         ),
         (
             with("floor", json!("yes")),

@@ -11,8 +11,10 @@ use thiserror::Error;
 /// The course's floor height, metres: what `"floor": true` means.
 pub const DEFAULT_FLOOR_HEIGHT: f64 = 0.05;
 
-/// The highest floor accepted, metres (the shoulder is at 0.333 m).
-pub const MAX_FLOOR_HEIGHT: f64 = 0.3;
+/// The highest floor accepted, metres: just below the lowest control point, the base
+/// column's fixed `joint1` at 0.141 m, so that no control point is ever below an accepted
+/// floor.
+pub const MAX_FLOOR_HEIGHT: f64 = 0.14;
 
 /// A floor height outside its range.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
@@ -55,12 +57,22 @@ mod tests {
     fn heights_out_of_range_are_refused_naming_the_rule() {
         assert_eq!(Floor::new(0.05).unwrap(), Floor::COURSE);
         assert_eq!(Floor::new(0.0).unwrap().height(), 0.0);
-        for height in [-0.01, 0.31, f64::NAN, f64::INFINITY] {
+        assert_eq!(Floor::new(MAX_FLOOR_HEIGHT).unwrap().height(), 0.14);
+        for height in [-0.01, 0.15, 0.3, f64::NAN, f64::INFINITY] {
             let err = Floor::new(height).unwrap_err();
             assert!(
                 err.to_string().contains("must be a finite number >= 0"),
                 "{err}"
             );
+        }
+    }
+
+    #[test]
+    fn the_highest_floor_is_below_the_base_columns_fixed_control_point() {
+        use crate::core::robot::{JointVector, forward_kinematics};
+        for q in [JointVector::zeros(), JointVector::from_element(1.0)] {
+            let base = forward_kinematics(&q).points[0];
+            assert!(base.z > MAX_FLOOR_HEIGHT, "joint1 at {base:?}");
         }
     }
 }
