@@ -175,6 +175,21 @@ fn a_trajectory_through_a_box_fails_at_the_first_sample_in_contact() {
             .to_string()
             .contains(&format!("sample {}", failure.sample))
     );
+    // The check runs on after the failure: the deepest contact is later, inside the plate,
+    // and it is the smallest clearance over every sample.
+    let deepest = (0..check.samples)
+        .map(|k| {
+            let q = trajectory.at(k as f64 * CONTROL_PERIOD).position;
+            (checker.check_state(&q).clearance.unwrap().distance, k)
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap();
+    let reported = check.min_clearance.unwrap();
+    assert_eq!((reported.value.distance, reported.sample), deepest);
+    assert!(
+        reported.sample > failure.sample,
+        "{deepest:?} after {failure}"
+    );
 }
 
 #[test]

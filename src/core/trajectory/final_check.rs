@@ -10,9 +10,10 @@
 //! ranges. Velocity, acceleration and jerk are the robot's own estimates: backward
 //! differences of the positions at 1 ms, with the robot holding the first sample before the
 //! motion and the last one after it (three cycles each, enough for the jerk of the hold to
-//! show). The first sample that breaks a rule ends the check and is reported with its index,
-//! time, the rule and by how much. The check also keeps the smallest clearance from a box,
-//! from the floor and between the self-collision capsules over every sample.
+//! show). The first sample that breaks a rule is reported with its index, time, the rule
+//! and by how much. The check also keeps the smallest clearance from a box, from the floor
+//! and between the self-collision capsules over every sample, so it runs to the end even
+//! after a failure: the closest pairs it reports are those of the whole trajectory.
 //!
 //! The planner's checks and the time law make a failure impossible by construction (the arm
 //! moves only on motion-checked segments, under limits with Franka's margins below the
@@ -271,11 +272,10 @@ pub fn final_check(
                 c.distance
             });
             if let Some(contact) = state.contact() {
-                check.failure = Some(Failure {
+                check.failure.get_or_insert(Failure {
                     sample,
                     violation: Violation::Collision(contact),
                 });
-                return check;
             }
         }
         let velocity = (q - previous) / CONTROL_PERIOD;
@@ -287,8 +287,7 @@ pub fn final_check(
             (Quantity::Jerk, jerk),
         ];
         if let Some(violation) = limit_violation(&q, derivatives, limits) {
-            check.failure = Some(Failure { sample, violation });
-            return check;
+            check.failure.get_or_insert(Failure { sample, violation });
         }
         previous = q;
         previous_velocity = velocity;
