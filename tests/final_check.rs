@@ -21,17 +21,24 @@ fn random_in(limits: &panda_planner::core::robot::JointLimits, rng: &mut ChaCha8
     std::array::from_fn(|j| rng.random_range(limits.lower[j]..=limits.upper[j]))
 }
 
-/// A request body on a map (a built-in name or inline boxes).
-fn request(
+/// A request body on a map (a built-in name or inline boxes) for one planner.
+struct Round<'a> {
     map: Value,
     start: [f64; 7],
     goal: [f64; 7],
     seed: u64,
-    robot: &str,
+    planner: &'a str,
+    robot: &'a str,
     floor: bool,
-) -> Value {
-    json!({"map": map, "start": start, "goal": goal, "seed": seed, "robot": robot,
-           "floor": floor, "sample_period": 0.01, "timeout_ms": 2000})
+    sample_period: f64,
+}
+
+impl Round<'_> {
+    fn request(&self) -> Value {
+        json!({"map": self.map, "start": self.start, "goal": self.goal, "seed": self.seed,
+               "planner": self.planner, "robot": self.robot, "floor": self.floor,
+               "sample_period": self.sample_period, "timeout_ms": 2000})
+    }
 }
 
 /// Boxes in a shell around the arm, like the planners' benchmark.
@@ -54,7 +61,9 @@ fn generated_boxes(rng: &mut ChaCha8Rng, count: usize) -> Value {
 
 /// Checks a reached response's trajectory independently of the final check: every 1 ms
 /// sample inside the profile's limits by the robot's backward differences, and free of
-/// boxes, the floor and self-collision by the plan's own checker.
+/// boxes, the floor and self-collision by the plan's own checker. The samples are the
+/// returned waypoints timed again at 1 ms and, when the response is sampled at 1 ms (what
+/// a robot client streams), the response's own samples too.
 fn recheck(job: &PlanJob, body: &Value, label: &str) {
     let trajectory = body["trajectory"].clone();
     let waypoints: Vec<JointVector> =
@@ -64,6 +73,7 @@ fn recheck(job: &PlanJob, body: &Value, label: &str) {
             .map(JointVector::from)
             .collect();
     let limits = &job.problem.robot.limits;
+    let checker = ValidityChecker::new(&job.problem);
     let timed = Trajectory::new(
         &waypoints,
         &MotionLimits::streaming(limits).scaled(job.trajectory.scaling),
@@ -73,60 +83,143 @@ fn recheck(job: &PlanJob, body: &Value, label: &str) {
         .map(|k| timed.at(k as f64 * CONTROL_PERIOD).position)
         .collect();
     assert_within_robot_limits(label, &positions, limits);
-    assert_every_sample_free(label, &positions, &ValidityChecker::new(&job.problem));
+    assert_every_sample_free(label, &positions, &checker);
+    if trajectory["sample_period"] == CONTROL_PERIOD {
+        let returned: Vec<JointVector> = trajectory["samples"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| serde_json::from_value::<[f64; 7]>(s["position"].clone()).unwrap())
+            .map(JointVector::from)
+            .collect();
+        assert_eq!(
+            returned[0], job.problem.start,
+            "{label}: the samples' start"
+        );
+        let label = format!("{label}, returned 1 ms samples");
+        assert_within_robot_limits(&label, &returned, limits);
+        assert_every_sample_free(&label, &returned, &checker);
+    }
+}
+
+const PLANNERS: [&str; 3] = ["apf", "rrt_connect", "auto"];
+
+/// Plans, and of them reached, per planner of [`PLANNERS`].
+#[derive(Debug, Default, Clone, Copy)]
+struct Tally {
+    plans: usize,
+    reached: usize,
+}
+
+/// Checks one response of a round: a returned trajectory belongs to a reached plan whose
+/// final check passed and passes the independent recheck; a plan that did not reach
+/// returns none; no plan fails the check. Returns whether it reached.
+fn assert_never_returned_failing(
+    job: &PlanJob,
+    response: &Value,
+    robot: &str,
+    label: &str,
+) -> bool {
+    let status = response["status"].as_str().unwrap();
+    let check = &response["diagnostics"]["final_check"];
+    assert_eq!(response["robot"], robot, "{label}");
+    assert_ne!(
+        status, "final_check_failed",
+        "{label}: {}",
+        response["message"]
+    );
+    if check["passed"] == false {
+        assert!(
+            status != "reached" && response["trajectory"].is_null(),
+            "{label}: a failing check returned as {status}"
+        );
+    }
+    if status != "reached" {
+        assert!(
+            response["trajectory"].is_null() && response["trajectory_error"].is_string(),
+            "{label}: {status} returned a trajectory"
+        );
+        return false;
+    }
+    assert_eq!(check["passed"], true, "{label}");
+    assert!(
+        !response["trajectory"].is_null(),
+        "{label}: {}",
+        response["trajectory_error"]
+    );
+    recheck(job, response, label);
+    true
 }
 
 #[test]
 fn no_returned_trajectory_fails_the_final_check() {
     let mut rng = ChaCha8Rng::seed_from_u64(8);
-    let (mut reached, mut plans) = (0, 0);
-    for round in 0..60u64 {
-        let robot = if round % 3 == 2 { "fr3" } else { "panda" };
-        let floor = round % 2 == 1;
+    let mut tallies = [Tally::default(); PLANNERS.len()];
+    let mut fine_sampled = 0;
+    // Every (planner, profile, floor) combination in turn; the maps and 1 ms sampling
+    // (every fifth round) cycle across them.
+    for round in 0..600u64 {
+        let planner = round as usize % PLANNERS.len();
+        let robot = ["panda", "fr3"][(round / 3 % 2) as usize];
+        let floor = round / 6 % 2 == 1;
+        let sample_period = if round % 5 == 4 { CONTROL_PERIOD } else { 0.01 };
         let profile = RobotProfile::from_name(robot).unwrap();
-        let map = if round % 4 == 3 {
+        let block = (round / 12) as usize;
+        let map = if block % 4 == 3 {
             generated_boxes(&mut rng, 10)
         } else {
-            json!(BUILTIN_MAPS[round as usize % BUILTIN_MAPS.len()].name)
+            json!(BUILTIN_MAPS[block % BUILTIN_MAPS.len()].name)
         };
-        let body = request(
+        let body = Round {
             map,
-            random_in(&profile.limits, &mut rng),
-            random_in(&profile.limits, &mut rng),
-            round,
+            start: random_in(&profile.limits, &mut rng),
+            goal: random_in(&profile.limits, &mut rng),
+            seed: round,
+            planner: PLANNERS[planner],
             robot,
             floor,
-        );
+            sample_period,
+        }
+        .request();
         let Ok(job) = PlanJob::from_request(
             parse_plan_request(body.to_string().as_bytes()).unwrap(),
             &RequestLimits::default(),
         ) else {
             continue;
         };
-        plans += 1;
+        tallies[planner].plans += 1;
         let response = serde_json::to_value(run_plan(
             &job,
             &Termination::with_timeout(job.timeout),
             1000,
         ))
         .unwrap();
-        let label = format!("round {round} ({robot}, floor {floor})");
-        assert_ne!(
-            response["status"], "final_check_failed",
-            "{label}: {}",
-            response["message"]
+        let label = format!(
+            "round {round} ({}, {robot}, floor {floor}, sample period {sample_period})",
+            PLANNERS[planner]
         );
-        if response["status"] == "reached" {
-            let check = &response["diagnostics"]["final_check"];
-            assert_eq!(check["passed"], true, "{label}");
-            assert_eq!(response["robot"], robot);
-            recheck(&job, &response, &label);
-            reached += 1;
+        if assert_never_returned_failing(&job, &response, robot, &label) {
+            tallies[planner].reached += 1;
+            fine_sampled += usize::from(sample_period == CONTROL_PERIOD);
         }
     }
+    // Measured (this build, seed 8): 377 plans ran of 600 rounds (the others' start or goal
+    // is refused); apf reached 24 of 149 (16 %: random pairs leave the potential field in
+    // local minima), rrt_connect 105 of 105 and auto 123 of 123; 55 reached plans were
+    // sampled at 1 ms; 5.6 s in release. The floors are half of that, or less.
+    let plans: usize = tallies.iter().map(|t| t.plans).sum();
+    assert!(plans >= 250, "{plans} plans ran: {tallies:?}");
+    for ((name, tally), percent) in PLANNERS.iter().zip(tallies).zip([8, 50, 50]) {
+        assert!(
+            tally.plans >= 50 && tally.reached * 100 >= percent * tally.plans,
+            "{name}: {} of {} plans reached, fewer than {percent} %",
+            tally.reached,
+            tally.plans
+        );
+    }
     assert!(
-        plans >= 20 && reached >= 15,
-        "{reached} of {plans} plans reached"
+        fine_sampled >= 25,
+        "{fine_sampled} reached plans sampled at 1 ms"
     );
 }
 
