@@ -9,7 +9,7 @@ use common::{SELF_COLLIDING, assert_every_sample_free, assert_within_robot_limit
 use panda_planner::api::{PlanJob, RequestLimits, parse_plan_request, run_plan};
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::{Hazard, PlanningProblem, Termination, ValidityChecker};
-use panda_planner::core::robot::{JointVector, RobotProfile};
+use panda_planner::core::robot::{JointLimits, JointVector, RobotProfile};
 use panda_planner::core::scene::{BUILTIN_MAPS, Floor, Scene, builtin_map, course_pair};
 use panda_planner::core::trajectory::final_check::{Quantity, Violation};
 use panda_planner::core::trajectory::{CONTROL_PERIOD, MotionLimits, Trajectory, final_check};
@@ -317,6 +317,137 @@ fn a_panda_timed_trajectory_breaks_the_fr3_velocity_limit_and_says_by_how_much()
         )
         .passed()
     );
+}
+
+/// `profile`'s limits with every limit of one kind multiplied by `factor`.
+fn limits_with(profile: &RobotProfile, kind: Quantity, factor: f64) -> JointLimits {
+    let mut limits = profile.limits.clone();
+    let values = match kind {
+        Quantity::Velocity => &mut limits.velocity,
+        Quantity::Acceleration => &mut limits.acceleration,
+        Quantity::Jerk => &mut limits.jerk,
+        Quantity::Position => panic!("no rate limit"),
+    };
+    values.iter_mut().for_each(|v| *v *= factor);
+    limits
+}
+
+/// The first 1 ms sample, joint and rate that break `limits`, found without the checker:
+/// backward differences of the samples, the robot at rest at the start before them and
+/// holding the end for three cycles after; at a sample the joints in order and, per joint,
+/// velocity, acceleration, jerk (the order the final check reports in).
+fn first_rate_excess(
+    trajectory: &Trajectory,
+    limits: &JointLimits,
+) -> (usize, &'static str, usize, f64) {
+    let samples = (trajectory.duration() / CONTROL_PERIOD - 1e-9).ceil() as usize + 1;
+    let q: Vec<JointVector> = (0..samples)
+        .map(|k| trajectory.at(k as f64 * CONTROL_PERIOD).position)
+        .collect();
+    let at = |k: isize| q[k.clamp(0, samples as isize - 1) as usize];
+    let v = |k: isize| (at(k) - at(k - 1)) / CONTROL_PERIOD;
+    let a = |k: isize| (v(k) - v(k - 1)) / CONTROL_PERIOD;
+    for k in 0..(samples + 3) as isize {
+        let jerk = (a(k) - a(k - 1)) / CONTROL_PERIOD;
+        for j in 0..7 {
+            for (name, value, limit) in [
+                ("velocity", v(k)[j], limits.velocity[j]),
+                ("acceleration", a(k)[j], limits.acceleration[j]),
+                ("jerk", jerk[j], limits.jerk[j]),
+            ] {
+                if value.abs() > limit {
+                    return (k as usize, name, j + 1, value);
+                }
+            }
+        }
+    }
+    panic!("no rate beyond the limits");
+}
+
+/// Times the straight motion between two configurations inside both profiles' ranges with
+/// one kind of limit of each profile multiplied by `factor`, and checks it against the
+/// profile: the check named `kind` fails first, at the sample and joint the robot's own
+/// differences break first, naming the profile's limit and a positive excess.
+fn assert_too_fast_fails_on(kind: Quantity, factor: f64) {
+    let start = [-0.5, 0.2, 0.3, -2.0, 0.1, 1.8, 0.5];
+    let goal = [0.6, -0.9, -0.4, -1.5, 0.3, 2.4, -0.3];
+    for profile in RobotProfile::all() {
+        let label = format!("{} x{factor} on {}", kind.as_str(), profile.name);
+        let too_fast = MotionLimits::streaming(&limits_with(&profile, kind, factor));
+        let trajectory = trajectory_through(&[start, goal], &too_fast);
+        let check = final_check(
+            &trajectory,
+            &checker(Scene::default(), start, profile.clone()),
+            &profile.limits,
+        );
+        let failure = check.failure.unwrap_or_else(|| panic!("{label}: passed"));
+        let Violation::Limit {
+            quantity,
+            joint,
+            value,
+            limit,
+        } = failure.violation
+        else {
+            panic!("{label}: {failure}");
+        };
+        assert_eq!(failure.check(), kind.as_str(), "{label}: {failure}");
+        assert_eq!(quantity, kind, "{label}: {failure}");
+        let (sample, name, first_joint, first_value) =
+            first_rate_excess(&trajectory, &profile.limits);
+        assert_eq!(
+            (failure.sample, failure.check(), joint, value),
+            (sample, name, first_joint, first_value),
+            "{label}: the first sample the robot would refuse"
+        );
+        let profile_limit = match kind {
+            Quantity::Acceleration => profile.limits.acceleration[joint - 1],
+            _ => profile.limits.jerk[joint - 1],
+        };
+        assert_eq!(limit, profile_limit, "{label}: the profile's limit");
+        assert!(
+            failure.sample > 0 && failure.excess() > 0.0,
+            "{label}: {failure}"
+        );
+        assert!(
+            (failure.excess() - (value.abs() - limit)).abs() < 1e-9,
+            "{label}: {failure}"
+        );
+        let text = failure.to_string();
+        assert!(
+            text.starts_with(&format!(
+                "sample {} (t = {:.3} s): joint {joint} {} ",
+                failure.sample,
+                failure.t(),
+                kind.as_str()
+            )),
+            "{label}: {text}"
+        );
+        // Timed within the profile's own limits the same motion passes.
+        let timed = trajectory_through(&[start, goal], &MotionLimits::streaming(&profile.limits));
+        let check = final_check(
+            &timed,
+            &checker(Scene::default(), start, profile.clone()),
+            &profile.limits,
+        );
+        assert!(check.passed(), "{label}: {:?}", check.failure);
+    }
+}
+
+#[test]
+fn a_trajectory_timed_with_three_times_the_jerk_fails_on_jerk_naming_joint_sample_and_excess() {
+    // Velocity and acceleration at the profile's: only the jerk can break. Measured: the
+    // Panda's joint 2 (the slowest to accelerate for this motion) at sample 2, 5138 rad/s³
+    // against 3750; the FR3's joint 1 at sample 2, 6851 against 5000.
+    assert_too_fast_fails_on(Quantity::Jerk, 3.0);
+}
+
+#[test]
+fn a_trajectory_timed_with_twice_the_acceleration_fails_on_acceleration_naming_joint_sample_and_excess()
+ {
+    // Velocity and jerk at the profile's: the jerk-limited ramps stay within the jerk limit.
+    // Measured: the Panda's joint 2 at sample 4, -11.25 rad/s² against 7.5; the FR3's joint 1
+    // at sample 4, 15.0 against 10.
+    assert_too_fast_fails_on(Quantity::Acceleration, 2.0);
 }
 
 #[test]
