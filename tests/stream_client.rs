@@ -1,6 +1,6 @@
 //! The robot client's library parts for real: plans read back and checked, playback into
 //! the simulated Panda, the stop from any point of a motion, and broken trajectories meeting
-//! the robot's rules.
+//! the robot's rules (the Panda's, and the FR3's on a simulated FR3).
 
 mod common;
 
@@ -267,6 +267,91 @@ fn broken_trajectories_fail_in_the_sim_with_the_robots_error_names() {
             "preflight, {kind}"
         );
     }
+}
+
+/// A goal inside the FR3's ranges reached mostly by joint 2 (1.4 rad, the others at most
+/// 0.2 rad): timed for the Panda, joint 2 cruises near the Panda's 2.175 rad/s, beyond the
+/// FR3's 1.0, while every acceleration and jerk stays within the FR3's (joint 2's 7.5 rad/s²
+/// and 3750 rad/s³ against 10 and 5000).
+const FR3_SHOULDER_GOAL: [f64; 7] = [-0.3, -1.2, 0.4, -1.8, 0.2, 2.0, 0.6];
+
+#[test]
+fn the_sim_enforces_the_fr3_limits_on_a_panda_timed_plan_labelled_fr3() {
+    let fr3 = RobotProfile::fr3();
+    let mut too_fast = StreamPlan::new(&plan_through(
+        &[FR3_START, FR3_SHOULDER_GOAL],
+        &RobotProfile::panda().limits,
+    ))
+    .unwrap();
+    too_fast.robot = "fr3".into();
+    // The first command whose backward-difference velocity on joint 2 is beyond the FR3's.
+    let first_too_fast = too_fast
+        .setpoints
+        .windows(2)
+        .position(|w| (w[1].position[1] - w[0].position[1]).abs() / 0.001 > fr3.limits.velocity[1])
+        .expect("the Panda timing moves joint 2 faster than the FR3 may")
+        + 1;
+    let (report, log) = stream_from(&too_fast, fr3.clone(), too_fast.start());
+    assert_eq!(
+        (report.outcome, report.robot_errors.clone()),
+        (
+            Outcome::RobotError,
+            vec!["joint_motion_generator_velocity_limits_violation".to_string()]
+        ),
+        "{}",
+        report.message
+    );
+    assert!(
+        report
+            .message
+            .contains(&format!("command {first_too_fast}, joint 2: velocity "))
+            && report.message.contains("beyond the limit 1)"),
+        "{}",
+        report.message
+    );
+    assert!(
+        (report.commands_sent as usize) < too_fast.setpoints.len(),
+        "{} of {} commands sent",
+        report.commands_sent,
+        too_fast.setpoints.len()
+    );
+    let stopped_at = report.final_error.unwrap();
+    assert!(
+        stopped_at > 1.0,
+        "the arm stopped {stopped_at} rad from the goal"
+    );
+    assert_ne!(positions(&log).last(), Some(&too_fast.goal()));
+    // The preflight refuses it before anything moves.
+    let mut sim = SimulatedPanda::new(fr3.clone(), too_fast.start());
+    let options = StreamOptions {
+        preflight: true,
+        ..StreamOptions::default()
+    };
+    let mut log = CommandLog::default();
+    let stop = Arc::new(AtomicBool::new(false));
+    let refused = stream(&too_fast, &mut sim, stop, &options, &mut log, &mut |_| {});
+    assert_eq!(
+        (refused.outcome, refused.robot_errors, refused.commands_sent),
+        (
+            Outcome::Refused,
+            vec!["joint_motion_generator_velocity_limits_violation".to_string()],
+            0
+        ),
+        "{}",
+        refused.message
+    );
+
+    // The same motion timed for the FR3 streams to the goal within every FR3 limit.
+    let mut timed =
+        StreamPlan::new(&plan_through(&[FR3_START, FR3_SHOULDER_GOAL], &fr3.limits)).unwrap();
+    timed.robot = "fr3".into();
+    assert!(timed.setpoints.len() > too_fast.setpoints.len());
+    let (report, log) = stream_from(&timed, fr3.clone(), timed.start());
+    assert_eq!(report.outcome, Outcome::Reached, "{}", report.message);
+    assert_eq!(report.commands_sent as usize, timed.setpoints.len());
+    let sent = positions(&log);
+    assert_within_robot_limits("fr3-timed plan", &sent, &fr3.limits);
+    assert_eq!(sent.last(), Some(&timed.goal()));
 }
 
 #[test]
