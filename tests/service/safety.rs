@@ -27,20 +27,13 @@ async fn a_self_colliding_start_or_goal_is_refused_naming_both_links() {
         let body = json!({"map": "emptyMap", "start": MAP3_START, "goal": MAP3_GOAL, field: SELF_COLLIDING});
         let (status, detail) = refused(&server, &body).await;
         assert_eq!(status, 422, "{detail}");
-        assert!(
-            detail.starts_with(&format!("{field} is in self-collision: ")),
-            "{detail}"
-        );
-        let names = [
-            "link0", "link1", "link2", "link3", "link5", "link6", "link7", "hand",
-        ];
+        // The hand folded into the shoulder column: the pair and depth `tests/self_collision.rs`
+        // finds in-process.
         assert_eq!(
-            names
-                .iter()
-                .filter(|n| detail.contains(&format!(" {n} ")))
-                .count(),
-            2,
-            "{detail}"
+            detail,
+            format!(
+                "{field} is in self-collision: Franka's capsules of link1 and hand overlap by 0.1236 m (with the 0.03 m margin)"
+            )
         );
     }
     server.stop().await;
