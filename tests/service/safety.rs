@@ -129,6 +129,23 @@ async fn an_fr3_plan_is_timed_within_the_fr3_limits_and_says_its_profile() {
     assert_eq!(check["min_clearance"]["kind"], "box");
     assert!(check["min_clearance"]["distance"].as_f64().unwrap() > 0.0);
     assert!(check["min_self_clearance"]["distance"].as_f64().unwrap() > 0.0);
+    // The same request for the Panda: its faster limits make a shorter motion.
+    let mut panda_body = body.clone();
+    panda_body["robot"] = json!("panda");
+    let panda = server.plan_ok(&panda_body).await;
+    assert_eq!(
+        (panda["status"].as_str(), panda["robot"].as_str()),
+        (Some("reached"), Some("panda")),
+        "{}",
+        panda["message"]
+    );
+    let duration = |plan: &Value| plan["trajectory"]["duration"].as_f64().unwrap();
+    assert!(
+        duration(&plan) > duration(&panda),
+        "the FR3 takes {} s, the Panda {} s",
+        duration(&plan),
+        duration(&panda)
+    );
     server.stop().await;
 }
 
