@@ -1,7 +1,8 @@
-//! The final dense check: many seeded plans through the whole pipeline (built-in maps and
-//! generated scenes, both profiles, with and without the floor) of which none is returned
-//! failing it, re-checked independently; and trajectories made to break each rule, which it
-//! reports with the sample, the check and by how much.
+//! The final dense check: many seeded plans through the whole pipeline (every planner,
+//! built-in maps and generated scenes, both profiles, with and without the floor, 10 ms and
+//! 1 ms samples) of which none is returned failing it, re-checked independently; and
+//! trajectories made to break each rule, which it reports with the sample, the check and by
+//! how much.
 
 mod common;
 

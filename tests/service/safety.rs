@@ -1,7 +1,7 @@
-//! Issue #8 over HTTP: self-colliding starts and goals refused with the link pair, the floor
-//! per request and server-wide, robot profiles (a goal valid for the Panda refused under
-//! `fr3`, an FR3 plan timed within the FR3's limits), `/v1/robot` profiles, and the final
-//! check reported in reached plans.
+//! Issue #8 over HTTP: self-colliding starts and goals refused with the exact link pair, the
+//! floor per request and server-wide, robot profiles (a goal valid for the Panda refused
+//! under `fr3`, an FR3 plan timed within the FR3's limits and slower than the Panda's),
+//! `/v1/robot` profiles, and the final check reported in reached plans.
 
 use crate::util::{MAP3_GOAL, MAP3_START, SELF_COLLIDING, TestServer, map3_request, problem};
 use panda_planner::config::ServeConfig;
