@@ -1,7 +1,8 @@
-//! The final dense check: many seeded plans through the whole pipeline (built-in maps and
-//! generated scenes, both profiles, with and without the floor) of which none is returned
-//! failing it, re-checked independently; and trajectories made to break each rule, which it
-//! reports with the sample, the check and by how much.
+//! The final dense check: many seeded plans through the whole pipeline (every planner,
+//! built-in maps and generated scenes, both profiles, with and without the floor, 10 ms and
+//! 1 ms samples) of which none is returned failing it, re-checked independently; and
+//! trajectories made to break each rule, which it reports with the sample, the check and by
+//! how much.
 
 mod common;
 
@@ -9,7 +10,7 @@ use common::{SELF_COLLIDING, assert_every_sample_free, assert_within_robot_limit
 use panda_planner::api::{PlanJob, RequestLimits, parse_plan_request, run_plan};
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::{Hazard, PlanningProblem, Termination, ValidityChecker};
-use panda_planner::core::robot::{JointVector, RobotProfile};
+use panda_planner::core::robot::{JointLimits, JointVector, RobotProfile};
 use panda_planner::core::scene::{BUILTIN_MAPS, Floor, Scene, builtin_map, course_pair};
 use panda_planner::core::trajectory::final_check::{Quantity, Violation};
 use panda_planner::core::trajectory::{CONTROL_PERIOD, MotionLimits, Trajectory, final_check};
@@ -21,17 +22,24 @@ fn random_in(limits: &panda_planner::core::robot::JointLimits, rng: &mut ChaCha8
     std::array::from_fn(|j| rng.random_range(limits.lower[j]..=limits.upper[j]))
 }
 
-/// A request body on a map (a built-in name or inline boxes).
-fn request(
+/// A request body on a map (a built-in name or inline boxes) for one planner.
+struct Round<'a> {
     map: Value,
     start: [f64; 7],
     goal: [f64; 7],
     seed: u64,
-    robot: &str,
+    planner: &'a str,
+    robot: &'a str,
     floor: bool,
-) -> Value {
-    json!({"map": map, "start": start, "goal": goal, "seed": seed, "robot": robot,
-           "floor": floor, "sample_period": 0.01, "timeout_ms": 2000})
+    sample_period: f64,
+}
+
+impl Round<'_> {
+    fn request(&self) -> Value {
+        json!({"map": self.map, "start": self.start, "goal": self.goal, "seed": self.seed,
+               "planner": self.planner, "robot": self.robot, "floor": self.floor,
+               "sample_period": self.sample_period, "timeout_ms": 2000})
+    }
 }
 
 /// Boxes in a shell around the arm, like the planners' benchmark.
@@ -54,7 +62,9 @@ fn generated_boxes(rng: &mut ChaCha8Rng, count: usize) -> Value {
 
 /// Checks a reached response's trajectory independently of the final check: every 1 ms
 /// sample inside the profile's limits by the robot's backward differences, and free of
-/// boxes, the floor and self-collision by the plan's own checker.
+/// boxes, the floor and self-collision by the plan's own checker. The samples are the
+/// returned waypoints timed again at 1 ms and, when the response is sampled at 1 ms (what
+/// a robot client streams), the response's own samples too.
 fn recheck(job: &PlanJob, body: &Value, label: &str) {
     let trajectory = body["trajectory"].clone();
     let waypoints: Vec<JointVector> =
@@ -64,6 +74,7 @@ fn recheck(job: &PlanJob, body: &Value, label: &str) {
             .map(JointVector::from)
             .collect();
     let limits = &job.problem.robot.limits;
+    let checker = ValidityChecker::new(&job.problem);
     let timed = Trajectory::new(
         &waypoints,
         &MotionLimits::streaming(limits).scaled(job.trajectory.scaling),
@@ -73,60 +84,143 @@ fn recheck(job: &PlanJob, body: &Value, label: &str) {
         .map(|k| timed.at(k as f64 * CONTROL_PERIOD).position)
         .collect();
     assert_within_robot_limits(label, &positions, limits);
-    assert_every_sample_free(label, &positions, &ValidityChecker::new(&job.problem));
+    assert_every_sample_free(label, &positions, &checker);
+    if trajectory["sample_period"] == CONTROL_PERIOD {
+        let returned: Vec<JointVector> = trajectory["samples"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| serde_json::from_value::<[f64; 7]>(s["position"].clone()).unwrap())
+            .map(JointVector::from)
+            .collect();
+        assert_eq!(
+            returned[0], job.problem.start,
+            "{label}: the samples' start"
+        );
+        let label = format!("{label}, returned 1 ms samples");
+        assert_within_robot_limits(&label, &returned, limits);
+        assert_every_sample_free(&label, &returned, &checker);
+    }
+}
+
+const PLANNERS: [&str; 3] = ["apf", "rrt_connect", "auto"];
+
+/// Plans, and of them reached, per planner of [`PLANNERS`].
+#[derive(Debug, Default, Clone, Copy)]
+struct Tally {
+    plans: usize,
+    reached: usize,
+}
+
+/// Checks one response of a round: a returned trajectory belongs to a reached plan whose
+/// final check passed and passes the independent recheck; a plan that did not reach
+/// returns none; no plan fails the check. Returns whether it reached.
+fn assert_never_returned_failing(
+    job: &PlanJob,
+    response: &Value,
+    robot: &str,
+    label: &str,
+) -> bool {
+    let status = response["status"].as_str().unwrap();
+    let check = &response["diagnostics"]["final_check"];
+    assert_eq!(response["robot"], robot, "{label}");
+    assert_ne!(
+        status, "final_check_failed",
+        "{label}: {}",
+        response["message"]
+    );
+    if check["passed"] == false {
+        assert!(
+            status != "reached" && response["trajectory"].is_null(),
+            "{label}: a failing check returned as {status}"
+        );
+    }
+    if status != "reached" {
+        assert!(
+            response["trajectory"].is_null() && response["trajectory_error"].is_string(),
+            "{label}: {status} returned a trajectory"
+        );
+        return false;
+    }
+    assert_eq!(check["passed"], true, "{label}");
+    assert!(
+        !response["trajectory"].is_null(),
+        "{label}: {}",
+        response["trajectory_error"]
+    );
+    recheck(job, response, label);
+    true
 }
 
 #[test]
 fn no_returned_trajectory_fails_the_final_check() {
     let mut rng = ChaCha8Rng::seed_from_u64(8);
-    let (mut reached, mut plans) = (0, 0);
-    for round in 0..60u64 {
-        let robot = if round % 3 == 2 { "fr3" } else { "panda" };
-        let floor = round % 2 == 1;
+    let mut tallies = [Tally::default(); PLANNERS.len()];
+    let mut fine_sampled = 0;
+    // Every (planner, profile, floor) combination in turn; the maps and 1 ms sampling
+    // (every fifth round) cycle across them.
+    for round in 0..600u64 {
+        let planner = round as usize % PLANNERS.len();
+        let robot = ["panda", "fr3"][(round / 3 % 2) as usize];
+        let floor = round / 6 % 2 == 1;
+        let sample_period = if round % 5 == 4 { CONTROL_PERIOD } else { 0.01 };
         let profile = RobotProfile::from_name(robot).unwrap();
-        let map = if round % 4 == 3 {
+        let block = (round / 12) as usize;
+        let map = if block % 4 == 3 {
             generated_boxes(&mut rng, 10)
         } else {
-            json!(BUILTIN_MAPS[round as usize % BUILTIN_MAPS.len()].name)
+            json!(BUILTIN_MAPS[block % BUILTIN_MAPS.len()].name)
         };
-        let body = request(
+        let body = Round {
             map,
-            random_in(&profile.limits, &mut rng),
-            random_in(&profile.limits, &mut rng),
-            round,
+            start: random_in(&profile.limits, &mut rng),
+            goal: random_in(&profile.limits, &mut rng),
+            seed: round,
+            planner: PLANNERS[planner],
             robot,
             floor,
-        );
+            sample_period,
+        }
+        .request();
         let Ok(job) = PlanJob::from_request(
             parse_plan_request(body.to_string().as_bytes()).unwrap(),
             &RequestLimits::default(),
         ) else {
             continue;
         };
-        plans += 1;
+        tallies[planner].plans += 1;
         let response = serde_json::to_value(run_plan(
             &job,
             &Termination::with_timeout(job.timeout),
             1000,
         ))
         .unwrap();
-        let label = format!("round {round} ({robot}, floor {floor})");
-        assert_ne!(
-            response["status"], "final_check_failed",
-            "{label}: {}",
-            response["message"]
+        let label = format!(
+            "round {round} ({}, {robot}, floor {floor}, sample period {sample_period})",
+            PLANNERS[planner]
         );
-        if response["status"] == "reached" {
-            let check = &response["diagnostics"]["final_check"];
-            assert_eq!(check["passed"], true, "{label}");
-            assert_eq!(response["robot"], robot);
-            recheck(&job, &response, &label);
-            reached += 1;
+        if assert_never_returned_failing(&job, &response, robot, &label) {
+            tallies[planner].reached += 1;
+            fine_sampled += usize::from(sample_period == CONTROL_PERIOD);
         }
     }
+    // Measured (this build, seed 8): 377 plans ran of 600 rounds (the others' start or goal
+    // is refused); apf reached 24 of 149 (16 %: random pairs leave the potential field in
+    // local minima), rrt_connect 105 of 105 and auto 123 of 123; 55 reached plans were
+    // sampled at 1 ms; 5.6 s in release. The floors are half of that, or less.
+    let plans: usize = tallies.iter().map(|t| t.plans).sum();
+    assert!(plans >= 250, "{plans} plans ran: {tallies:?}");
+    for ((name, tally), percent) in PLANNERS.iter().zip(tallies).zip([8, 50, 50]) {
+        assert!(
+            tally.plans >= 50 && tally.reached * 100 >= percent * tally.plans,
+            "{name}: {} of {} plans reached, fewer than {percent} %",
+            tally.reached,
+            tally.plans
+        );
+    }
     assert!(
-        plans >= 20 && reached >= 15,
-        "{reached} of {plans} plans reached"
+        fine_sampled >= 25,
+        "{fine_sampled} reached plans sampled at 1 ms"
     );
 }
 
@@ -239,6 +333,137 @@ fn a_panda_timed_trajectory_breaks_the_fr3_velocity_limit_and_says_by_how_much()
         )
         .passed()
     );
+}
+
+/// `profile`'s limits with every limit of one kind multiplied by `factor`.
+fn limits_with(profile: &RobotProfile, kind: Quantity, factor: f64) -> JointLimits {
+    let mut limits = profile.limits.clone();
+    let values = match kind {
+        Quantity::Velocity => &mut limits.velocity,
+        Quantity::Acceleration => &mut limits.acceleration,
+        Quantity::Jerk => &mut limits.jerk,
+        Quantity::Position => panic!("no rate limit"),
+    };
+    values.iter_mut().for_each(|v| *v *= factor);
+    limits
+}
+
+/// The first 1 ms sample, joint and rate that break `limits`, found without the checker:
+/// backward differences of the samples, the robot at rest at the start before them and
+/// holding the end for three cycles after; at a sample the joints in order and, per joint,
+/// velocity, acceleration, jerk (the order the final check reports in).
+fn first_rate_excess(
+    trajectory: &Trajectory,
+    limits: &JointLimits,
+) -> (usize, &'static str, usize, f64) {
+    let samples = (trajectory.duration() / CONTROL_PERIOD - 1e-9).ceil() as usize + 1;
+    let q: Vec<JointVector> = (0..samples)
+        .map(|k| trajectory.at(k as f64 * CONTROL_PERIOD).position)
+        .collect();
+    let at = |k: isize| q[k.clamp(0, samples as isize - 1) as usize];
+    let v = |k: isize| (at(k) - at(k - 1)) / CONTROL_PERIOD;
+    let a = |k: isize| (v(k) - v(k - 1)) / CONTROL_PERIOD;
+    for k in 0..(samples + 3) as isize {
+        let jerk = (a(k) - a(k - 1)) / CONTROL_PERIOD;
+        for j in 0..7 {
+            for (name, value, limit) in [
+                ("velocity", v(k)[j], limits.velocity[j]),
+                ("acceleration", a(k)[j], limits.acceleration[j]),
+                ("jerk", jerk[j], limits.jerk[j]),
+            ] {
+                if value.abs() > limit {
+                    return (k as usize, name, j + 1, value);
+                }
+            }
+        }
+    }
+    panic!("no rate beyond the limits");
+}
+
+/// Times the straight motion between two configurations inside both profiles' ranges with
+/// one kind of limit of each profile multiplied by `factor`, and checks it against the
+/// profile: the check named `kind` fails first, at the sample and joint the robot's own
+/// differences break first, naming the profile's limit and a positive excess.
+fn assert_too_fast_fails_on(kind: Quantity, factor: f64) {
+    let start = [-0.5, 0.2, 0.3, -2.0, 0.1, 1.8, 0.5];
+    let goal = [0.6, -0.9, -0.4, -1.5, 0.3, 2.4, -0.3];
+    for profile in RobotProfile::all() {
+        let label = format!("{} x{factor} on {}", kind.as_str(), profile.name);
+        let too_fast = MotionLimits::streaming(&limits_with(&profile, kind, factor));
+        let trajectory = trajectory_through(&[start, goal], &too_fast);
+        let check = final_check(
+            &trajectory,
+            &checker(Scene::default(), start, profile.clone()),
+            &profile.limits,
+        );
+        let failure = check.failure.unwrap_or_else(|| panic!("{label}: passed"));
+        let Violation::Limit {
+            quantity,
+            joint,
+            value,
+            limit,
+        } = failure.violation
+        else {
+            panic!("{label}: {failure}");
+        };
+        assert_eq!(failure.check(), kind.as_str(), "{label}: {failure}");
+        assert_eq!(quantity, kind, "{label}: {failure}");
+        let (sample, name, first_joint, first_value) =
+            first_rate_excess(&trajectory, &profile.limits);
+        assert_eq!(
+            (failure.sample, failure.check(), joint, value),
+            (sample, name, first_joint, first_value),
+            "{label}: the first sample the robot would refuse"
+        );
+        let profile_limit = match kind {
+            Quantity::Acceleration => profile.limits.acceleration[joint - 1],
+            _ => profile.limits.jerk[joint - 1],
+        };
+        assert_eq!(limit, profile_limit, "{label}: the profile's limit");
+        assert!(
+            failure.sample > 0 && failure.excess() > 0.0,
+            "{label}: {failure}"
+        );
+        assert!(
+            (failure.excess() - (value.abs() - limit)).abs() < 1e-9,
+            "{label}: {failure}"
+        );
+        let text = failure.to_string();
+        assert!(
+            text.starts_with(&format!(
+                "sample {} (t = {:.3} s): joint {joint} {} ",
+                failure.sample,
+                failure.t(),
+                kind.as_str()
+            )),
+            "{label}: {text}"
+        );
+        // Timed within the profile's own limits the same motion passes.
+        let timed = trajectory_through(&[start, goal], &MotionLimits::streaming(&profile.limits));
+        let check = final_check(
+            &timed,
+            &checker(Scene::default(), start, profile.clone()),
+            &profile.limits,
+        );
+        assert!(check.passed(), "{label}: {:?}", check.failure);
+    }
+}
+
+#[test]
+fn a_trajectory_timed_with_three_times_the_jerk_fails_on_jerk_naming_joint_sample_and_excess() {
+    // Velocity and acceleration at the profile's: only the jerk can break. Measured: the
+    // Panda's joint 2 (the slowest to accelerate for this motion) at sample 2, 5138 rad/s³
+    // against 3750; the FR3's joint 1 at sample 2, 6851 against 5000.
+    assert_too_fast_fails_on(Quantity::Jerk, 3.0);
+}
+
+#[test]
+fn a_trajectory_timed_with_twice_the_acceleration_fails_on_acceleration_naming_joint_sample_and_excess()
+ {
+    // Velocity and jerk at the profile's: the jerk-limited ramps stay within the jerk limit.
+    // Measured: the Panda's joint 2 at sample 4, -11.25 rad/s² against 7.5; the FR3's joint 1
+    // at sample 4, 15.0 against 10.
+    assert_too_fast_fails_on(Quantity::Acceleration, 2.0);
 }
 
 #[test]

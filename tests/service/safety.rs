@@ -1,7 +1,7 @@
-//! Issue #8 over HTTP: self-colliding starts and goals refused with the link pair, the floor
-//! per request and server-wide, robot profiles (a goal valid for the Panda refused under
-//! `fr3`, an FR3 plan timed within the FR3's limits), `/v1/robot` profiles, and the final
-//! check reported in reached plans.
+//! Issue #8 over HTTP: self-colliding starts and goals refused with the exact link pair, the
+//! floor per request and server-wide, robot profiles (a goal valid for the Panda refused
+//! under `fr3`, an FR3 plan timed within the FR3's limits and slower than the Panda's),
+//! `/v1/robot` profiles, and the final check reported in reached plans.
 
 use crate::util::{MAP3_GOAL, MAP3_START, SELF_COLLIDING, TestServer, map3_request, problem};
 use panda_planner::config::ServeConfig;
@@ -27,20 +27,13 @@ async fn a_self_colliding_start_or_goal_is_refused_naming_both_links() {
         let body = json!({"map": "emptyMap", "start": MAP3_START, "goal": MAP3_GOAL, field: SELF_COLLIDING});
         let (status, detail) = refused(&server, &body).await;
         assert_eq!(status, 422, "{detail}");
-        assert!(
-            detail.starts_with(&format!("{field} is in self-collision: ")),
-            "{detail}"
-        );
-        let names = [
-            "link0", "link1", "link2", "link3", "link5", "link6", "link7", "hand",
-        ];
+        // The hand folded into the shoulder column: the pair and depth `tests/self_collision.rs`
+        // finds in-process.
         assert_eq!(
-            names
-                .iter()
-                .filter(|n| detail.contains(&format!(" {n} ")))
-                .count(),
-            2,
-            "{detail}"
+            detail,
+            format!(
+                "{field} is in self-collision: Franka's capsules of link1 and hand overlap by 0.1236 m (with the 0.03 m margin)"
+            )
         );
     }
     server.stop().await;
@@ -136,6 +129,23 @@ async fn an_fr3_plan_is_timed_within_the_fr3_limits_and_says_its_profile() {
     assert_eq!(check["min_clearance"]["kind"], "box");
     assert!(check["min_clearance"]["distance"].as_f64().unwrap() > 0.0);
     assert!(check["min_self_clearance"]["distance"].as_f64().unwrap() > 0.0);
+    // The same request for the Panda: its faster limits make a shorter motion.
+    let mut panda_body = body.clone();
+    panda_body["robot"] = json!("panda");
+    let panda = server.plan_ok(&panda_body).await;
+    assert_eq!(
+        (panda["status"].as_str(), panda["robot"].as_str()),
+        (Some("reached"), Some("panda")),
+        "{}",
+        panda["message"]
+    );
+    let duration = |plan: &Value| plan["trajectory"]["duration"].as_f64().unwrap();
+    assert!(
+        duration(&plan) > duration(&panda),
+        "the FR3 takes {} s, the Panda {} s",
+        duration(&plan),
+        duration(&panda)
+    );
     server.stop().await;
 }
 
