@@ -22,7 +22,7 @@ use panda_planner::core::robot::link_frames::{
     FRANKA_LINK_COUNT, FRANKA_LINK_NAMES, HAND, LinkFrames, link_frames,
 };
 use panda_planner::core::robot::{DOF, JointVector, RobotProfile, forward_kinematics};
-use panda_planner::core::scene::{COURSE_PAIRS, Floor, Scene, builtin_map};
+use panda_planner::core::scene::{COURSE_PAIRS, Floor, MAX_FLOOR_HEIGHT, Scene, builtin_map};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_8, PI};
@@ -330,7 +330,7 @@ fn a_start_or_goal_below_the_floor_is_refused_naming_the_link() {
 
 #[test]
 fn planning_goes_around_the_floor_where_the_straight_motion_dips_below_it() {
-    let floor = Floor::new(0.2).unwrap();
+    let floor = Floor::new(MAX_FLOOR_HEIGHT).unwrap();
     let scene = Scene::default().with_floor(Some(floor));
     let mut rng = ChaCha8Rng::seed_from_u64(23);
     let mut planned = 0;
