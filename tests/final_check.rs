@@ -12,7 +12,7 @@ use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::{Hazard, PlanningProblem, Termination, ValidityChecker};
 use panda_planner::core::robot::{JointLimits, JointVector, RobotProfile};
 use panda_planner::core::scene::{BUILTIN_MAPS, Floor, Scene, builtin_map, course_pair};
-use panda_planner::core::trajectory::final_check::{Quantity, Violation};
+use panda_planner::core::trajectory::final_check::{Failure, Quantity, Violation};
 use panda_planner::core::trajectory::{CONTROL_PERIOD, MotionLimits, Trajectory, final_check};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -301,15 +301,7 @@ fn a_panda_timed_trajectory_breaks_the_fr3_velocity_limit_and_says_by_how_much()
     let failure = check
         .failure
         .expect("the Panda moves faster than the FR3 may");
-    let Violation::Limit {
-        quantity,
-        joint,
-        value,
-        limit,
-    } = failure.violation
-    else {
-        panic!("{failure}");
-    };
+    let (quantity, joint, value, limit) = broken_limit(&failure, "Panda-timed under FR3");
     assert!(
         matches!(quantity, Quantity::Velocity | Quantity::Acceleration),
         "{failure}"
@@ -333,6 +325,20 @@ fn a_panda_timed_trajectory_breaks_the_fr3_velocity_limit_and_says_by_how_much()
         )
         .passed()
     );
+}
+
+/// The limit a failed check broke: which quantity, the 1-based joint, the value and the
+/// limit; panics (naming `label`) when the failure was a collision.
+fn broken_limit(failure: &Failure, label: &str) -> (Quantity, usize, f64, f64) {
+    match failure.violation {
+        Violation::Limit {
+            quantity,
+            joint,
+            value,
+            limit,
+        } => (quantity, joint, value, limit),
+        Violation::Collision(_) => panic!("{label}: expected a limit, got {failure}"),
+    }
 }
 
 /// `profile`'s limits with every limit of one kind multiplied by `factor`.
@@ -397,15 +403,7 @@ fn assert_too_fast_fails_on(kind: Quantity, factor: f64) {
             &profile.limits,
         );
         let failure = check.failure.unwrap_or_else(|| panic!("{label}: passed"));
-        let Violation::Limit {
-            quantity,
-            joint,
-            value,
-            limit,
-        } = failure.violation
-        else {
-            panic!("{label}: {failure}");
-        };
+        let (quantity, joint, value, limit) = broken_limit(&failure, &label);
         assert_eq!(failure.check(), kind.as_str(), "{label}: {failure}");
         assert_eq!(quantity, kind, "{label}: {failure}");
         let (sample, name, first_joint, first_value) =
@@ -479,9 +477,7 @@ fn a_waypoint_outside_the_fr3_range_fails_on_position_naming_the_joint() {
     );
     let failure = check.failure.unwrap();
     assert_eq!(failure.check(), "position");
-    let Violation::Limit { joint, limit, .. } = failure.violation else {
-        unreachable!()
-    };
+    let (_, joint, _, limit) = broken_limit(&failure, "outside the FR3 range");
     assert_eq!((joint, limit), (6, 0.8521));
     // The first sample past the limit, at most one cycle of the FR3's joint-6 velocity beyond.
     let step = fr3.limits.velocity[5] * CONTROL_PERIOD;

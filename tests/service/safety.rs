@@ -88,18 +88,23 @@ async fn bad_profiles_and_floors_are_refused_naming_the_field_and_rule() {
     server.stop().await;
 }
 
+/// The plan reached its goal and says it was made for `robot`.
+fn assert_reached_for(plan: &Value, robot: &str) {
+    assert_eq!(
+        (plan["status"].as_str(), plan["robot"].as_str()),
+        (Some("reached"), Some(robot)),
+        "{}",
+        plan["message"]
+    );
+}
+
 #[tokio::test(flavor = "multi_thread")]
 async fn an_fr3_plan_is_timed_within_the_fr3_limits_and_says_its_profile() {
     let server = TestServer::start().await;
     let body =
         json!({"map": "map3", "start": MAP3_START, "goal": MAP3_GOAL, "robot": "fr3", "seed": 3});
     let plan = server.plan_ok(&body).await;
-    assert_eq!(
-        (plan["status"].as_str(), plan["robot"].as_str()),
-        (Some("reached"), Some("fr3")),
-        "{}",
-        plan["message"]
-    );
+    assert_reached_for(&plan, "fr3");
     let fr3 = RobotProfile::fr3().limits;
     let samples = plan["trajectory"]["samples"].as_array().unwrap();
     let dt = plan["trajectory"]["sample_period"].as_f64().unwrap();
@@ -133,12 +138,7 @@ async fn an_fr3_plan_is_timed_within_the_fr3_limits_and_says_its_profile() {
     let mut panda_body = body.clone();
     panda_body["robot"] = json!("panda");
     let panda = server.plan_ok(&panda_body).await;
-    assert_eq!(
-        (panda["status"].as_str(), panda["robot"].as_str()),
-        (Some("reached"), Some("panda")),
-        "{}",
-        panda["message"]
-    );
+    assert_reached_for(&panda, "panda");
     let duration = |plan: &Value| plan["trajectory"]["duration"].as_f64().unwrap();
     assert!(
         duration(&plan) > duration(&panda),
