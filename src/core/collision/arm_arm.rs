@@ -5,13 +5,16 @@
 //! For every pair of [`SELF_COLLISION_PAIRS`] and every capsule of each of its two links,
 //! the clearance is the distance between the capsules' axes less both radii, each widened by
 //! the margin. The smallest wins, ties going to the earlier pair. A clearance ≤ 0 is a
-//! self-collision.
+//! self-collision. [`self_clearances_in`] also gives every pair a lower bound on its own
+//! clearance (exact where each of its combinations was measured), which the motion check
+//! carries along a motion per pair.
 //!
 //! # Cost
 //! The link frames (free from the course's forward kinematics, [`self_clearance_in`]), 12
 //! capsule placements, and at most 25 segment–segment distances
-//! (the pairs' capsule combinations); pairs whose bounding spheres are farther apart than
-//! the best clearance so far are skipped.
+//! (the pairs' capsule combinations); combinations whose bounding spheres are farther apart
+//! than the best clearance so far are skipped. The per-pair bounds cost one comparison per
+//! combination.
 
 use super::segment_segment::segment_segment_distance;
 use super::self_capsules::{SELF_CAPSULES, SELF_COLLISION_PAIRS};
@@ -66,6 +69,18 @@ fn placed(frames: &LinkFrames, margin: f64) -> [PlacedCapsule; SELF_CAPSULES.len
     })
 }
 
+/// Every checked pair's clearance, or a lower bound on it, alongside the nearest pair.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SelfClearances {
+    /// The exact smallest clearance and its pair.
+    pub nearest: SelfClearance,
+    /// Per pair of [`SELF_COLLISION_PAIRS`] (in that order), a lower bound on its clearance,
+    /// metres: the least over its capsule combinations of the measured clearance, or of the
+    /// bounding spheres' gap where the combination was skipped. Exact for the nearest pair,
+    /// and never below [`SelfClearances::nearest`].
+    pub pairs: [f64; SELF_COLLISION_PAIRS.len()],
+}
+
 /// The self-clearance at `q` with every capsule widened by `margin`.
 pub fn self_clearance(q: &JointVector, margin: f64) -> SelfClearance {
     self_clearance_in(&link_frames(q), margin)
@@ -73,17 +88,26 @@ pub fn self_clearance(q: &JointVector, margin: f64) -> SelfClearance {
 
 /// The self-clearance of the arm whose Franka link frames are `frames` (for instance
 /// [`crate::core::robot::ArmState::franka_frames`]), every capsule widened by `margin`.
-///
-/// A capsule pair whose bounding spheres are already farther apart than the best clearance
-/// so far cannot beat it and is skipped, so the answer is the exhaustive one.
 pub fn self_clearance_in(frames: &LinkFrames, margin: f64) -> SelfClearance {
+    self_clearances_in(frames, margin).nearest
+}
+
+/// The nearest pair of the arm whose link frames are `frames`, as [`self_clearance_in`], with
+/// a lower bound on every pair's clearance.
+///
+/// A capsule combination whose bounding spheres are already farther apart than the best
+/// clearance so far cannot beat it and is skipped, so the nearest pair is the exhaustive
+/// answer; the spheres' gap, which the skip computes anyway, bounds the skipped
+/// combination's clearance from below.
+pub fn self_clearances_in(frames: &LinkFrames, margin: f64) -> SelfClearances {
     let capsules = placed(frames, margin);
-    let mut best = SelfClearance {
+    let mut nearest = SelfClearance {
         distance: f64::INFINITY,
         first: 0,
         second: 0,
     };
-    for (first, second) in SELF_COLLISION_PAIRS {
+    let mut pairs = [f64::INFINITY; SELF_COLLISION_PAIRS.len()];
+    for (bound, (first, second)) in pairs.iter_mut().zip(SELF_COLLISION_PAIRS) {
         for (i, _) in SELF_CAPSULES
             .iter()
             .enumerate()
@@ -96,13 +120,15 @@ pub fn self_clearance_in(frames: &LinkFrames, margin: f64) -> SelfClearance {
             {
                 let (a, b) = (&capsules[i], &capsules[k]);
                 let lower = (a.centre - b.centre).norm() - a.bound - b.bound;
-                if lower >= best.distance {
+                if lower >= nearest.distance {
+                    *bound = bound.min(lower);
                     continue;
                 }
                 let axis = segment_segment_distance(&a.a, &a.b, &b.a, &b.b);
                 let distance = axis - a.radius - b.radius;
-                if distance < best.distance {
-                    best = SelfClearance {
+                *bound = bound.min(distance);
+                if distance < nearest.distance {
+                    nearest = SelfClearance {
                         distance,
                         first,
                         second,
@@ -111,7 +137,7 @@ pub fn self_clearance_in(frames: &LinkFrames, margin: f64) -> SelfClearance {
             }
         }
     }
-    best
+    SelfClearances { nearest, pairs }
 }
 
 /// For each joint, a bound on how far any capsule axis point moves per radian of that joint
@@ -167,6 +193,40 @@ mod tests {
             let q =
                 JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]));
             assert_eq!(self_clearance(&q, 0.03), exhaustive(&q, 0.03));
+        }
+    }
+
+    /// Pair `pair`'s exact clearance, every capsule combination measured.
+    fn pair_clearance(q: &JointVector, margin: f64, (first, second): (usize, usize)) -> f64 {
+        let capsules = placed(&link_frames(q), margin);
+        let of = |link: usize| {
+            let capsules = &capsules;
+            (0..SELF_CAPSULES.len())
+                .filter(move |&i| SELF_CAPSULES[i].link == link)
+                .map(move |i| capsules[i])
+        };
+        of(first)
+            .flat_map(|a| of(second).map(move |b| (a, b)))
+            .map(|(a, b)| segment_segment_distance(&a.a, &a.b, &b.a, &b.b) - a.radius - b.radius)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn every_pair_bound_is_at_most_its_clearance_and_the_nearest_is_exact() {
+        let limits = RobotProfile::panda().limits;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..2000 {
+            let q =
+                JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]));
+            let clearances = self_clearances_in(&link_frames(&q), 0.03);
+            for (p, pair) in SELF_COLLISION_PAIRS.into_iter().enumerate() {
+                let bound = clearances.pairs[p];
+                assert!(bound <= pair_clearance(&q, 0.03, pair), "{pair:?} at {q:?}");
+                assert!(bound >= clearances.nearest.distance);
+                if pair == (clearances.nearest.first, clearances.nearest.second) {
+                    assert_eq!(bound, clearances.nearest.distance);
+                }
+            }
         }
     }
 
