@@ -17,9 +17,9 @@
 //! combination.
 
 use super::segment_segment::segment_segment_distance;
-use super::self_capsules::{SELF_CAPSULES, SELF_COLLISION_PAIRS};
-use crate::core::robot::JointVector;
-use crate::core::robot::link_frames::{FRANKA_LINK_NAMES, LinkFrames, link_frames};
+use super::self_capsules::{SELF_CAPSULES, SELF_COLLISION_PAIRS, capsules_of};
+use crate::core::robot::link_frames::{FRANKA_LINK_NAMES, LinkFrames, link_frames, sweep_radii_of};
+use crate::core::robot::{DOF, JointVector};
 use nalgebra::Vector3;
 
 /// The closest checked pair of links and their clearance, metres (≤ 0: in self-collision).
@@ -150,6 +150,34 @@ pub fn self_sweep_radii() -> [f64; crate::core::robot::DOF] {
     crate::core::robot::link_frames::sweep_radii_of(&endpoints)
 }
 
+/// For each pair of [`SELF_COLLISION_PAIRS`] (in that order) and each joint, a bound on how
+/// fast the pair's clearance can shrink per radian of that joint: a straight joint motion
+/// `Δq` brings the pair's capsules no more than `Σ_j |Δq_j| · radii[pair][j]` closer.
+///
+/// For a pair `(a, b)`, `a < b`, take the motion in link `a`'s frame, where link `a`'s
+/// capsules stand still and the clearance is the same as in the base frame (a rigid change
+/// of frame keeps distances). Joint `j + 1` (0-based `j`) moves link `L` iff `L > j`, so
+/// joints `j < a` move both links rigidly together and leave link `b`'s pose in link `a`'s
+/// frame unchanged; only joints `a ≤ j < b` move it. Each of them turns link `b` about an
+/// axis through link `j + 1`'s origin, so a point `p` of link `b` moves at most
+/// `|q̇_j| · |p − o_{j+1}|`, and `|p − o_{j+1}|` is at most `radii[pair][j]` =
+/// [`sweep_radii_of`]`(link b's capsule endpoints)[j]` at the endpoints, hence (the distance
+/// from a point being convex) along the whole axis. Every axis point of link `b` thus moves,
+/// relative to link `a`, at most `Σ_{a≤j<b} |Δq_j| · radii[pair][j]` per unit of the
+/// motion, and no distance between the two links' axes (nor the least, less the fixed radii)
+/// can shrink faster. Link `a` is the frame, so unlike a bound on both links' displacements
+/// in the base frame, no factor 2 is needed.
+pub fn pair_sweep_radii() -> [[f64; DOF]; SELF_COLLISION_PAIRS.len()] {
+    SELF_COLLISION_PAIRS.map(|(first, second)| {
+        let endpoints: Vec<(usize, Vector3<f64>)> = capsules_of(second)
+            .flat_map(|c| [(c.link, c.a), (c.link, c.b)])
+            .collect();
+        let mut radii = sweep_radii_of(&endpoints);
+        radii[..first].fill(0.0);
+        radii
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -225,6 +253,59 @@ mod tests {
                 assert!(bound >= clearances.nearest.distance);
                 if pair == (clearances.nearest.first, clearances.nearest.second) {
                     assert_eq!(bound, clearances.nearest.distance);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn no_pair_closes_in_faster_than_its_sweep_bound() {
+        let limits = RobotProfile::panda().limits;
+        let radii = pair_sweep_radii();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+        let random = |rng: &mut rand_chacha::ChaCha8Rng| {
+            JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]))
+        };
+        let mut informative = 0;
+        for motion in 0..300 {
+            let from = random(&mut rng);
+            let mut delta = (random(&mut rng) - from) * rng.random_range(0.02..=1.0);
+            // Every other motion turns one joint alone, so a joint the bound leaves out shows.
+            if motion % 2 == 1 {
+                let joint = rng.random_range(0..DOF);
+                delta = JointVector::from_fn(|j, _| if j == joint { delta[j] } else { 0.0 });
+            }
+            let start = self_clearances_in(&link_frames(&from), 0.03);
+            for k in 1..=400 {
+                let t = k as f64 / 400.0;
+                let q = from + delta * t;
+                for (p, pair) in SELF_COLLISION_PAIRS.into_iter().enumerate() {
+                    let sweep: f64 = (0..DOF).map(|j| delta[j].abs() * radii[p][j]).sum();
+                    let bound = start.pairs[p] - sweep * t;
+                    assert!(
+                        pair_clearance(&q, 0.03, pair) >= bound - 1e-12,
+                        "{pair:?} from {from:?} by {delta:?} at t = {t}"
+                    );
+                    informative += usize::from(bound > 0.0);
+                }
+            }
+        }
+        assert!(informative > 100_000, "{informative} positive bounds");
+    }
+
+    #[test]
+    fn pair_radii_are_never_larger_than_the_arm_wide_ones() {
+        let endpoints: Vec<(usize, Vector3<f64>)> = SELF_CAPSULES
+            .iter()
+            .flat_map(|c| [(c.link, c.a), (c.link, c.b)])
+            .collect();
+        // The arm-wide bound took twice these: both links' displacements in the base frame.
+        let arm_wide = sweep_radii_of(&endpoints);
+        for ((first, second), radii) in SELF_COLLISION_PAIRS.into_iter().zip(pair_sweep_radii()) {
+            for j in 0..DOF {
+                assert!(radii[j] <= arm_wide[j], "{first}-{second}, joint {}", j + 1);
+                if j < first || j >= second {
+                    assert_eq!(radii[j], 0.0, "{first}-{second}, joint {}", j + 1);
                 }
             }
         }
