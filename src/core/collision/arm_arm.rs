@@ -140,16 +140,6 @@ pub fn self_clearances_in(frames: &LinkFrames, margin: f64) -> SelfClearances {
     SelfClearances { nearest, pairs }
 }
 
-/// For each joint, a bound on how far any capsule axis point moves per radian of that joint
-/// (see [`crate::core::robot::link_frames::sweep_radii_of`]).
-pub fn self_sweep_radii() -> [f64; crate::core::robot::DOF] {
-    let endpoints: Vec<(usize, Vector3<f64>)> = SELF_CAPSULES
-        .iter()
-        .flat_map(|c| [(c.link, c.a), (c.link, c.b)])
-        .collect();
-    crate::core::robot::link_frames::sweep_radii_of(&endpoints)
-}
-
 /// For each pair of [`SELF_COLLISION_PAIRS`] (in that order) and each joint, a bound on how
 /// fast the pair's clearance can shrink per radian of that joint: a straight joint motion
 /// `Δq` brings the pair's capsules no more than `Σ_j |Δq_j| · radii[pair][j]` closer.

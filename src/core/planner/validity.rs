@@ -8,26 +8,29 @@
 //! ([`self_clearance_in`], margin [`SELF_COLLISION_MARGIN`]). A motion is checked by
 //! conservative advancement: from a configuration with clearance `c` from a box or the
 //! floor, no arm point can reach it before it has moved `c`, and [`sweep_radii`] bounds how
-//! far the arm moves per radian; two links with self-clearance `s` cannot touch before their
-//! relative displacement, at most the sum of both links' displacements (bounded per radian
-//! by [`self_sweep_radii`]), reaches `s`. The check jumps ahead by the least of those
-//! steps, never by more than [`MOTION_RESOLUTION`] of arm displacement when closer than
-//! that. No obstacle thicker than the resolution (map1's plate is 6.35 mm) can be skipped.
-//! The same bound lets a step skip the self-collision query: while the last measured
-//! self-clearance less the links' possible approach since is above half of it, that lower
-//! bound stands in for the measurement.
+//! far the arm moves per radian; the two links of a checked pair with clearance `s` cannot
+//! touch before the far one has moved `s` relative to the base-side one, which only the
+//! joints between them do, by at most [`pair_sweep_radii`] per radian. The check jumps ahead
+//! by the least of those steps over the boxes, the floor and every pair, never by more than
+//! [`MOTION_RESOLUTION`] of displacement when closer than that. No obstacle thicker than
+//! the resolution (map1's plate is 6.35 mm) can be skipped. The same per-pair bounds let a
+//! step skip the self-collision query: each pair's clearance as last measured (at the
+//! motion's start, the start state's self-clearance, which bounds every pair) less its
+//! links' possible approach since is a lower bound on it, and while the least of those is
+//! above zero and above half of the last measured self-clearance, it stands in for the
+//! measurement.
 //!
 //! # Cost
 //! Far from obstacles a step costs one forward kinematics and one clearance query, plus a
-//! self-collision query when the bound has run down; near them one of each per
-//! `MOTION_RESOLUTION` of displacement.
+//! self-collision query when the bound has run down, and a few operations per checked
+//! pair; near them one of each per `MOTION_RESOLUTION` of displacement.
 
 use super::problem::PlanningProblem;
-use crate::core::collision::arm_arm::self_sweep_radii;
-use crate::core::collision::self_capsules::SELF_COLLISION_MARGIN;
+use crate::core::collision::arm_arm::pair_sweep_radii;
+use crate::core::collision::self_capsules::{SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS};
 use crate::core::collision::{
-    Clearance, FloorClearance, LinkModel, Obstacles, SelfClearance, arm_clearance, floor_clearance,
-    self_clearance_in,
+    Clearance, FloorClearance, LinkModel, Obstacles, SelfClearance, SelfClearances, arm_clearance,
+    floor_clearance, self_clearance_in, self_clearances_in,
 };
 use crate::core::robot::kinematics::sweep_radii;
 use crate::core::robot::{ArmState, DOF, JointVector, LINKS, forward_kinematics};
@@ -35,6 +38,9 @@ use crate::core::scene::Floor;
 
 /// The largest arm displacement (metres) a motion check steps over without looking.
 pub const MOTION_RESOLUTION: f64 = 0.0005;
+
+/// How many link pairs the self-collision check measures.
+const PAIRS: usize = SELF_COLLISION_PAIRS.len();
 
 /// What a configuration is nearest to, or touches: a box, the arm itself, or the floor.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -90,8 +96,9 @@ pub struct CheckedState {
     /// The nearest box; `None` when the scene has no boxes.
     pub clearance: Option<Clearance>,
     /// The nearest checked pair of self-collision capsules; in a state returned by
-    /// [`ValidityChecker::check_motion`], possibly a lower bound on it (the pair measured last,
-    /// less how far the links may have closed in since).
+    /// [`ValidityChecker::check_motion`], possibly a lower bound on it (the pair whose bound,
+    /// its clearance as last measured less how far its links may have closed in since, is
+    /// lowest).
     pub self_clearance: SelfClearance,
     /// The lowest link above the floor; `None` without a floor.
     pub floor: Option<FloorClearance>,
@@ -174,7 +181,7 @@ pub struct ValidityChecker {
     floor: Option<Floor>,
     model: LinkModel,
     sweep_radii: [f64; DOF],
-    self_sweep_radii: [f64; DOF],
+    pair_sweep_radii: [[f64; DOF]; PAIRS],
 }
 
 impl ValidityChecker {
@@ -184,7 +191,7 @@ impl ValidityChecker {
             floor: problem.scene.floor,
             model: problem.link_model,
             sweep_radii: sweep_radii(),
-            self_sweep_radii: self_sweep_radii(),
+            pair_sweep_radii: pair_sweep_radii(),
         }
     }
 
@@ -236,36 +243,23 @@ impl ValidityChecker {
     ) -> Result<CheckedState, Blocked> {
         let delta = to - from.q;
         let sweep: f64 = (0..DOF).map(|j| delta[j].abs() * self.sweep_radii[j]).sum();
-        // Two links close in on each other by at most the sum of their displacements.
-        let relative_sweep: f64 = 2.0
-            * (0..DOF)
-                .map(|j| delta[j].abs() * self.self_sweep_radii[j])
-                .sum::<f64>();
+        let mut pairs = PairBounds::starting_at(&from.self_clearance, self.pair_sweeps(&delta));
         let mut state = *from;
         let mut t = 0.0;
-        // The last self-clearance measured (or `from`'s) and the fraction of the motion where
-        // it holds: the pairs cannot have closed in by more than `relative_sweep` per unit
-        // of motion since, so until that bound has halved it stands in for a measurement.
-        let (mut measured_self, mut measured_at) = (from.self_clearance, 0.0);
         while t < 1.0 {
             let safe_advance = (state.box_or_floor_distance().max(MOTION_RESOLUTION) / sweep)
-                .min(state.self_clearance.distance.max(MOTION_RESOLUTION) / relative_sweep);
+                .min(pairs.safe_advance(t));
             t = if safe_advance.is_finite() {
                 (t + safe_advance).min(1.0)
             } else {
                 1.0
             };
             let q = if t < 1.0 { from.q + delta * t } else { *to };
-            let bound = measured_self.distance - relative_sweep * (t - measured_at);
-            state = if bound > 0.5 * measured_self.distance && bound > 0.0 {
-                self.state_with(&q, |_| SelfClearance {
-                    distance: bound,
-                    ..measured_self
-                })
+            let bound = pairs.nearest_at(t);
+            state = if pairs.stands_in(&bound) {
+                self.state_with(&q, |_| bound)
             } else {
-                let measured = self.check_state(&q);
-                (measured_self, measured_at) = (measured.self_clearance, t);
-                measured
+                self.state_with(&q, |arm| pairs.measure(arm, t))
             };
             if let Some(contact) = state.contact() {
                 return Err(Blocked { q, contact });
@@ -273,4 +267,97 @@ impl ValidityChecker {
         }
         Ok(state)
     }
+
+    /// How far each checked pair's links can close in over the motion `delta`.
+    fn pair_sweeps(&self, delta: &JointVector) -> [f64; PAIRS] {
+        self.pair_sweep_radii
+            .map(|radii| (0..DOF).map(|j| delta[j].abs() * radii[j]).sum())
+    }
+}
+
+/// Lower bounds on every checked pair's clearance along one motion `t ∈ [0, 1]`: each pair's
+/// clearance as last measured, at `measured_at`, less how far its links can have closed in
+/// since.
+#[derive(Debug, Clone, Copy)]
+struct PairBounds {
+    /// How far each pair's links can close in over the whole motion.
+    sweeps: [f64; PAIRS],
+    /// Each pair's clearance, or a lower bound on it, at `measured_at`.
+    measured: [f64; PAIRS],
+    measured_at: f64,
+    /// The pair nearest at `measured_at`, whose clearance is the self-clearance measured.
+    nearest: usize,
+}
+
+impl PairBounds {
+    /// The bounds at a motion's start: the start state's self-clearance bounds every pair.
+    fn starting_at(start: &SelfClearance, sweeps: [f64; PAIRS]) -> Self {
+        PairBounds {
+            sweeps,
+            measured: [start.distance; PAIRS],
+            measured_at: 0.0,
+            nearest: pair_index(start),
+        }
+    }
+
+    /// Measures the self-clearances of `arm`, at `t` along the motion, as the new bounds, and
+    /// returns the nearest pair.
+    fn measure(&mut self, arm: &ArmState, t: f64) -> SelfClearance {
+        let SelfClearances { nearest, pairs } =
+            self_clearances_in(&arm.franka_frames(), SELF_COLLISION_MARGIN);
+        *self = PairBounds {
+            measured: pairs,
+            measured_at: t,
+            nearest: pair_index(&nearest),
+            ..*self
+        };
+        nearest
+    }
+
+    /// Pair `pair`'s bound at `t`.
+    fn at(&self, pair: usize, t: f64) -> f64 {
+        self.measured[pair] - self.sweeps[pair] * (t - self.measured_at)
+    }
+
+    /// The lowest bound at `t` and its pair, the pair measured nearest on ties.
+    fn nearest_at(&self, t: f64) -> SelfClearance {
+        let mut nearest = (self.nearest, self.at(self.nearest, t));
+        for pair in 0..PAIRS {
+            let bound = self.at(pair, t);
+            if bound < nearest.1 {
+                nearest = (pair, bound);
+            }
+        }
+        let (first, second) = SELF_COLLISION_PAIRS[nearest.0];
+        SelfClearance {
+            distance: nearest.1,
+            first,
+            second,
+        }
+    }
+
+    /// Whether `bound` may stand in for a measurement: it is above zero and above half the
+    /// self-clearance measured last, so a skipped query never reports a contact and the
+    /// bounds are measured again before they run down.
+    fn stands_in(&self, bound: &SelfClearance) -> bool {
+        bound.distance > 0.5 * self.measured[self.nearest] && bound.distance > 0.0
+    }
+
+    /// How far along the motion from `t` no pair can close its bound at `t` (at least
+    /// [`MOTION_RESOLUTION`]); infinite when no pair's links move relative to each other.
+    fn safe_advance(&self, t: f64) -> f64 {
+        (0..PAIRS)
+            .filter(|&pair| self.sweeps[pair] > 0.0)
+            .map(|pair| self.at(pair, t).max(MOTION_RESOLUTION) / self.sweeps[pair])
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The index in [`SELF_COLLISION_PAIRS`] of `clearance`'s pair; the first pair for a
+/// clearance that names none (a query at a non-finite configuration finds no nearest pair).
+fn pair_index(clearance: &SelfClearance) -> usize {
+    SELF_COLLISION_PAIRS
+        .iter()
+        .position(|&pair| pair == (clearance.first, clearance.second))
+        .unwrap_or(0)
 }
