@@ -14,7 +14,7 @@
 //! capsule placements, and at most 25 segment–segment distances
 //! (the pairs' capsule combinations); combinations whose bounding spheres are farther apart
 //! than the best clearance so far are skipped. The per-pair bounds cost one comparison per
-//! combination.
+//! combination, and nothing in [`self_clearance_in`], which does not keep them.
 
 use super::segment_segment::segment_segment_distance;
 use super::self_capsules::{SELF_CAPSULES, SELF_COLLISION_PAIRS, capsules_of};
@@ -89,25 +89,39 @@ pub fn self_clearance(q: &JointVector, margin: f64) -> SelfClearance {
 /// The self-clearance of the arm whose Franka link frames are `frames` (for instance
 /// [`crate::core::robot::ArmState::franka_frames`]), every capsule widened by `margin`.
 pub fn self_clearance_in(frames: &LinkFrames, margin: f64) -> SelfClearance {
-    self_clearances_in(frames, margin).nearest
+    nearest_pair(frames, margin, |_, _| {})
 }
 
 /// The nearest pair of the arm whose link frames are `frames`, as [`self_clearance_in`], with
 /// a lower bound on every pair's clearance.
+pub fn self_clearances_in(frames: &LinkFrames, margin: f64) -> SelfClearances {
+    let mut pairs = [f64::INFINITY; SELF_COLLISION_PAIRS.len()];
+    let nearest = nearest_pair(frames, margin, |pair, bound| {
+        pairs[pair] = pairs[pair].min(bound);
+    });
+    SelfClearances { nearest, pairs }
+}
+
+/// The nearest pair, telling `bound` for each capsule combination its pair's index and a
+/// lower bound on its clearance (the clearance itself where it was measured).
 ///
 /// A capsule combination whose bounding spheres are already farther apart than the best
-/// clearance so far cannot beat it and is skipped, so the nearest pair is the exhaustive
-/// answer; the spheres' gap, which the skip computes anyway, bounds the skipped
-/// combination's clearance from below.
-pub fn self_clearances_in(frames: &LinkFrames, margin: f64) -> SelfClearances {
+/// clearance so far cannot beat it and is skipped, so the answer is the exhaustive one; the
+/// spheres' gap, which the skip computes anyway, bounds the skipped combination's clearance
+/// from below. A caller that wants no bounds passes a closure that does nothing, and its
+/// copy of this function compiles to the query without them.
+fn nearest_pair(
+    frames: &LinkFrames,
+    margin: f64,
+    mut bound: impl FnMut(usize, f64),
+) -> SelfClearance {
     let capsules = placed(frames, margin);
     let mut nearest = SelfClearance {
         distance: f64::INFINITY,
         first: 0,
         second: 0,
     };
-    let mut pairs = [f64::INFINITY; SELF_COLLISION_PAIRS.len()];
-    for (bound, (first, second)) in pairs.iter_mut().zip(SELF_COLLISION_PAIRS) {
+    for (pair, (first, second)) in SELF_COLLISION_PAIRS.into_iter().enumerate() {
         for (i, _) in SELF_CAPSULES
             .iter()
             .enumerate()
@@ -121,12 +135,12 @@ pub fn self_clearances_in(frames: &LinkFrames, margin: f64) -> SelfClearances {
                 let (a, b) = (&capsules[i], &capsules[k]);
                 let lower = (a.centre - b.centre).norm() - a.bound - b.bound;
                 if lower >= nearest.distance {
-                    *bound = bound.min(lower);
+                    bound(pair, lower);
                     continue;
                 }
                 let axis = segment_segment_distance(&a.a, &a.b, &b.a, &b.b);
                 let distance = axis - a.radius - b.radius;
-                *bound = bound.min(distance);
+                bound(pair, distance);
                 if distance < nearest.distance {
                     nearest = SelfClearance {
                         distance,
@@ -137,7 +151,7 @@ pub fn self_clearances_in(frames: &LinkFrames, margin: f64) -> SelfClearances {
             }
         }
     }
-    SelfClearances { nearest, pairs }
+    nearest
 }
 
 /// For each pair of [`SELF_COLLISION_PAIRS`] (in that order) and each joint, a bound on how
