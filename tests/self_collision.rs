@@ -286,6 +286,43 @@ fn the_motion_check_never_passes_through_a_self_collision() {
 }
 
 #[test]
+fn chained_motion_checks_carry_sound_bounds_from_one_motion_to_the_next() {
+    let problem = problem(Scene::default(), READY.into(), READY.into()).unwrap();
+    let checker = ValidityChecker::new(&problem);
+    let limits = RobotProfile::panda().limits;
+    let mut rng = ChaCha8Rng::seed_from_u64(18);
+    // A walk of short motions like the potential field's, each starting from the state the
+    // last accepted one returned, so each check starts from carried per-pair bounds.
+    let mut state = checker.check_state(&READY.into());
+    let (mut accepted, mut refused) = (0, 0);
+    for _ in 0..600 {
+        let mut to = state.q + JointVector::from_fn(|_, _| rng.random_range(-0.3..=0.3));
+        limits.clamp(&mut to);
+        match checker.check_motion(&state, &to) {
+            Ok(end) => {
+                assert!(
+                    densely_free(&state.q, &to),
+                    "accepted {:?} -> {to:?}",
+                    state.q
+                );
+                let measured = self_clearance(&to, SELF_COLLISION_MARGIN).distance;
+                assert!(end.self_clearance.distance <= measured + 1e-12);
+                state = end;
+                accepted += 1;
+            }
+            Err(blocked) => {
+                assert!(self_clearance(&blocked.q, SELF_COLLISION_MARGIN).distance <= 0.0);
+                refused += 1;
+            }
+        }
+    }
+    assert!(
+        accepted >= 300 && refused >= 10,
+        "{accepted} accepted, {refused} refused"
+    );
+}
+
+#[test]
 fn a_start_or_goal_below_the_floor_is_refused_naming_the_link() {
     // The map2 course pair starts with the end effector 1.5 cm above the base plane.
     let pair = COURSE_PAIRS.iter().find(|p| p.name == "map2-demo").unwrap();

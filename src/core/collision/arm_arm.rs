@@ -7,7 +7,7 @@
 //! the margin. The smallest wins, ties going to the earlier pair. A clearance ≤ 0 is a
 //! self-collision. [`self_clearances_in`] also gives every pair a lower bound on its own
 //! clearance (exact where each of its combinations was measured), which the motion check
-//! carries along a motion per pair.
+//! carries per pair along a motion and into the next one from where it ends.
 //!
 //! # Cost
 //! The link frames (free from the course's forward kinematics, [`self_clearance_in`]), 12
@@ -182,6 +182,23 @@ pub fn pair_sweep_radii() -> [[f64; DOF]; SELF_COLLISION_PAIRS.len()] {
     })
 }
 
+/// Pair `pair`'s exact clearance at `q`, every capsule combination measured: what the
+/// per-pair bounds are tested against.
+#[cfg(test)]
+pub(crate) fn pair_clearance(q: &JointVector, margin: f64, (first, second): (usize, usize)) -> f64 {
+    let capsules = placed(&link_frames(q), margin);
+    let of = |link: usize| {
+        let capsules = &capsules;
+        (0..SELF_CAPSULES.len())
+            .filter(move |&i| SELF_CAPSULES[i].link == link)
+            .map(move |i| capsules[i])
+    };
+    of(first)
+        .flat_map(|a| of(second).map(move |b| (a, b)))
+        .map(|(a, b)| segment_segment_distance(&a.a, &a.b, &b.a, &b.b) - a.radius - b.radius)
+        .fold(f64::INFINITY, f64::min)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -226,21 +243,6 @@ mod tests {
                 JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]));
             assert_eq!(self_clearance(&q, 0.03), exhaustive(&q, 0.03));
         }
-    }
-
-    /// Pair `pair`'s exact clearance, every capsule combination measured.
-    fn pair_clearance(q: &JointVector, margin: f64, (first, second): (usize, usize)) -> f64 {
-        let capsules = placed(&link_frames(q), margin);
-        let of = |link: usize| {
-            let capsules = &capsules;
-            (0..SELF_CAPSULES.len())
-                .filter(move |&i| SELF_CAPSULES[i].link == link)
-                .map(move |i| capsules[i])
-        };
-        of(first)
-            .flat_map(|a| of(second).map(move |b| (a, b)))
-            .map(|(a, b)| segment_segment_distance(&a.a, &a.b, &b.a, &b.b) - a.radius - b.radius)
-            .fold(f64::INFINITY, f64::min)
     }
 
     #[test]

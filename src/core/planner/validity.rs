@@ -14,11 +14,12 @@
 //! by the least of those steps over the boxes, the floor and every pair, never by more than
 //! [`MOTION_RESOLUTION`] of displacement when closer than that. No obstacle thicker than
 //! the resolution (map1's plate is 6.35 mm) can be skipped. The same per-pair bounds let a
-//! step skip the self-collision query: each pair's clearance as last measured (at the
-//! motion's start, the start state's self-clearance, which bounds every pair) less its
+//! step skip the self-collision query: each pair's clearance as last measured less its
 //! links' possible approach since is a lower bound on it, and while the least of those is
 //! above zero and above half of the last measured self-clearance, it stands in for the
-//! measurement.
+//! measurement. A state a motion check returns carries its per-pair bounds into the next
+//! motion from it; any other state (measured by [`ValidityChecker::check_state`], or rebuilt
+//! from a tree) starts with its self-clearance as every pair's bound.
 //!
 //! # Cost
 //! Far from obstacles a step costs one forward kinematics and one clearance query, plus a
@@ -102,6 +103,28 @@ pub struct CheckedState {
     pub self_clearance: SelfClearance,
     /// The lowest link above the floor; `None` without a floor.
     pub floor: Option<FloorClearance>,
+    /// Every checked pair's self-clearance bound, for a motion check starting here.
+    self_bounds: SelfBounds,
+}
+
+/// Lower bounds on every checked pair's clearance at one state, and the self-clearance
+/// measured last on the way to it, against which [`ValidityChecker::check_motion`] tells when
+/// they have run down.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SelfBounds {
+    pairs: [f64; PAIRS],
+    measured: f64,
+}
+
+impl SelfBounds {
+    /// The bounds of a state whose nearest pair alone is known: its clearance bounds every
+    /// pair.
+    fn nearest_only(nearest: &SelfClearance) -> Self {
+        SelfBounds {
+            pairs: [nearest.distance; PAIRS],
+            measured: nearest.distance,
+        }
+    }
 }
 
 /// A state's clearances without its configuration and arm: what a tree stores per node to
@@ -123,7 +146,8 @@ impl CheckedState {
         }
     }
 
-    /// The state at `q` whose clearances were `stored`, with its arm recomputed.
+    /// The state at `q` whose clearances were `stored`, with its arm recomputed; its
+    /// self-clearance bounds every pair (the per-pair bounds are not stored).
     pub fn rebuild(q: JointVector, stored: &StoredClearances) -> Self {
         CheckedState {
             q,
@@ -131,6 +155,7 @@ impl CheckedState {
             clearance: stored.clearance,
             self_clearance: stored.self_clearance,
             floor: stored.floor,
+            self_bounds: SelfBounds::nearest_only(&stored.self_clearance),
         }
     }
 
@@ -208,22 +233,25 @@ impl ValidityChecker {
     /// Forward kinematics and clearance at `q`.
     pub fn check_state(&self, q: &JointVector) -> CheckedState {
         self.state_with(q, |arm| {
-            self_clearance_in(&arm.franka_frames(), SELF_COLLISION_MARGIN)
+            let nearest = self_clearance_in(&arm.franka_frames(), SELF_COLLISION_MARGIN);
+            (nearest, SelfBounds::nearest_only(&nearest))
         })
     }
 
     /// The state at `q` with its box and floor clearances measured and its self-clearance
-    /// from `self_clearance`.
+    /// and per-pair bounds from `self_clearance`.
     fn state_with(
         &self,
         q: &JointVector,
-        self_clearance: impl FnOnce(&ArmState) -> SelfClearance,
+        self_clearance: impl FnOnce(&ArmState) -> (SelfClearance, SelfBounds),
     ) -> CheckedState {
         let arm = forward_kinematics(q);
         let clearance = arm_clearance(&arm, &self.obstacles, self.model);
+        let (self_clearance, self_bounds) = self_clearance(&arm);
         CheckedState {
             q: *q,
-            self_clearance: self_clearance(&arm),
+            self_clearance,
+            self_bounds,
             floor: self
                 .floor
                 .map(|floor| floor_clearance(&arm, self.model, floor)),
@@ -243,7 +271,7 @@ impl ValidityChecker {
     ) -> Result<CheckedState, Blocked> {
         let delta = to - from.q;
         let sweep: f64 = (0..DOF).map(|j| delta[j].abs() * self.sweep_radii[j]).sum();
-        let mut pairs = PairBounds::starting_at(&from.self_clearance, self.pair_sweeps(&delta));
+        let mut pairs = PairBounds::starting_at(from, self.pair_sweeps(&delta));
         let mut state = *from;
         let mut t = 0.0;
         while t < 1.0 {
@@ -257,7 +285,7 @@ impl ValidityChecker {
             let q = if t < 1.0 { from.q + delta * t } else { *to };
             let bound = pairs.nearest_at(t);
             state = if pairs.stands_in(&bound) {
-                self.state_with(&q, |_| bound)
+                self.state_with(&q, |_| (bound, pairs.bounds_at(t)))
             } else {
                 self.state_with(&q, |arm| pairs.measure(arm, t))
             };
@@ -276,8 +304,8 @@ impl ValidityChecker {
 }
 
 /// Lower bounds on every checked pair's clearance along one motion `t ∈ [0, 1]`: each pair's
-/// clearance as last measured, at `measured_at`, less how far its links can have closed in
-/// since.
+/// clearance as last measured (or as the start state bounds it), at `measured_at`, less how
+/// far its links can have closed in since.
 #[derive(Debug, Clone, Copy)]
 struct PairBounds {
     /// How far each pair's links can close in over the whole motion.
@@ -285,33 +313,45 @@ struct PairBounds {
     /// Each pair's clearance, or a lower bound on it, at `measured_at`.
     measured: [f64; PAIRS],
     measured_at: f64,
-    /// The pair nearest at `measured_at`, whose clearance is the self-clearance measured.
+    /// The pair nearest at `measured_at`.
     nearest: usize,
+    /// The self-clearance measured last, here or on the way to the motion's start.
+    reference: f64,
 }
 
 impl PairBounds {
-    /// The bounds at a motion's start: the start state's self-clearance bounds every pair.
-    fn starting_at(start: &SelfClearance, sweeps: [f64; PAIRS]) -> Self {
+    /// The bounds at a motion's start, as `start` carries them.
+    fn starting_at(start: &CheckedState, sweeps: [f64; PAIRS]) -> Self {
         PairBounds {
             sweeps,
-            measured: [start.distance; PAIRS],
+            measured: start.self_bounds.pairs,
             measured_at: 0.0,
-            nearest: pair_index(start),
+            nearest: pair_index(&start.self_clearance),
+            reference: start.self_bounds.measured,
         }
     }
 
     /// Measures the self-clearances of `arm`, at `t` along the motion, as the new bounds, and
-    /// returns the nearest pair.
-    fn measure(&mut self, arm: &ArmState, t: f64) -> SelfClearance {
+    /// returns the nearest pair with them.
+    fn measure(&mut self, arm: &ArmState, t: f64) -> (SelfClearance, SelfBounds) {
         let SelfClearances { nearest, pairs } =
             self_clearances_in(&arm.franka_frames(), SELF_COLLISION_MARGIN);
         *self = PairBounds {
             measured: pairs,
             measured_at: t,
             nearest: pair_index(&nearest),
+            reference: nearest.distance,
             ..*self
         };
-        nearest
+        (nearest, self.bounds_at(t))
+    }
+
+    /// Every pair's bound at `t`, as the state there carries them.
+    fn bounds_at(&self, t: f64) -> SelfBounds {
+        SelfBounds {
+            pairs: std::array::from_fn(|pair| self.at(pair, t)),
+            measured: self.reference,
+        }
     }
 
     /// Pair `pair`'s bound at `t`.
@@ -340,7 +380,7 @@ impl PairBounds {
     /// self-clearance measured last, so a skipped query never reports a contact and the
     /// bounds are measured again before they run down.
     fn stands_in(&self, bound: &SelfClearance) -> bool {
-        bound.distance > 0.5 * self.measured[self.nearest] && bound.distance > 0.0
+        bound.distance > 0.5 * self.reference && bound.distance > 0.0
     }
 
     /// How far along the motion from `t` no pair can close its bound at `t` (at least
@@ -360,4 +400,44 @@ fn pair_index(clearance: &SelfClearance) -> usize {
         .iter()
         .position(|&pair| pair == (clearance.first, clearance.second))
         .unwrap_or(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::core::collision::arm_arm::pair_clearance;
+    use crate::core::robot::RobotProfile;
+    use crate::core::scene::Scene;
+    use rand::{RngExt, SeedableRng};
+
+    #[test]
+    fn the_bounds_a_motion_check_carries_never_exceed_a_pairs_clearance() {
+        let ready = JointVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+        let robot = RobotProfile::panda();
+        let problem =
+            PlanningProblem::new(robot, Scene::default(), LinkModel::CAPSULES, ready, ready)
+                .expect("the ready pose is free");
+        let checker = ValidityChecker::new(&problem);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
+        let mut state = checker.check_state(&ready);
+        let mut accepted = 0;
+        for _ in 0..600 {
+            let mut to = state.q + JointVector::from_fn(|_, _| rng.random_range(-0.3..=0.3));
+            problem.robot.limits.clamp(&mut to);
+            let Ok(end) = checker.check_motion(&state, &to) else {
+                continue;
+            };
+            for (p, pair) in SELF_COLLISION_PAIRS.into_iter().enumerate() {
+                let bound = end.self_bounds.pairs[p];
+                let exact = pair_clearance(&to, SELF_COLLISION_MARGIN, pair);
+                assert!(
+                    bound <= exact + 1e-12,
+                    "{pair:?}: {bound} > {exact} at {to:?}"
+                );
+            }
+            state = end;
+            accepted += 1;
+        }
+        assert!(accepted >= 300, "{accepted} motions accepted");
+    }
 }
