@@ -16,7 +16,7 @@ use panda_planner::core::collision::{LinkModel, self_clearance};
 use panda_planner::core::planner::apf::ApfParams;
 use panda_planner::core::planner::rrt::{RrtConnect, RrtParams};
 use panda_planner::core::planner::{
-    Hazard, PlanningProblem, ProblemError, Status, Termination, ValidityChecker,
+    CheckedState, Hazard, PlanningProblem, ProblemError, Status, Termination, ValidityChecker,
 };
 use panda_planner::core::robot::link_frames::{
     FRANKA_LINK_COUNT, FRANKA_LINK_NAMES, HAND, LinkFrames, link_frames,
@@ -239,6 +239,14 @@ fn densely_free(from: &JointVector, to: &JointVector) -> bool {
     })
 }
 
+/// An accepted motion is free when re-checked densely, and the end state's self-clearance
+/// is the measured one or a lower bound on it.
+fn assert_accepted_soundly(from: &JointVector, to: &JointVector, end: &CheckedState) {
+    assert!(densely_free(from, to), "accepted {from:?} -> {to:?}");
+    let measured = self_clearance(to, SELF_COLLISION_MARGIN).distance;
+    assert!(end.self_clearance.distance <= measured + 1e-12);
+}
+
 #[test]
 fn the_motion_check_never_passes_through_a_self_collision() {
     let problem = problem(Scene::default(), READY.into(), READY.into()).unwrap();
@@ -256,14 +264,7 @@ fn the_motion_check_never_passes_through_a_self_collision() {
         let to = random_configuration(&mut rng);
         match checker.check_motion(&from, &to) {
             Ok(end) => {
-                assert!(
-                    densely_free(&from.q, &to),
-                    "accepted {:?} -> {to:?}",
-                    from.q
-                );
-                // The end state's self-clearance is the measured one or a lower bound on it.
-                let measured = self_clearance(&to, SELF_COLLISION_MARGIN).distance;
-                assert!(end.self_clearance.distance <= measured + 1e-12);
+                assert_accepted_soundly(&from.q, &to, &end);
                 accepted += 1;
             }
             Err(blocked) => {
@@ -300,13 +301,7 @@ fn chained_motion_checks_carry_sound_bounds_from_one_motion_to_the_next() {
         limits.clamp(&mut to);
         match checker.check_motion(&state, &to) {
             Ok(end) => {
-                assert!(
-                    densely_free(&state.q, &to),
-                    "accepted {:?} -> {to:?}",
-                    state.q
-                );
-                let measured = self_clearance(&to, SELF_COLLISION_MARGIN).distance;
-                assert!(end.self_clearance.distance <= measured + 1e-12);
+                assert_accepted_soundly(&state.q, &to, &end);
                 state = end;
                 accepted += 1;
             }

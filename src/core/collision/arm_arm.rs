@@ -234,24 +234,26 @@ mod tests {
         best
     }
 
+    /// A configuration drawn uniformly inside the Panda's joint ranges.
+    fn random_panda_configuration(rng: &mut rand_chacha::ChaCha8Rng) -> JointVector {
+        let limits = RobotProfile::panda().limits;
+        JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]))
+    }
+
     #[test]
     fn skipping_by_bounding_spheres_gives_the_exhaustive_answer() {
-        let limits = RobotProfile::panda().limits;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
         for _ in 0..2000 {
-            let q =
-                JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]));
+            let q = random_panda_configuration(&mut rng);
             assert_eq!(self_clearance(&q, 0.03), exhaustive(&q, 0.03));
         }
     }
 
     #[test]
     fn every_pair_bound_is_at_most_its_clearance_and_the_nearest_is_exact() {
-        let limits = RobotProfile::panda().limits;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         for _ in 0..2000 {
-            let q =
-                JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]));
+            let q = random_panda_configuration(&mut rng);
             let clearances = self_clearances_in(&link_frames(&q), 0.03);
             for (p, pair) in SELF_COLLISION_PAIRS.into_iter().enumerate() {
                 let bound = clearances.pairs[p];
@@ -266,12 +268,9 @@ mod tests {
 
     #[test]
     fn no_pair_closes_in_faster_than_its_sweep_bound() {
-        let limits = RobotProfile::panda().limits;
         let radii = pair_sweep_radii();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
-        let random = |rng: &mut rand_chacha::ChaCha8Rng| {
-            JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]))
-        };
+        let random = random_panda_configuration;
         let mut informative = 0;
         for motion in 0..300 {
             let from = random(&mut rng);
