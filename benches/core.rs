@@ -104,6 +104,7 @@ fn iteration_seconds(problem: &PlanningProblem) -> f64 {
             black_box(&state),
             &goal_points,
             checker.obstacles(),
+            problem.scene.floor,
             &params,
             &problem.robot.limits,
         );

@@ -151,16 +151,17 @@ fn the_repulsive_field_is_the_same_with_and_without_the_broad_phase() {
             let q = random_configuration(&mut rng);
             let arm = forward_kinematics(&q);
             let goal_points = forward_kinematics(&random_configuration(&mut rng)).points;
-            let field = total_forces(&arm, &goal_points, &with, &params);
+            let field = total_forces(&arm, &goal_points, &with, None, &params);
             let attraction_only = total_forces(
                 &arm,
                 &goal_points,
                 &Obstacles::new(&Scene::default()),
+                None,
                 &params,
             );
             assert_eq!(
                 field,
-                total_forces(&arm, &goal_points, &without, &params),
+                total_forces(&arm, &goal_points, &without, None, &params),
                 "{count} boxes at {q}"
             );
             pushed += usize::from(field != attraction_only);

@@ -13,7 +13,7 @@ use panda_planner::core::collision::self_capsules::{
     SELF_CAPSULES, SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS,
 };
 use panda_planner::core::collision::{LinkModel, self_clearance};
-use panda_planner::core::planner::apf::ApfParams;
+use panda_planner::core::planner::apf::{ApfParams, gradient_step, total_forces};
 use panda_planner::core::planner::rrt::{RrtConnect, RrtParams};
 use panda_planner::core::planner::{
     CheckedState, Hazard, PlanningProblem, ProblemError, Status, Termination, ValidityChecker,
@@ -21,8 +21,12 @@ use panda_planner::core::planner::{
 use panda_planner::core::robot::link_frames::{
     FRANKA_LINK_COUNT, FRANKA_LINK_NAMES, HAND, LinkFrames, link_frames,
 };
-use panda_planner::core::robot::{DOF, JointVector, RobotProfile, forward_kinematics};
-use panda_planner::core::scene::{COURSE_PAIRS, Floor, MAX_FLOOR_HEIGHT, Scene, builtin_map};
+use panda_planner::core::robot::{
+    CONTROL_POINT_COUNT, DOF, JointVector, RobotProfile, forward_kinematics,
+};
+use panda_planner::core::scene::{
+    COURSE_PAIRS, Floor, MAX_FLOOR_HEIGHT, Scene, builtin_map, course_pair,
+};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, FRAC_PI_8, PI};
@@ -400,5 +404,54 @@ fn planning_goes_around_the_floor_where_the_straight_motion_dips_below_it() {
     assert_eq!(
         planned, 3,
         "found three start/goal pairs whose straight motion dips below the floor"
+    );
+}
+
+#[test]
+fn the_potential_field_pushes_the_arm_up_off_a_floor_it_nears() {
+    // The map2 demo start holds the end effector 1.5 cm above z = 0: a floor there is within
+    // the field's influence distance, and repels like a box top.
+    let pair = course_pair("map2-demo").unwrap();
+    let floor = Floor::new(0.0).unwrap();
+    let problem = PlanningProblem::new(
+        RobotProfile::panda(),
+        Scene::default().with_floor(Some(floor)),
+        LinkModel::SEGMENTS,
+        pair.start.into(),
+        pair.goal.into(),
+    )
+    .unwrap();
+    let checker = ValidityChecker::new(&problem);
+    let goal_points = forward_kinematics(&problem.goal).points;
+    let params = ApfParams::default();
+    let state = checker.check_state(&problem.start);
+    let lowest = (0..CONTROL_POINT_COUNT)
+        .min_by(|&a, &b| state.arm.points[a].z.total_cmp(&state.arm.points[b].z))
+        .unwrap();
+    let forces = |floor| {
+        total_forces(
+            &state.arm,
+            &goal_points,
+            checker.obstacles(),
+            floor,
+            &params,
+        )
+    };
+    let push = forces(Some(floor))[lowest] - forces(None)[lowest];
+    assert!(push.z > 0.0 && push.x == 0.0 && push.y == 0.0, "{push}");
+    let step = |floor| {
+        let next = gradient_step(
+            &state,
+            &goal_points,
+            checker.obstacles(),
+            floor,
+            &params,
+            &problem.robot.limits,
+        );
+        forward_kinematics(&next).points[lowest].z
+    };
+    assert!(
+        step(Some(floor)) > step(None),
+        "the step with the floor leaves point {lowest} higher"
     );
 }

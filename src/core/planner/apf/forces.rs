@@ -7,7 +7,10 @@
 //! textbook the report cites. Repulsion from a box at distance `ρ < ρ0` is
 //! `η (1/ρ − 1/ρ0) (1/ρ²) (o − b)/‖o − b‖`, with `b` the closest box point (eq. 10–11), and
 //! zero beyond `ρ0`; a point on or inside a box gets none (its link is in contact and the
-//! collision check stops the arm).
+//! collision check stops the arm). The floor, when the scene has one, repels the same way:
+//! `ρ` is the point's height above it and the force points straight up (the report's field
+//! comes from the boxes; the floor is this service's addition, so that the field avoids it
+//! as it avoids a box instead of only stopping on it).
 
 use crate::core::collision::ObstacleShape;
 use crate::core::collision::point_box::closest_point;
@@ -46,6 +49,25 @@ pub fn repulsive_force(
     (current - closest) * (magnitude / rho)
 }
 
+/// Repulsive force on a point at `current` from the floor at `floor_height`.
+#[inline]
+pub fn floor_repulsive_force(
+    current: &Vector3<f64>,
+    floor_height: f64,
+    gain: f64,
+    influence_distance: f64,
+) -> Vector3<f64> {
+    let rho = current.z - floor_height;
+    if rho <= 0.0 || rho >= influence_distance {
+        return Vector3::zeros();
+    }
+    Vector3::new(
+        0.0,
+        0.0,
+        gain * (1.0 / rho - 1.0 / influence_distance) / (rho * rho),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -80,5 +102,22 @@ mod tests {
             repulsive_force(&Vector3::new(0.5, 0.5, 0.5), &shape, 0.01, 0.1),
             Vector3::zeros()
         );
+    }
+
+    #[test]
+    fn the_floor_repels_upward_like_a_box_top_and_only_within_the_influence_distance() {
+        let b = BoxObstacle::from_bounds([-1.0, -1.0, -1.0, 1.0, 1.0, 0.05]).unwrap();
+        let top = Obstacles::new(&Scene::new(vec![b])).shapes.remove(0);
+        let above = Vector3::new(0.2, -0.1, 0.11);
+        let floor = floor_repulsive_force(&above, 0.05, 0.01, 0.1);
+        assert!((floor - repulsive_force(&above, &top, 0.01, 0.1)).norm() < 1e-9);
+        assert!(floor.z > 0.0 && floor.x == 0.0 && floor.y == 0.0);
+        for height in [0.05, 0.0, 0.15, 0.5] {
+            let point = Vector3::new(0.2, -0.1, height);
+            assert_eq!(
+                floor_repulsive_force(&point, 0.05, 0.01, 0.1),
+                Vector3::zeros()
+            );
+        }
     }
 }

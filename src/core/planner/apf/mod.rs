@@ -2,8 +2,8 @@
 //!
 //! # Behaviour
 //! Each iteration: forward kinematics of the ten control points; attractive force toward
-//! each point's position at the goal and repulsive force from every box within ρ0
-//! ([`forces`]); joint torques `τ = Σ J_v,iᵀ F_i`; the step `q ← q + α τ/‖τ‖`, clamped to the
+//! each point's position at the goal and repulsive force from every box within ρ0, and from
+//! the floor when the scene has one ([`forces`]); joint torques `τ = Σ J_v,iᵀ F_i`; the step `q ← q + α τ/‖τ‖`, clamped to the
 //! joint limits; a collision check of the motion, which stops the arm on contact. The plan
 //! is reached when `‖q − q_goal‖ < tolerance`, and the path is then closed at the goal (that
 //! last motion is checked like every other). When
@@ -34,7 +34,8 @@ use crate::core::collision::Obstacles;
 use crate::core::robot::{
     ArmState, CONTROL_POINT_COUNT, DOF, JointLimits, JointVector, forward_kinematics,
 };
-use forces::{attractive_force, repulsive_force};
+use crate::core::scene::Floor;
+use forces::{attractive_force, floor_repulsive_force, repulsive_force};
 use nalgebra::Vector3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -133,6 +134,7 @@ impl<'a> Run<'a> {
                 &state,
                 &self.goal_points,
                 self.checker.obstacles(),
+                self.problem.scene.floor,
                 &self.params,
                 &self.problem.robot.limits,
             );
@@ -231,10 +233,11 @@ pub fn gradient_step(
     state: &CheckedState,
     goal_points: &[Vector3<f64>; CONTROL_POINT_COUNT],
     obstacles: &Obstacles,
+    floor: Option<Floor>,
     params: &ApfParams,
     limits: &JointLimits,
 ) -> JointVector {
-    let forces = total_forces(&state.arm, goal_points, obstacles, params);
+    let forces = total_forces(&state.arm, goal_points, obstacles, floor, params);
     let torque = state.arm.jacobian_transpose_times(&forces);
     let norm = torque.norm();
     let mut next = if norm > 0.0 {
@@ -246,11 +249,13 @@ pub fn gradient_step(
     next
 }
 
-/// Attractive plus repulsive force on every control point (report eq. 13).
+/// Attractive plus repulsive force on every control point (report eq. 13), the floor's
+/// repulsion included when there is one.
 pub fn total_forces(
     arm: &ArmState,
     goal_points: &[Vector3<f64>; CONTROL_POINT_COUNT],
     obstacles: &Obstacles,
+    floor: Option<Floor>,
     params: &ApfParams,
 ) -> [Vector3<f64>; CONTROL_POINT_COUNT] {
     std::array::from_fn(|i| {
@@ -269,6 +274,14 @@ pub fn total_forces(
                 params.influence_distance,
             );
         });
+        if let Some(floor) = floor {
+            force += floor_repulsive_force(
+                point,
+                floor.height(),
+                params.repulsive_gain.at(i),
+                params.influence_distance,
+            );
+        }
         force
     })
 }
