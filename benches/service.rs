@@ -13,7 +13,10 @@
 //! clients, and beside them what bounds those two figures on the machine at hand: the fixed
 //! cost of a loopback HTTP round trip, the cost of waking a thread that slept through a
 //! plan, the share of one in-process thread's rate that one saturated worker reaches, and
-//! the throughput ratio of two planning threads to one with no HTTP at all.
+//! the throughput ratio of two planning threads to one with no HTTP at all. It also prints
+//! how the machine's idle CPUs wait (the cpuidle governor and, on a KVM guest, the haltpoll
+//! window), since a lone request on a VM pays for resuming the vCPUs that halted while it
+//! was being planned.
 
 use panda_planner::api::{PlanJob, RequestLimits, parse_plan_request, run_plan};
 use panda_planner::core::planner::Termination;
@@ -190,6 +193,24 @@ fn wrk(url: &str, connections: usize, body: Option<&str>) -> Run {
     }
 }
 
+/// How this machine's idle CPUs wait, which bounds what a lone request pays: the cpuidle
+/// governor, and on a KVM guest the haltpoll window (how long an idle vCPU polls before it
+/// halts and has to be resumed by the host). `None` where the kernel does not say.
+fn idle_policy() -> Option<String> {
+    let read = |path: &str| {
+        std::fs::read_to_string(path)
+            .ok()
+            .map(|s| s.trim().to_string())
+    };
+    let governor = read("/sys/devices/system/cpu/cpuidle/current_governor")?;
+    Some(
+        match read("/sys/module/haltpoll/parameters/guest_halt_poll_ns") {
+            Some(ns) => format!("cpuidle governor {governor}, guest_halt_poll_ns {ns}"),
+            None => format!("cpuidle governor {governor}"),
+        },
+    )
+}
+
 /// Everything measured for one (workers, clients) cell, one entry per round.
 #[derive(Default)]
 struct Cell {
@@ -269,6 +290,9 @@ fn main() {
             }
         }
         scalings.push(at_16[1] / at_16[0]);
+    }
+    if let Some(policy) = idle_policy() {
+        println!("idle CPUs: {policy}");
     }
     println!(
         "in-process map3 plan (run_plan + JSON, {} kB body): median {:.3} ms over {ROUNDS} rounds",
