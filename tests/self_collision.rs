@@ -8,18 +8,15 @@
 mod common;
 
 use common::SELF_COLLIDING;
-use panda_planner::core::collision::segment_segment::segment_segment_distance;
-use panda_planner::core::collision::self_capsules::{
-    SELF_CAPSULES, SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS,
-};
-use panda_planner::core::collision::{LinkModel, self_clearance};
+use panda_planner::core::collision::self_capsules::{SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS};
+use panda_planner::core::collision::{LinkModel, link_pair_clearance_in, self_clearance};
 use panda_planner::core::planner::apf::{ApfParams, gradient_step, total_forces};
 use panda_planner::core::planner::rrt::{RrtConnect, RrtParams};
 use panda_planner::core::planner::{
     CheckedState, Hazard, PlanningProblem, ProblemError, Status, Termination, ValidityChecker,
 };
 use panda_planner::core::robot::link_frames::{
-    FRANKA_LINK_COUNT, FRANKA_LINK_NAMES, HAND, LinkFrames, link_frames,
+    FRANKA_LINK_COUNT, FRANKA_LINK_NAMES, HAND, link_frames,
 };
 use panda_planner::core::robot::{
     CONTROL_POINT_COUNT, DOF, JointVector, RobotProfile, forward_kinematics,
@@ -138,23 +135,6 @@ fn a_self_colliding_start_or_goal_is_refused_naming_both_links() {
     }
 }
 
-/// The bare distance (no margin: the robot's own model) between links `a` and `b`.
-fn bare_pair_distance(frames: &LinkFrames, a: usize, b: usize) -> f64 {
-    let mut nearest = f64::INFINITY;
-    for ca in SELF_CAPSULES.iter().filter(|c| c.link == a) {
-        for cb in SELF_CAPSULES.iter().filter(|c| c.link == b) {
-            let axis_distance = segment_segment_distance(
-                &frames.to_base(a, &ca.a),
-                &frames.to_base(a, &ca.b),
-                &frames.to_base(b, &cb.a),
-                &frames.to_base(b, &cb.b),
-            );
-            nearest = nearest.min(axis_distance - ca.radius - cb.radius);
-        }
-    }
-    nearest
-}
-
 /// Link pairs at least two apart in the chain that [`SELF_COLLISION_PAIRS`] leaves out.
 fn unchecked_non_adjacent_pairs() -> impl Iterator<Item = (usize, usize)> {
     (0..FRANKA_LINK_COUNT)
@@ -179,7 +159,8 @@ fn no_unchecked_link_pair_overlaps_in_an_accepted_configuration_but_link1_and_li
             }
             let frames = link_frames(&q);
             for (a, b) in unchecked_non_adjacent_pairs() {
-                let distance = bare_pair_distance(&frames, a, b);
+                // Bare capsules: the robot's own model, no margin.
+                let distance = link_pair_clearance_in(&frames, 0.0, (a, b));
                 if (a, b) == (1, 3) {
                     link1_link3_overlaps += usize::from(distance <= 0.0);
                     continue;
@@ -204,7 +185,7 @@ fn the_hand_folded_onto_link5_is_refused_naming_both() {
     // Joint 6 just above the Panda's lower limit: Franka's MoveIt pairs accept this pose,
     // yet the hand's bare capsule overlaps link 5's by about 4 cm.
     let folded = JointVector::from([2.037, 1.022, 0.356, -2.505, 2.456, -0.015, -1.034]);
-    assert!(bare_pair_distance(&link_frames(&folded), 5, HAND) < -0.03);
+    assert!(link_pair_clearance_in(&link_frames(&folded), 0.0, (5, HAND)) < -0.03);
     let err = problem(Scene::default(), JointVector::from(READY), folded).unwrap_err();
     assert!(
         err.to_string().starts_with(

@@ -182,11 +182,17 @@ pub fn pair_sweep_radii() -> [[f64; DOF]; SELF_COLLISION_PAIRS.len()] {
     })
 }
 
-/// Pair `pair`'s exact clearance at `q`, every capsule combination measured: what the
-/// per-pair bounds are tested against.
-#[cfg(test)]
-pub(crate) fn pair_clearance(q: &JointVector, margin: f64, (first, second): (usize, usize)) -> f64 {
-    let capsules = placed(&link_frames(q), margin);
+/// The clearance between links `first` and `second` (indices into [`FRANKA_LINK_NAMES`],
+/// any two links, checked pair or not) of the arm whose link frames are `frames`, every
+/// capsule widened by `margin`: the least over their capsule combinations, each one
+/// measured. What the per-pair bounds and the sphere-skipping query are tested against, and
+/// how a pair outside [`SELF_COLLISION_PAIRS`] is examined.
+pub fn link_pair_clearance_in(
+    frames: &LinkFrames,
+    margin: f64,
+    (first, second): (usize, usize),
+) -> f64 {
+    let capsules = placed(frames, margin);
     let of = |link: usize| {
         let capsules = &capsules;
         (0..SELF_CAPSULES.len())
@@ -207,28 +213,20 @@ mod tests {
 
     /// Every capsule combination of every pair, without the sphere bound.
     fn exhaustive(q: &JointVector, margin: f64) -> SelfClearance {
-        let capsules = placed(&link_frames(q), margin);
+        let frames = link_frames(q);
         let mut best = SelfClearance {
             distance: f64::INFINITY,
             first: 0,
             second: 0,
         };
         for (first, second) in SELF_COLLISION_PAIRS {
-            for (i, a) in capsules.iter().enumerate() {
-                for (k, b) in capsules.iter().enumerate() {
-                    if SELF_CAPSULES[i].link != first || SELF_CAPSULES[k].link != second {
-                        continue;
-                    }
-                    let axis = segment_segment_distance(&a.a, &a.b, &b.a, &b.b);
-                    let distance = axis - a.radius - b.radius;
-                    if distance < best.distance {
-                        best = SelfClearance {
-                            distance,
-                            first,
-                            second,
-                        };
-                    }
-                }
+            let distance = link_pair_clearance_in(&frames, margin, (first, second));
+            if distance < best.distance {
+                best = SelfClearance {
+                    distance,
+                    first,
+                    second,
+                };
             }
         }
         best
@@ -257,7 +255,10 @@ mod tests {
             let clearances = self_clearances_in(&link_frames(&q), 0.03);
             for (p, pair) in SELF_COLLISION_PAIRS.into_iter().enumerate() {
                 let bound = clearances.pairs[p];
-                assert!(bound <= pair_clearance(&q, 0.03, pair), "{pair:?} at {q:?}");
+                assert!(
+                    bound <= link_pair_clearance_in(&link_frames(&q), 0.03, pair),
+                    "{pair:?} at {q:?}"
+                );
                 assert!(bound >= clearances.nearest.distance);
                 if pair == (clearances.nearest.first, clearances.nearest.second) {
                     assert_eq!(bound, clearances.nearest.distance);
@@ -288,7 +289,7 @@ mod tests {
                     let sweep: f64 = (0..DOF).map(|j| delta[j].abs() * radii[p][j]).sum();
                     let bound = start.pairs[p] - sweep * t;
                     assert!(
-                        pair_clearance(&q, 0.03, pair) >= bound - 1e-12,
+                        link_pair_clearance_in(&link_frames(&q), 0.03, pair) >= bound - 1e-12,
                         "{pair:?} from {from:?} by {delta:?} at t = {t}"
                     );
                     informative += usize::from(bound > 0.0);

@@ -27,7 +27,8 @@ pub mod segment_segment;
 pub mod self_capsules;
 
 pub use arm_arm::{
-    SelfClearance, SelfClearances, self_clearance, self_clearance_in, self_clearances_in,
+    SelfClearance, SelfClearances, link_pair_clearance_in, self_clearance, self_clearance_in,
+    self_clearances_in,
 };
 pub use arm_boxes::{Clearance, Contact, arm_clearance, first_contact};
 pub use broad_phase::BroadPhase;

@@ -405,8 +405,9 @@ fn pair_index(clearance: &SelfClearance) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::core::collision::arm_arm::pair_clearance;
+    use crate::core::collision::arm_arm::link_pair_clearance_in;
     use crate::core::robot::RobotProfile;
+    use crate::core::robot::link_frames::link_frames;
     use crate::core::scene::Scene;
     use rand::{RngExt, SeedableRng};
 
@@ -429,7 +430,7 @@ mod tests {
             };
             for (p, pair) in SELF_COLLISION_PAIRS.into_iter().enumerate() {
                 let bound = end.self_bounds.pairs[p];
-                let exact = pair_clearance(&to, SELF_COLLISION_MARGIN, pair);
+                let exact = link_pair_clearance_in(&link_frames(&to), SELF_COLLISION_MARGIN, pair);
                 assert!(
                     bound <= exact + 1e-12,
                     "{pair:?}: {bound} > {exact} at {to:?}"
