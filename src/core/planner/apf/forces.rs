@@ -42,11 +42,20 @@ pub fn repulsive_force(
     influence_distance: f64,
 ) -> Vector3<f64> {
     let (closest, rho) = closest_point(current, shape);
-    if rho <= 0.0 || rho >= influence_distance {
-        return Vector3::zeros();
+    match repulsion(rho, gain, influence_distance) {
+        Some(magnitude) => (current - closest) * (magnitude / rho),
+        None => Vector3::zeros(),
     }
-    let magnitude = gain * (1.0 / rho - 1.0 / influence_distance) / (rho * rho);
-    (current - closest) * (magnitude / rho)
+}
+
+/// The magnitude of eq. 10 at distance `rho` from an obstacle: `η (1/ρ − 1/ρ0) (1/ρ²)`
+/// inside the influence distance, `None` beyond it and on or inside the obstacle.
+#[inline]
+fn repulsion(rho: f64, gain: f64, influence_distance: f64) -> Option<f64> {
+    if rho <= 0.0 || rho >= influence_distance {
+        return None;
+    }
+    Some(gain * (1.0 / rho - 1.0 / influence_distance) / (rho * rho))
 }
 
 /// Repulsive force on a point at `current` from the floor at `floor_height`.
@@ -58,13 +67,10 @@ pub fn floor_repulsive_force(
     influence_distance: f64,
 ) -> Vector3<f64> {
     let rho = current.z - floor_height;
-    if rho <= 0.0 || rho >= influence_distance {
-        return Vector3::zeros();
-    }
     Vector3::new(
         0.0,
         0.0,
-        gain * (1.0 / rho - 1.0 / influence_distance) / (rho * rho),
+        repulsion(rho, gain, influence_distance).unwrap_or(0.0),
     )
 }
 
