@@ -168,9 +168,9 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
     assert.equal(await page.locator('#plot-positions .u-legend .u-series').count(), 8);
     assert.equal(await page.locator('#plot-velocities .u-legend .u-series').count(), 8);
     // Each joint's limits are drawn: both position bounds, and ± the velocity limit.
-    const drawnGuides = async (id) => JSON.parse(await page.getAttribute(`#${id} .uplot`, 'data-guides')).sort((a, b) => a - b);
-    const limits = robot.joint_limits;
     const byValue = (a, b) => a - b;
+    const drawnGuides = async (id) => JSON.parse(await page.getAttribute(`#${id} .uplot`, 'data-guides')).sort(byValue);
+    const limits = robot.joint_limits;
     assert.deepEqual(await drawnGuides('plot-positions'), [...limits.lower, ...limits.upper].sort(byValue));
     assert.deepEqual(await drawnGuides('plot-velocities'), limits.velocity.flatMap((v) => [v, -v]).sort(byValue));
     assert.equal(plan.path_distance_to_goal.length, plan.path.length);
