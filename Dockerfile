@@ -18,17 +18,21 @@ ENV CARGO_PROFILE_RELEASE_DEBUG=0
 # Dependencies first, from the manifest and the lock file alone, against stub sources:
 # this layer is rebuilt only when Cargo.toml or Cargo.lock change.
 COPY Cargo.toml Cargo.lock ./
+COPY crates/core/Cargo.toml crates/core/
+COPY crates/api/Cargo.toml crates/api/
+COPY crates/client/Cargo.toml crates/client/
 COPY deploy/image/cargo-stubs.sh /usr/local/bin/
-RUN sh /usr/local/bin/cargo-stubs.sh \
+RUN sh /usr/local/bin/cargo-stubs.sh . crates/core crates/api crates/client \
     && cargo fetch --locked \
     && cargo build --release --locked --bin panda-planner \
-    && rm -rf src
+    && rm -rf src crates/*/src
 # Then the project itself. COPY keeps the files' old times, older than the stub build's
 # output, so touch them or cargo would keep the stub binary.
 COPY src src
+COPY crates crates
 COPY maps maps
 COPY openapi openapi
-RUN find src maps openapi -type f -exec touch {} + \
+RUN find src crates maps openapi -type f -exec touch {} + \
     && cargo build --release --locked --bin panda-planner \
     && install -D -m 0755 target/release/panda-planner /out/panda-planner
 

@@ -1,12 +1,14 @@
 //! panda-planner: a motion-planning service for the Franka Emika Panda.
 //!
-//! Layers, dependencies pointing down only (see `DESIGN.md`): [`core`] plans, purely and
-//! deterministically; [`api`] is the wire contract and its validation; [`client`] is the
-//! robot-side client behind `panda-stream`, sharing only `api` and `core::trajectory`.
+//! Layers, dependencies pointing down only (see the book's architecture page): [`core`]
+//! plans, purely and deterministically (crate `panda-planner-core`); [`api`] is the wire
+//! contract and its validation (crate `panda-planner-api`); [`http`] is the axum service and
+//! [`config`] its settings. The robot-side client behind `panda-stream` is its own crate,
+//! `panda-planner-client`, sharing only `api` and `core` with the service.
 
-pub mod api;
-pub mod client;
+pub use panda_planner_api as api;
+pub use panda_planner_core as core;
+
 pub mod config;
-pub mod core;
 pub mod http;
 pub mod telemetry;

@@ -7,14 +7,14 @@ mod common;
 use common::{
     GOAL, START, VIA, assert_within_robot_limits, distance_to_polyline, panda_with, plan_through,
 };
-use panda_planner::client::backend::{Command, Cycle, MotionMonitor, SimulatedPanda};
-use panda_planner::client::fetch::read_plan_file;
-use panda_planner::client::plan::{PlanError, StreamPlan};
-use panda_planner::client::playback::{Ending, Playback};
-use panda_planner::client::report::Outcome;
-use panda_planner::client::sink::{CommandLog, LogFormat};
-use panda_planner::client::stream::{START_TOLERANCE, StreamOptions, stream};
 use panda_planner::core::robot::{JointVector, RobotProfile};
+use panda_planner_client::backend::{Command, Cycle, MotionMonitor, SimulatedPanda};
+use panda_planner_client::fetch::read_plan_file;
+use panda_planner_client::plan::{PlanError, StreamPlan};
+use panda_planner_client::playback::{Ending, Playback};
+use panda_planner_client::report::Outcome;
+use panda_planner_client::sink::{CommandLog, LogFormat};
+use panda_planner_client::stream::{START_TOLERANCE, StreamOptions, stream};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -63,7 +63,7 @@ fn stream_from(
     plan: &StreamPlan,
     profile: RobotProfile,
     commanded: JointVector,
-) -> (panda_planner::client::report::StreamReport, CommandLog) {
+) -> (panda_planner_client::report::StreamReport, CommandLog) {
     let mut sim = SimulatedPanda::new(profile, commanded);
     let mut log = CommandLog::default();
     let stop = Arc::new(AtomicBool::new(false));

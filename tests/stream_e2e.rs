@@ -9,11 +9,11 @@ use common::{
     GOAL, START, VIA, assert_within_robot_limits, distance_to_polyline, panda_with, plan_through,
 };
 use panda_planner::api::trajectory::TrajectoryReport;
-use panda_planner::client::plan::ReceivedPlan;
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::{PlanningProblem, ValidityChecker};
 use panda_planner::core::robot::{JointLimits, JointVector, RobotProfile};
 use panda_planner::core::scene::{COURSE_PAIRS, builtin_map};
+use panda_planner_client::plan::ReceivedPlan;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{Value, json};
@@ -21,7 +21,18 @@ use std::io::{BufRead, BufReader};
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 
-const PANDA_STREAM: &str = env!("CARGO_BIN_EXE_panda-stream");
+/// The `panda-stream` binary of this build. It belongs to the client crate, whose binaries
+/// Cargo builds beside this package's when the whole workspace is built (the default).
+fn panda_stream() -> PathBuf {
+    let path = std::path::Path::new(env!("CARGO_BIN_EXE_panda-planner"))
+        .with_file_name(format!("panda-stream{}", std::env::consts::EXE_SUFFIX));
+    assert!(
+        path.exists(),
+        "{} is missing: build the workspace (`cargo build --workspace`)",
+        path.display()
+    );
+    path
+}
 
 fn joints(q: &[f64]) -> String {
     q.iter().map(f64::to_string).collect::<Vec<_>>().join(",")
@@ -153,7 +164,7 @@ fn panda_stream_takes_the_services_plans_to_the_goal_in_the_simulator() {
     let limits = RobotProfile::panda().limits;
     for pair in pairs.iter().take(4) {
         let log = scratch(&format!("{}.ndjson", pair.label.replace(' ', "-")));
-        let output = Command::new(PANDA_STREAM)
+        let output = Command::new(panda_stream())
             .args([
                 "--server",
                 &service.url(),
@@ -226,7 +237,7 @@ fn a_broken_trajectory_is_refused_by_the_simulator_with_the_robots_error() {
         "broken.json",
         &plan_through(&[START, VIA, GOAL], &panda_with("acceleration", 2.0)),
     );
-    let output = Command::new(PANDA_STREAM)
+    let output = Command::new(panda_stream())
         .args(["--backend", "sim", "--json", "--plan"])
         .arg(&broken)
         .output()
@@ -250,7 +261,7 @@ fn a_start_offset_of_1e_3_rad_is_refused_before_anything_moves() {
     );
     let mut away = START;
     away[1] += 1e-3;
-    let output = Command::new(PANDA_STREAM)
+    let output = Command::new(panda_stream())
         .args(["--backend", "sim", "--plan"])
         .arg(&plan)
         .arg(format!("--sim-start={}", joints(&away)))
@@ -279,7 +290,7 @@ fn a_plan_made_for_another_profile_is_refused_and_streams_to_a_robot_of_its_prof
         "trajectory": received.trajectory, "robot": "fr3"});
     std::fs::write(&file, serde_json::to_vec(&document).unwrap()).unwrap();
     let run = |profile: &str| {
-        let output = Command::new(PANDA_STREAM)
+        let output = Command::new(panda_stream())
             .args(["--backend", "sim", "--json", "--profile", profile, "--plan"])
             .arg(&file)
             .output()
@@ -304,7 +315,7 @@ fn a_plan_made_for_another_profile_is_refused_and_streams_to_a_robot_of_its_prof
 
 #[test]
 fn a_start_tolerance_above_1e_3_rad_is_a_bad_argument() {
-    let output = Command::new(PANDA_STREAM)
+    let output = Command::new(panda_stream())
         .args([
             "--backend",
             "sim",
@@ -322,7 +333,7 @@ fn a_start_tolerance_above_1e_3_rad_is_a_bad_argument() {
 
 #[test]
 fn an_unreachable_service_is_reported() {
-    let output = Command::new(PANDA_STREAM)
+    let output = Command::new(panda_stream())
         .args([
             "--server",
             "http://127.0.0.1:9",
@@ -358,7 +369,7 @@ fn stop_mid_motion(signal: &str) {
         .collect();
     let plan = write_plan(&format!("slow-{signal}.json"), &slow);
     let log = scratch(&format!("stopped-{signal}.ndjson"));
-    let mut child = Command::new(PANDA_STREAM)
+    let mut child = Command::new(panda_stream())
         .args(["--backend", "sim", "--json", "--format", "ndjson", "--plan"])
         .arg(&plan)
         .arg("--dry-run")
@@ -525,7 +536,7 @@ fn the_franka_backend_reports_a_robot_it_cannot_reach() {
         "franka.json",
         &plan_through(&[START, GOAL], &RobotProfile::panda().limits),
     );
-    let output = Command::new(PANDA_STREAM)
+    let output = Command::new(panda_stream())
         .args([
             "--backend",
             "franka",
@@ -564,7 +575,7 @@ fn without_the_franka_feature_the_franka_backend_says_how_to_get_it() {
         "no-franka.json",
         &plan_through(&[START, GOAL], &RobotProfile::panda().limits),
     );
-    let output = Command::new(PANDA_STREAM)
+    let output = Command::new(panda_stream())
         .args([
             "--backend",
             "franka",
@@ -597,7 +608,7 @@ fn joint_values_starting_with_a_minus_sign_parse_with_or_without_equals() {
         vec![format!("--sim-start={}", joints(&START))],
         vec!["--sim-start".into(), joints(&START)],
     ] {
-        let output = Command::new(PANDA_STREAM)
+        let output = Command::new(panda_stream())
             .args(["--backend", "sim", "--json", "--plan"])
             .arg(&plan)
             .args(&form)
@@ -610,7 +621,7 @@ fn joint_values_starting_with_a_minus_sign_parse_with_or_without_equals() {
             "{form:?}: {r}"
         );
     }
-    let output = Command::new(PANDA_STREAM)
+    let output = Command::new(panda_stream())
         .args(["--backend", "sim", "--plan"])
         .arg(&plan)
         .args(["--sim-start", "-1,2"])

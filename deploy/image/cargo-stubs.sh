@@ -1,11 +1,15 @@
 #!/bin/sh
-# Creates an empty source file for every target Cargo.toml names (the library, the binaries,
-# and declared tests, benches and examples), so that the Dockerfile can build the
-# dependencies from Cargo.toml and Cargo.lock alone: that layer then stays cached until the
-# manifest or the lock file changes. Cargo refuses a manifest whose declared targets have
-# no source file, hence one stub per target. Run in the directory holding Cargo.toml.
+# Creates an empty source file for every target each named package's Cargo.toml names (the
+# library, the binaries, and declared tests, benches and examples), so that the Dockerfile
+# can build the dependencies from the manifests and Cargo.lock alone: that layer then stays
+# cached until a manifest or the lock file changes. Cargo refuses a manifest whose declared
+# targets have no source file, hence one stub per target.
+#
+#   cargo-stubs.sh DIR...   (each DIR holds a workspace member's Cargo.toml)
 set -eu
 
+for dir in "$@"; do
+(cd "$dir"
 awk '
 function flush() {
     if (kind == "") return
@@ -28,8 +32,9 @@ function value(line) { sub(/^[^=]*= *"/, "", line); sub(/".*$/, "", line); retur
 in_package && /^name *=/ { package = value($0) }
 kind != "" && /^name *=/ { name = value($0) }
 kind != "" && /^path *=/ { path = value($0) }
-END { flush(); print "lib", "src/lib.rs"; print "bin", "src/main.rs" }
+END { flush(); print "lib", "src/lib.rs" }
 ' Cargo.toml | sort -u | while read -r kind path; do
     mkdir -p "$(dirname "$path")"
     if [ "$kind" = lib ]; then : >"$path"; else echo 'fn main() {}' >"$path"; fi
+done)
 done

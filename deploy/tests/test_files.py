@@ -169,7 +169,7 @@ def test_the_image_build_copies_every_file_the_crate_compiles_in():
               for source in line.split()}
     assert not (ROOT / "build.rs").exists() or "build.rs" in copied
     included = []
-    for source in (ROOT / "src").rglob("*.rs"):
+    for source in [*(ROOT / "src").rglob("*.rs"), *(ROOT / "crates").rglob("*.rs")]:
         for target in re.findall(r'include_(?:str|bytes)!\("([^"]+)"\)', source.read_text()):
             included.append((source.parent / target).resolve().relative_to(ROOT))
     assert included, "found no include_str!: has the pattern changed?"

@@ -9,6 +9,7 @@
 use super::routes::{course_pairs, dashboard, health, maps, metrics, openapi, plan, robot};
 use super::state::AppState;
 use crate::api::{ApiError, ErrorKind};
+use crate::http::error::Problem;
 use crate::http::metrics::RequestLabels;
 use axum::Router;
 use axum::extract::{DefaultBodyLimit, MatchedPath, Request, State};
@@ -107,20 +108,20 @@ async fn record_request(State(state): State<AppState>, request: Request, next: N
     response
 }
 
-async fn not_found(request: Request) -> ApiError {
-    ApiError::new(
+async fn not_found(request: Request) -> Problem {
+    Problem(ApiError::new(
         ErrorKind::NotFound,
         format!("path: no route for {}", request.uri().path()),
-    )
+    ))
 }
 
-async fn method_not_allowed(request: Request) -> ApiError {
-    ApiError::new(
+async fn method_not_allowed(request: Request) -> Problem {
+    Problem(ApiError::new(
         ErrorKind::MethodNotAllowed,
         format!(
             "method: {} is not allowed on {}",
             request.method(),
             request.uri().path()
         ),
-    )
+    ))
 }

@@ -7,12 +7,12 @@ pub mod detours;
 pub mod service;
 
 use panda_planner::api::trajectory::TrajectoryReport;
-use panda_planner::client::plan::ReceivedPlan;
 use panda_planner::core::planner::ValidityChecker;
 use panda_planner::core::robot::{DOF, JointLimits, JointVector, RobotProfile};
 use panda_planner::core::trajectory::{
     CONTROL_PERIOD, MotionLimits, SampledTrajectory, Trajectory,
 };
+use panda_planner_client::plan::ReceivedPlan;
 
 /// Checks that `checker` finds every one of `positions` free (no box, floor or self contact).
 pub fn assert_every_sample_free(label: &str, positions: &[JointVector], checker: &ValidityChecker) {

@@ -11,6 +11,7 @@
 
 use crate::api::{ApiError, ErrorKind};
 use crate::http::AppState;
+use crate::http::error::Problem;
 use axum::Router;
 use axum::body::Body;
 use axum::extract::{OriginalUri, Request, State};
@@ -141,7 +142,11 @@ async fn missing_file(request: Request) -> Result<Response, Infallible> {
         || request.uri().path().to_string(),
         |uri| uri.path().to_string(),
     );
-    Ok(ApiError::new(ErrorKind::NotFound, format!("path: no file at {path}")).into_response())
+    Ok(Problem(ApiError::new(
+        ErrorKind::NotFound,
+        format!("path: no file at {path}"),
+    ))
+    .into_response())
 }
 
 /// The page served when the asset directory is missing: what to run, and that the API works.

@@ -3,6 +3,7 @@
 
 use crate::api::{ApiError, ErrorKind, PlanJob, parse_plan_request, run_plan};
 use crate::core::planner::Termination;
+use crate::http::error::Problem;
 use crate::http::state::AppState;
 use axum::body::Bytes;
 use axum::extract::State;
@@ -55,7 +56,7 @@ pub async fn plan(
     State(state): State<AppState>,
     headers: HeaderMap,
     body: Result<Bytes, BytesRejection>,
-) -> Result<Response, ApiError> {
+) -> Result<Response, Problem> {
     let refuse = |reason: &str, err: ApiError| {
         state.metrics.record_rejection(reason);
         err
@@ -64,14 +65,16 @@ pub async fn plan(
         return Err(refuse(
             "shutting_down",
             ApiError::new(ErrorKind::ShuttingDown, "the service is shutting down"),
-        ));
+        )
+        .into());
     }
     if !is_json(&headers) {
         let detail = "content-type: expected application/json";
         return Err(refuse(
             "unsupported_media_type",
             ApiError::new(ErrorKind::UnsupportedMediaType, detail),
-        ));
+        )
+        .into());
     }
     let body = body.map_err(|r| refuse("body", body_error(r)))?;
     let request = parse_plan_request(&body).map_err(|e| refuse("malformed", e))?;

@@ -3,6 +3,7 @@
 
 use crate::api::robot::{RobotReport, robot_report};
 use crate::api::{ApiError, robot_profile};
+use crate::http::error::Problem;
 use axum::Json;
 use axum::extract::Query;
 use axum::extract::rejection::QueryRejection;
@@ -15,7 +16,7 @@ pub struct RobotQuery {
 
 pub async fn get(
     query: Result<Query<RobotQuery>, QueryRejection>,
-) -> Result<Json<RobotReport>, ApiError> {
+) -> Result<Json<RobotReport>, Problem> {
     let Query(query) = query.map_err(|e| ApiError::invalid(format!("query: {}", e.body_text())))?;
     let profile = robot_profile("profile", query.profile.as_deref())?;
     Ok(Json(robot_report(&profile)))

@@ -1,0 +1,147 @@
+//! Getting a plan: `POST {server}/v1/plan` on the planning service, or a saved plan response
+//! (what the service or `panda-planner plan` printed).
+
+use super::plan::ReceivedPlan;
+use panda_planner_core::robot::JointVector;
+use panda_planner_core::scene::builtin_map;
+use panda_planner_core::trajectory::CONTROL_PERIOD;
+use serde_json::{Value, json};
+use std::time::Duration;
+use thiserror::Error;
+
+/// How long the client waits for the service to answer.
+pub const REQUEST_TIMEOUT: Duration = Duration::from_secs(120);
+
+/// What to ask the service for.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanQuery {
+    /// A built-in map name, or the text of a course map file.
+    pub map: MapChoice,
+    pub start: JointVector,
+    pub goal: JointVector,
+    pub seed: Option<u64>,
+    pub max_velocity_scaling_factor: Option<f64>,
+    pub max_acceleration_scaling_factor: Option<f64>,
+    /// The robot profile to plan for (the robot's own).
+    pub robot: Option<String>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum MapChoice {
+    Builtin(String),
+    Text(String),
+}
+
+impl MapChoice {
+    /// A built-in map by name, else the file at that path.
+    pub fn resolve(map: &str) -> Result<Self, FetchError> {
+        if builtin_map(map).is_some() {
+            return Ok(MapChoice::Builtin(map.to_string()));
+        }
+        std::fs::read_to_string(map)
+            .map(MapChoice::Text)
+            .map_err(|e| {
+                FetchError::Input(format!(
+                    "--map: {map:?} is neither a built-in map nor a readable map file ({e})"
+                ))
+            })
+    }
+}
+
+/// Why no plan could be had.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum FetchError {
+    #[error("{0}")]
+    Input(String),
+    #[error("cannot reach the planning service at {url}: {reason}")]
+    Unreachable { url: String, reason: String },
+    #[error("the planning service refused the request ({status}): {detail}")]
+    Refused { status: u16, detail: String },
+    #[error("{source_name} is not a plan response: {reason}")]
+    NotAPlan { source_name: String, reason: String },
+}
+
+impl PlanQuery {
+    /// The request body; the sample period is always the robot's 1 ms.
+    pub fn body(&self) -> Value {
+        let map = match &self.map {
+            MapChoice::Builtin(name) => json!(name),
+            MapChoice::Text(text) => json!({ "text": text }),
+        };
+        let mut body = json!({
+            "map": map,
+            "start": self.start.as_slice(),
+            "goal": self.goal.as_slice(),
+            "sample_period": CONTROL_PERIOD,
+        });
+        let optional = [
+            ("seed", self.seed.map(|s| json!(s))),
+            (
+                "max_velocity_scaling_factor",
+                self.max_velocity_scaling_factor.map(|f| json!(f)),
+            ),
+            (
+                "max_acceleration_scaling_factor",
+                self.max_acceleration_scaling_factor.map(|f| json!(f)),
+            ),
+            ("robot", self.robot.as_ref().map(|r| json!(r))),
+        ];
+        for (key, value) in optional {
+            if let Some(value) = value {
+                body[key] = value;
+            }
+        }
+        body
+    }
+}
+
+/// Asks the service at `server` (e.g. `http://127.0.0.1:8080`) for a plan.
+pub async fn fetch_plan(server: &str, query: &PlanQuery) -> Result<ReceivedPlan, FetchError> {
+    let url = format!("{}/v1/plan", server.trim_end_matches('/'));
+    let unreachable = |e: reqwest::Error| FetchError::Unreachable {
+        url: url.clone(),
+        reason: e.to_string(),
+    };
+    let client = reqwest::Client::builder()
+        .timeout(REQUEST_TIMEOUT)
+        .build()
+        .map_err(unreachable)?;
+    let response = client
+        .post(&url)
+        .json(&query.body())
+        .send()
+        .await
+        .map_err(unreachable)?;
+    let status = response.status();
+    let body = response.bytes().await.map_err(unreachable)?;
+    if !status.is_success() {
+        let detail = serde_json::from_slice::<Value>(&body)
+            .ok()
+            .and_then(|problem| {
+                problem
+                    .get("detail")
+                    .and_then(Value::as_str)
+                    .map(str::to_string)
+            })
+            .unwrap_or_else(|| String::from_utf8_lossy(&body).into_owned());
+        return Err(FetchError::Refused {
+            status: status.as_u16(),
+            detail,
+        });
+    }
+    parse_plan(&body, &url)
+}
+
+/// Reads a saved plan response.
+pub fn read_plan_file(path: &str) -> Result<ReceivedPlan, FetchError> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| FetchError::Input(format!("--plan: cannot read {path:?}: {e}")))?;
+    parse_plan(&bytes, path)
+}
+
+fn parse_plan(bytes: &[u8], source_name: &str) -> Result<ReceivedPlan, FetchError> {
+    serde_json::from_slice(bytes).map_err(|e| FetchError::NotAPlan {
+        source_name: source_name.to_string(),
+        reason: e.to_string(),
+    })
+}

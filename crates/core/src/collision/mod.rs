@@ -1,0 +1,136 @@
+//! Collision and clearance queries between the arm and the boxes, built on parry3d.
+//!
+//! Shapes (the parry form of each box, [`Obstacles`]; Franka's self-collision capsules,
+//! [`self_capsules`]) are kept apart from the queries, which live in pair-named files:
+//! [`point_box`] for the repulsive field, [`segment_box`] for one link against one box,
+//! [`arm_boxes`] for the whole arm against every box, [`arm_arm`] for the arm against itself
+//! (through [`segment_segment`]) and [`link_floor`] for the links against the floor. Scenes of
+//! [`BROAD_PHASE_MIN_BOXES`] boxes or more also get a [`broad_phase`] (parry's BVH), which the
+//! arm queries and the repulsive field use instead of visiting every box, with identical
+//! results.
+//!
+//! The arm's links are the segments of [`crate::robot::LINKS`], widened into capsules
+//! by the [`LinkModel`]. The course's segment model (radius zero) reproduces the course
+//! checker: zero-thickness segments, and touching a face, edge or corner counts as contact.
+//!
+//! nalgebra is the core's vector type; the conversion to parry's glam vectors happens only
+//! in [`to_parry`].
+
+pub mod arm_arm;
+pub mod arm_boxes;
+pub mod broad_phase;
+pub mod link_floor;
+pub mod link_model;
+pub mod point_box;
+pub mod segment_box;
+pub mod segment_segment;
+pub mod self_capsules;
+
+pub use arm_arm::{
+    SelfClearance, SelfClearances, link_pair_clearance_in, self_clearance, self_clearance_in,
+    self_clearances_in,
+};
+pub use arm_boxes::{Clearance, Contact, arm_clearance, first_contact};
+pub use broad_phase::BroadPhase;
+pub use link_floor::{FloorClearance, floor_clearance};
+pub use link_model::{LinkModel, LinkShape, MarginError};
+
+use crate::scene::Scene;
+use nalgebra::Vector3;
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::math::Vector as ParryVector;
+use parry3d_f64::shape::Cuboid;
+
+/// Converts a core vector into parry's vector type.
+#[inline]
+pub fn to_parry(v: &Vector3<f64>) -> ParryVector {
+    ParryVector::new(v.x, v.y, v.z)
+}
+
+/// Converts a parry vector into the core's vector type.
+#[inline]
+pub fn from_parry(v: ParryVector) -> Vector3<f64> {
+    Vector3::new(v.x, v.y, v.z)
+}
+
+/// One box in the forms parry's queries take.
+#[derive(Debug, Clone)]
+pub struct ObstacleShape {
+    pub aabb: Aabb,
+    pub cuboid: Cuboid,
+    pub center: ParryVector,
+    /// The box's corners in the core's vector type, for the cheap bounds of the arm queries.
+    pub min: Vector3<f64>,
+    pub max: Vector3<f64>,
+}
+
+/// The box count from which [`Obstacles::new`] builds a broad phase. Below it, visiting every
+/// box is cheaper than descending a tree: at random configurations the broad-phase query is
+/// 0.9× as fast as the exhaustive one at 30 boxes and 1.4× as fast at 100 (`cargo bench
+/// --bench planners`, wall clock; callgrind instruction counts cross at about 15 boxes).
+pub const BROAD_PHASE_MIN_BOXES: usize = 50;
+
+/// The scene's boxes prepared once per plan for the queries.
+#[derive(Debug, Clone)]
+pub struct Obstacles {
+    pub shapes: Vec<ObstacleShape>,
+    broad_phase: Option<BroadPhase>,
+}
+
+impl Obstacles {
+    /// The scene's shapes, with a broad phase when it has [`BROAD_PHASE_MIN_BOXES`] or more.
+    pub fn new(scene: &Scene) -> Self {
+        Self::with_broad_phase(scene, scene.boxes.len() >= BROAD_PHASE_MIN_BOXES)
+    }
+
+    /// The scene's shapes, with or without a broad phase whatever the box count (to compare
+    /// the two).
+    pub fn with_broad_phase(scene: &Scene, broad_phase: bool) -> Self {
+        let shapes: Vec<ObstacleShape> = scene
+            .boxes
+            .iter()
+            .map(|b| {
+                let aabb = Aabb::new(to_parry(&b.min), to_parry(&b.max));
+                ObstacleShape {
+                    cuboid: Cuboid::new(aabb.half_extents()),
+                    center: aabb.center(),
+                    aabb,
+                    min: b.min,
+                    max: b.max,
+                }
+            })
+            .collect();
+        let broad_phase = broad_phase.then(|| BroadPhase::new(&shapes));
+        Obstacles {
+            shapes,
+            broad_phase,
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.shapes.is_empty()
+    }
+
+    /// The broad phase, when the scene has one.
+    pub fn broad_phase(&self) -> Option<&BroadPhase> {
+        self.broad_phase.as_ref()
+    }
+
+    /// Calls `visit` on every box that may lie closer than `distance` to `point`, in index
+    /// order: the broad phase's candidates, or every box without one. The caller still
+    /// measures the distance; the boxes left out are all at `distance` or farther.
+    #[inline]
+    pub fn for_each_near_point(
+        &self,
+        point: &Vector3<f64>,
+        distance: f64,
+        mut visit: impl FnMut(&ObstacleShape),
+    ) {
+        let visited = self.broad_phase.as_ref().and_then(|broad_phase| {
+            broad_phase.for_each_near_point(point, distance, |i| visit(&self.shapes[i]))
+        });
+        if visited.is_none() {
+            self.shapes.iter().for_each(visit);
+        }
+    }
+}

@@ -1,0 +1,252 @@
+//! One link segment against one box.
+//!
+//! # Behaviour
+//! [`segment_touches_box`] is the course checker's slab test: the segment from `a` to `b`
+//! meets the closed box, so touching a face, edge or corner counts. [`segment_box_distance`]
+//! is the Euclidean distance between the segment and the box, 0 when they meet, as parry's
+//! GJK measures it: this is the value every clearance reports. [`segment_box_distance_closed_form`]
+//! is the same distance by direct minimisation; it agrees with GJK to within GJK's relative
+//! tolerance (about 5e-8) and tells the arm queries which pairs need the GJK value at all.
+//!
+//! # Cost
+//! The slab test is a handful of comparisons per axis. The GJK distance costs a few hundred
+//! nanoseconds and is skipped when the slab test already reports contact; the closed form is
+//! a sort of at most eight numbers and at most seven quadratic minimisations.
+
+use super::{ObstacleShape, from_parry, to_parry};
+use nalgebra::Vector3;
+use parry3d_f64::math::Pose;
+use parry3d_f64::query::details::distance_support_map_support_map;
+use parry3d_f64::shape::Segment;
+
+/// Whether the segment `a`–`b` meets the closed box.
+#[inline]
+pub fn segment_touches_box(a: &Vector3<f64>, b: &Vector3<f64>, shape: &ObstacleShape) -> bool {
+    let origin = to_parry(a);
+    match shape
+        .aabb
+        .clip_line_parameters(origin, to_parry(b) - origin)
+    {
+        Some((t_enter, t_exit)) => t_enter <= 1.0 && t_exit >= 0.0,
+        None => false,
+    }
+}
+
+/// The distance between the segment `a`–`b` and the box (0 when they meet).
+#[inline]
+pub fn segment_box_distance(a: &Vector3<f64>, b: &Vector3<f64>, shape: &ObstacleShape) -> f64 {
+    if segment_touches_box(a, b, shape) {
+        return 0.0;
+    }
+    let segment = Segment::new(to_parry(a) - shape.center, to_parry(b) - shape.center);
+    distance_support_map_support_map(&Pose::IDENTITY, &segment, &shape.cuboid)
+}
+
+/// The distance between the segment `a`–`b` and the box, by minimising the squared distance
+/// from the moving point `a + t (b − a)` to the box over `t ∈ [0, 1]`.
+///
+/// Per axis the excess `max(lo − p, p − hi, 0)` is linear in `t` between the parameters where
+/// the point crosses a face plane, so the squared distance is a convex piecewise quadratic;
+/// its minimum is the least of the per-piece minima.
+pub fn segment_box_distance_closed_form(
+    a: &Vector3<f64>,
+    b: &Vector3<f64>,
+    shape: &ObstacleShape,
+) -> f64 {
+    let (lo, hi) = (from_parry(shape.aabb.mins), from_parry(shape.aabb.maxs));
+    let direction = b - a;
+    let mut breaks = [0.0; 8];
+    let mut count = 1;
+    for axis in 0..3 {
+        if direction[axis] != 0.0 {
+            for plane in [lo[axis], hi[axis]] {
+                let t = (plane - a[axis]) / direction[axis];
+                if t > 0.0 && t < 1.0 {
+                    breaks[count] = t;
+                    count += 1;
+                }
+            }
+        }
+    }
+    breaks[count] = 1.0;
+    count += 1;
+    let breaks = &mut breaks[..count];
+    for i in 1..breaks.len() {
+        let mut j = i;
+        while breaks[j - 1] > breaks[j] {
+            breaks.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    let mut best = f64::INFINITY;
+    for piece in breaks.windows(2) {
+        let (t0, t1) = (piece[0], piece[1]);
+        let middle = a + direction * (0.5 * (t0 + t1));
+        // On this piece each axis contributes (u + v t)² or nothing.
+        let (mut quadratic, mut linear, mut constant) = (0.0, 0.0, 0.0);
+        for axis in 0..3 {
+            let (u, v) = if middle[axis] < lo[axis] {
+                (lo[axis] - a[axis], -direction[axis])
+            } else if middle[axis] > hi[axis] {
+                (a[axis] - hi[axis], direction[axis])
+            } else {
+                continue;
+            };
+            quadratic += v * v;
+            linear += 2.0 * u * v;
+            constant += u * u;
+        }
+        let vertex = if quadratic > 0.0 {
+            -linear / (2.0 * quadratic)
+        } else {
+            f64::NEG_INFINITY
+        };
+        let t = vertex.clamp(t0, t1);
+        best = best.min(((quadratic * t + linear) * t + constant).max(0.0));
+        if vertex <= t0 {
+            // Convex: the squared distance only grows from here on.
+            break;
+        }
+    }
+    best.sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::Obstacles;
+    use crate::scene::{BoxObstacle, Scene};
+
+    fn shape(bounds: [f64; 6]) -> ObstacleShape {
+        let b = BoxObstacle::from_bounds(bounds).unwrap();
+        Obstacles::new(&Scene::new(vec![b])).shapes.remove(0)
+    }
+
+    fn v(x: f64, y: f64, z: f64) -> Vector3<f64> {
+        Vector3::new(x, y, z)
+    }
+
+    #[test]
+    fn crossing_and_inside_segments_touch() {
+        let unit = shape([0.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
+        assert!(segment_touches_box(
+            &v(-1.0, 0.5, 0.5),
+            &v(2.0, 0.5, 0.5),
+            &unit
+        ));
+        assert!(segment_touches_box(
+            &v(0.2, 0.2, 0.2),
+            &v(0.3, 0.3, 0.3),
+            &unit
+        ));
+        assert!(segment_touches_box(
+            &v(0.5, 0.5, 0.5),
+            &v(5.0, 5.0, 5.0),
+            &unit
+        ));
+    }
+
+    #[test]
+    fn touching_a_face_an_edge_or_a_corner_counts_as_contact() {
+        let unit = shape([0.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
+        assert!(segment_touches_box(
+            &v(1.0, -1.0, 0.5),
+            &v(1.0, 2.0, 0.5),
+            &unit
+        ));
+        assert!(segment_touches_box(
+            &v(2.0, 0.5, 0.5),
+            &v(1.0, 0.5, 0.5),
+            &unit
+        ));
+        assert!(segment_touches_box(
+            &v(1.0, 1.0, -1.0),
+            &v(1.0, 1.0, 2.0),
+            &unit
+        ));
+        assert!(segment_touches_box(
+            &v(2.0, 0.0, 1.0),
+            &v(1.0, 1.0, 1.0),
+            &unit
+        ));
+        assert_eq!(
+            segment_box_distance(&v(1.0, -1.0, 0.5), &v(1.0, 2.0, 0.5), &unit),
+            0.0
+        );
+    }
+
+    #[test]
+    fn segments_that_stop_short_or_pass_by_do_not_touch() {
+        let unit = shape([0.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
+        assert!(!segment_touches_box(
+            &v(-2.0, 0.5, 0.5),
+            &v(-0.1, 0.5, 0.5),
+            &unit
+        ));
+        assert!(!segment_touches_box(
+            &v(-1.0, 1.1, 0.5),
+            &v(2.0, 1.1, 0.5),
+            &unit
+        ));
+        let d = segment_box_distance(&v(-2.0, 0.5, 0.5), &v(-0.1, 0.5, 0.5), &unit);
+        assert!((d - 0.1).abs() < 1e-9, "{d}");
+        let d = segment_box_distance(&v(2.0, 2.0, 0.5), &v(3.0, 2.0, 0.5), &unit);
+        assert!((d - 2f64.sqrt()).abs() < 1e-9, "{d}");
+    }
+
+    #[test]
+    fn the_closed_form_agrees_with_gjk_on_random_segments() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let boxes = [
+            shape([0.0, 0.0, 0.0, 1.0, 1.0, 1.0]),
+            shape([0.2, -0.3, 0.49, 0.4, 0.3, 0.5]),
+        ];
+        for _ in 0..20_000 {
+            let mut point = || {
+                v(
+                    rng.random_range(-1.5..2.5),
+                    rng.random_range(-1.5..2.5),
+                    rng.random_range(-1.5..2.5),
+                )
+            };
+            let (a, b) = (point(), point());
+            for unit in &boxes {
+                let (gjk, closed) = (
+                    segment_box_distance(&a, &b, unit),
+                    segment_box_distance_closed_form(&a, &b, unit),
+                );
+                assert!(
+                    (gjk - closed).abs() <= 1e-7 * (1.0 + gjk),
+                    "{a} {b}: gjk {gjk}, closed form {closed}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_closed_form_handles_axis_parallel_and_degenerate_segments() {
+        let unit = shape([0.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
+        let d = segment_box_distance_closed_form(&v(2.0, 0.5, 0.5), &v(2.0, 0.5, 0.5), &unit);
+        assert_eq!(d, 1.0);
+        let d = segment_box_distance_closed_form(&v(-1.0, 2.0, 0.5), &v(2.0, 2.0, 0.5), &unit);
+        assert_eq!(d, 1.0);
+        let d = segment_box_distance_closed_form(&v(1.0, -1.0, 0.5), &v(1.0, 2.0, 0.5), &unit);
+        assert_eq!(d, 0.0);
+    }
+
+    #[test]
+    fn a_six_millimetre_plate_is_hit_by_a_segment_through_it() {
+        let plate = shape([0.15, -0.3, 0.496825, 0.45, 0.3, 0.503175]);
+        assert!(segment_touches_box(
+            &v(0.3, 0.0, 0.4),
+            &v(0.3, 0.0, 0.6),
+            &plate
+        ));
+        assert!(!segment_touches_box(
+            &v(0.3, 0.0, 0.4),
+            &v(0.3, 0.0, 0.49),
+            &plate
+        ));
+    }
+}

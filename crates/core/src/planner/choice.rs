@@ -1,0 +1,89 @@
+//! The planner a request asks for (`apf`, `rrt_connect` or `auto`), the link shape each uses
+//! by default, and one entry point that runs the chosen planner.
+
+use super::apf::{ApfParams, ApfPlanner, ParamError};
+use super::auto::AutoPlanner;
+use super::outcome::Outcome;
+use super::problem::PlanningProblem;
+use super::rrt::{RrtConnect, RrtParams};
+use super::termination::Termination;
+use crate::collision::LinkShape;
+
+/// The planner a request asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum PlannerChoice {
+    /// The report's artificial potential field, unchanged.
+    Apf,
+    /// RRT-Connect in joint space, then shortcutting.
+    RrtConnect,
+    /// The potential field, then RRT-Connect where the field stops short.
+    #[default]
+    Auto,
+}
+
+impl PlannerChoice {
+    /// Every choice, in the order the wire contract lists them.
+    pub const ALL: [PlannerChoice; 3] = [
+        PlannerChoice::Apf,
+        PlannerChoice::RrtConnect,
+        PlannerChoice::Auto,
+    ];
+
+    /// The choice as the wire contract spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlannerChoice::Apf => "apf",
+            PlannerChoice::RrtConnect => "rrt_connect",
+            PlannerChoice::Auto => "auto",
+        }
+    }
+
+    /// The choice with this wire name, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|choice| choice.as_str() == name)
+    }
+
+    /// The link shape used when a request names none: the course's segments for `apf`, which
+    /// reproduces the report, and the real arm's capsules for the planners meant to give a
+    /// path the robot can follow.
+    pub fn default_link_shape(self) -> LinkShape {
+        match self {
+            PlannerChoice::Apf => LinkShape::Segments,
+            PlannerChoice::RrtConnect | PlannerChoice::Auto => LinkShape::Capsules,
+        }
+    }
+}
+
+/// A chosen planner with validated parameters.
+#[derive(Debug, Clone)]
+pub enum Planner {
+    Apf(ApfPlanner),
+    RrtConnect(RrtConnect, ApfParams),
+    Auto(AutoPlanner),
+}
+
+impl Planner {
+    /// Validates the parameters the choice uses. The potential-field parameters are checked
+    /// for every choice, since every outcome reports them.
+    pub fn new(choice: PlannerChoice, apf: ApfParams, rrt: RrtParams) -> Result<Self, ParamError> {
+        let field = ApfPlanner::new(apf)?;
+        Ok(match choice {
+            PlannerChoice::Apf => Planner::Apf(field),
+            PlannerChoice::RrtConnect => Planner::RrtConnect(RrtConnect::new(rrt)?, apf),
+            PlannerChoice::Auto => Planner::Auto(AutoPlanner::new(apf, rrt)?),
+        })
+    }
+
+    pub fn solve(
+        &self,
+        problem: &PlanningProblem,
+        seed: u64,
+        termination: &Termination,
+    ) -> Outcome {
+        match self {
+            Planner::Apf(apf) => apf.solve(problem, seed, termination),
+            Planner::RrtConnect(rrt, apf) => rrt.solve(problem, apf, seed, termination),
+            Planner::Auto(auto) => auto.solve(problem, seed, termination),
+        }
+    }
+}

@@ -1,0 +1,181 @@
+//! A planning problem: robot, scene, link model, start and goal, validated on construction
+//! so that a planner only ever sees a start and goal inside the limits and free of contact
+//! with the boxes, the floor and the arm itself.
+
+use super::validity::{Hazard, ValidityChecker};
+use crate::collision::LinkModel;
+use crate::collision::self_capsules::SELF_COLLISION_MARGIN;
+use crate::robot::{DOF, JointVector, LINKS, RobotProfile};
+use crate::scene::{CoursePair, Scene, builtin_map};
+use thiserror::Error;
+
+/// Why a start or goal cannot be planned from or to. `field` is `"start"` or `"goal"`;
+/// joints are reported as the 0-based index `field[i]` and the 1-based joint number.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ProblemError {
+    #[error("{field}[{index}] = {value} is not a finite number")]
+    NotFinite {
+        field: &'static str,
+        index: usize,
+        value: f64,
+    },
+    #[error("{field}[{index}] = {value} is below joint {joint}'s lower limit {limit}", joint = index + 1)]
+    BelowLimit {
+        field: &'static str,
+        index: usize,
+        value: f64,
+        limit: f64,
+    },
+    #[error("{field}[{index}] = {value} is above joint {joint}'s upper limit {limit}", joint = index + 1)]
+    AboveLimit {
+        field: &'static str,
+        index: usize,
+        value: f64,
+        limit: f64,
+    },
+    #[error("{field} is in collision with box {obstacle} (link {link})")]
+    InCollision {
+        field: &'static str,
+        obstacle: usize,
+        link: String,
+    },
+    #[error(
+        "{field} is in self-collision: Franka's capsules of {first} and {second} overlap by \
+         {overlap:.4} m (with the {margin} m margin)",
+        overlap = -distance
+    )]
+    SelfCollision {
+        field: &'static str,
+        first: &'static str,
+        second: &'static str,
+        distance: f64,
+        margin: f64,
+    },
+    #[error(
+        "{field} is below the floor: link {link} reaches {depth:.4} m below the floor at \
+         z = {height} m"
+    )]
+    BelowFloor {
+        field: &'static str,
+        link: String,
+        height: f64,
+        depth: f64,
+    },
+}
+
+/// A validated planning problem.
+#[derive(Debug, Clone)]
+pub struct PlanningProblem {
+    pub robot: RobotProfile,
+    pub scene: Scene,
+    pub link_model: LinkModel,
+    pub start: JointVector,
+    pub goal: JointVector,
+}
+
+impl PlanningProblem {
+    /// Builds the problem, refusing a start or goal that is not finite, leaves the joint
+    /// limits, is in self-collision, reaches the floor or touches a box. The start is
+    /// checked first.
+    pub fn new(
+        robot: RobotProfile,
+        scene: Scene,
+        link_model: LinkModel,
+        start: JointVector,
+        goal: JointVector,
+    ) -> Result<Self, ProblemError> {
+        for (field, q) in [("start", &start), ("goal", &goal)] {
+            check_limits(&robot, field, q)?;
+        }
+        let problem = PlanningProblem {
+            robot,
+            scene,
+            link_model,
+            start,
+            goal,
+        };
+        let checker = ValidityChecker::new(&problem);
+        for (field, q) in [("start", &problem.start), ("goal", &problem.goal)] {
+            if let Some(contact) = checker.check_state(q).contact() {
+                return Err(ProblemError::in_contact(field, contact));
+            }
+        }
+        Ok(problem)
+    }
+
+    /// A course pair on its built-in map, for the Panda with the course's segment links.
+    pub fn course(pair: &CoursePair) -> Result<Self, ProblemError> {
+        let scene = builtin_map(pair.map).map(|m| m.scene()).unwrap_or_default();
+        PlanningProblem::new(
+            RobotProfile::panda(),
+            scene,
+            LinkModel::default(),
+            JointVector::from(pair.start),
+            JointVector::from(pair.goal),
+        )
+    }
+}
+
+impl ProblemError {
+    /// The refusal of a start or goal (`field`) that touches `contact`.
+    pub fn in_contact(field: &'static str, contact: Hazard) -> Self {
+        match contact {
+            Hazard::Box(c) => ProblemError::InCollision {
+                field,
+                obstacle: c.obstacle,
+                link: LINKS[c.link].name(),
+            },
+            Hazard::SelfCollision(c) => {
+                let (first, second) = c.names();
+                ProblemError::SelfCollision {
+                    field,
+                    first,
+                    second,
+                    distance: c.distance,
+                    margin: SELF_COLLISION_MARGIN,
+                }
+            }
+            Hazard::Floor(c) => ProblemError::BelowFloor {
+                field,
+                link: LINKS[c.link].name(),
+                height: c.floor_height,
+                depth: -c.distance,
+            },
+        }
+    }
+}
+
+fn check_limits(
+    robot: &RobotProfile,
+    field: &'static str,
+    q: &JointVector,
+) -> Result<(), ProblemError> {
+    let limits = &robot.limits;
+    for index in 0..DOF {
+        let value = q[index];
+        if !value.is_finite() {
+            return Err(ProblemError::NotFinite {
+                field,
+                index,
+                value,
+            });
+        }
+        if value < limits.lower[index] {
+            return Err(ProblemError::BelowLimit {
+                field,
+                index,
+                value,
+                limit: limits.lower[index],
+            });
+        }
+        if value > limits.upper[index] {
+            return Err(ProblemError::AboveLimit {
+                field,
+                index,
+                value,
+                limit: limits.upper[index],
+            });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,444 @@
+//! The validity checker every planner shares: is a configuration free, and is the straight
+//! joint-space motion between two configurations free?
+//!
+//! # Behaviour
+//! A state is valid when every link keeps a clearance above zero from every box (with the
+//! course's zero-radius links, touching counts as contact), from the floor when the scene has
+//! one, and when no checked pair of Franka's self-collision capsules touches
+//! ([`self_clearance_in`], margin [`SELF_COLLISION_MARGIN`]). A motion is checked by
+//! conservative advancement: from a configuration with clearance `c` from a box or the
+//! floor, no arm point can reach it before it has moved `c`, and [`sweep_radii`] bounds how
+//! far the arm moves per radian; the two links of a checked pair with clearance `s` cannot
+//! touch before the far one has moved `s` relative to the base-side one, which only the
+//! joints between them do, by at most [`pair_sweep_radii`] per radian. The check jumps ahead
+//! by the least of those steps over the boxes, the floor and every pair, never by more than
+//! [`MOTION_RESOLUTION`] of displacement when closer than that. No obstacle thicker than
+//! the resolution (map1's plate is 6.35 mm) can be skipped. The same per-pair bounds let a
+//! step skip the self-collision query: each pair's clearance as last measured less its
+//! links' possible approach since is a lower bound on it, and while the least of those is
+//! above zero and above half of the last measured self-clearance, it stands in for the
+//! measurement. A state a motion check returns carries its per-pair bounds into the next
+//! motion from it; any other state (measured by [`ValidityChecker::check_state`], or rebuilt
+//! from a tree) starts with its self-clearance as every pair's bound.
+//!
+//! # Cost
+//! Far from obstacles a step costs one forward kinematics and one clearance query, plus a
+//! self-collision query when the bound has run down, and a few operations per checked
+//! pair; near them one of each per `MOTION_RESOLUTION` of displacement.
+
+use super::problem::PlanningProblem;
+use crate::collision::arm_arm::pair_sweep_radii;
+use crate::collision::self_capsules::{SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS};
+use crate::collision::{
+    Clearance, FloorClearance, LinkModel, Obstacles, SelfClearance, SelfClearances, arm_clearance,
+    floor_clearance, self_clearance_in, self_clearances_in,
+};
+use crate::robot::kinematics::sweep_radii;
+use crate::robot::{ArmState, DOF, JointVector, LINKS, forward_kinematics};
+use crate::scene::Floor;
+
+/// The largest arm displacement (metres) a motion check steps over without looking.
+pub const MOTION_RESOLUTION: f64 = 0.0005;
+
+/// How many link pairs the self-collision check measures.
+const PAIRS: usize = SELF_COLLISION_PAIRS.len();
+
+/// What a configuration is nearest to, or touches: a box, the arm itself, or the floor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Hazard {
+    Box(Clearance),
+    SelfCollision(SelfClearance),
+    Floor(FloorClearance),
+}
+
+impl Hazard {
+    /// The clearance, metres; ≤ 0 is contact.
+    pub fn distance(&self) -> f64 {
+        match self {
+            Hazard::Box(c) => c.distance,
+            Hazard::SelfCollision(c) => c.distance,
+            Hazard::Floor(c) => c.distance,
+        }
+    }
+}
+
+impl std::fmt::Display for Hazard {
+    /// What the arm touches, as errors say it: `box 0 (link joint7-end_effector)`,
+    /// `itself (Franka's capsules of link1 and hand, -0.0120 m apart with the 0.03 m
+    /// margin)` or `the floor at z = 0.05 m (link joint7-end_effector, -0.0100 m above it)`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Hazard::Box(c) => write!(f, "box {} (link {})", c.obstacle, LINKS[c.link].name()),
+            Hazard::SelfCollision(c) => {
+                let (first, second) = c.names();
+                write!(
+                    f,
+                    "itself (Franka's capsules of {first} and {second}, {:.4} m apart with the \
+                     {SELF_COLLISION_MARGIN} m margin)",
+                    c.distance
+                )
+            }
+            Hazard::Floor(c) => write!(
+                f,
+                "the floor at z = {} m (link {}, {:.4} m above it)",
+                c.floor_height,
+                LINKS[c.link].name(),
+                c.distance
+            ),
+        }
+    }
+}
+
+/// A configuration with its arm state and clearances.
+#[derive(Debug, Clone, Copy)]
+pub struct CheckedState {
+    pub q: JointVector,
+    pub arm: ArmState,
+    /// The nearest box; `None` when the scene has no boxes.
+    pub clearance: Option<Clearance>,
+    /// The nearest checked pair of self-collision capsules; in a state returned by
+    /// [`ValidityChecker::check_motion`], possibly a lower bound on it (the pair whose bound,
+    /// its clearance as last measured less how far its links may have closed in since, is
+    /// lowest).
+    pub self_clearance: SelfClearance,
+    /// The lowest link above the floor; `None` without a floor.
+    pub floor: Option<FloorClearance>,
+    /// Every checked pair's self-clearance bound, for a motion check starting here.
+    self_bounds: SelfBounds,
+}
+
+/// Lower bounds on every checked pair's clearance at one state, and the self-clearance
+/// measured last on the way to it, against which [`ValidityChecker::check_motion`] tells when
+/// they have run down.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SelfBounds {
+    pairs: [f64; PAIRS],
+    measured: f64,
+}
+
+impl SelfBounds {
+    /// The bounds of a state whose nearest pair alone is known: its clearance bounds every
+    /// pair.
+    fn nearest_only(nearest: &SelfClearance) -> Self {
+        SelfBounds {
+            pairs: [nearest.distance; PAIRS],
+            measured: nearest.distance,
+        }
+    }
+}
+
+/// A state's clearances without its configuration and arm: what a tree stores per node to
+/// rebuild the state later ([`CheckedState::rebuild`]) without another query.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StoredClearances {
+    clearance: Option<Clearance>,
+    self_clearance: SelfClearance,
+    floor: Option<FloorClearance>,
+}
+
+impl CheckedState {
+    /// The clearances to store.
+    pub fn stored(&self) -> StoredClearances {
+        StoredClearances {
+            clearance: self.clearance,
+            self_clearance: self.self_clearance,
+            floor: self.floor,
+        }
+    }
+
+    /// The state at `q` whose clearances were `stored`, with its arm recomputed; its
+    /// self-clearance bounds every pair (the per-pair bounds are not stored).
+    pub fn rebuild(q: JointVector, stored: &StoredClearances) -> Self {
+        CheckedState {
+            q,
+            arm: forward_kinematics(&q),
+            clearance: stored.clearance,
+            self_clearance: stored.self_clearance,
+            floor: stored.floor,
+            self_bounds: SelfBounds::nearest_only(&stored.self_clearance),
+        }
+    }
+
+    /// The smallest clearance from anything, infinite in an empty scene without a floor
+    /// (self-clearance is always finite).
+    pub fn distance(&self) -> f64 {
+        self.box_or_floor_distance()
+            .min(self.self_clearance.distance)
+    }
+
+    /// The smallest clearance from a box or the floor.
+    fn box_or_floor_distance(&self) -> f64 {
+        let boxes = self.clearance.map_or(f64::INFINITY, |c| c.distance);
+        let floor = self.floor.map_or(f64::INFINITY, |c| c.distance);
+        boxes.min(floor)
+    }
+
+    /// Whether the arm is clear of every box, of itself and of the floor.
+    pub fn is_free(&self) -> bool {
+        self.distance() > 0.0
+    }
+
+    /// The first thing the arm touches (self, then the floor, then a box), if any.
+    pub fn contact(&self) -> Option<Hazard> {
+        if self.self_clearance.distance <= 0.0 {
+            return Some(Hazard::SelfCollision(self.self_clearance));
+        }
+        if let Some(clearance) = self.floor.filter(|c| c.distance <= 0.0) {
+            return Some(Hazard::Floor(clearance));
+        }
+        self.clearance
+            .filter(|c| c.distance <= 0.0)
+            .map(Hazard::Box)
+    }
+}
+
+/// A motion that is not free: the first configuration found in contact, and the contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Blocked {
+    pub q: JointVector,
+    pub contact: Hazard,
+}
+
+/// Answers state and motion validity for one problem's scene and link model.
+#[derive(Debug, Clone)]
+pub struct ValidityChecker {
+    obstacles: Obstacles,
+    floor: Option<Floor>,
+    model: LinkModel,
+    sweep_radii: [f64; DOF],
+    pair_sweep_radii: [[f64; DOF]; PAIRS],
+}
+
+impl ValidityChecker {
+    pub fn new(problem: &PlanningProblem) -> Self {
+        ValidityChecker {
+            obstacles: Obstacles::new(&problem.scene),
+            floor: problem.scene.floor,
+            model: problem.link_model,
+            sweep_radii: sweep_radii(),
+            pair_sweep_radii: pair_sweep_radii(),
+        }
+    }
+
+    /// The link model box and floor clearances use.
+    pub fn link_model(&self) -> LinkModel {
+        self.model
+    }
+
+    /// The obstacles in the form parry's queries take.
+    pub fn obstacles(&self) -> &Obstacles {
+        &self.obstacles
+    }
+
+    /// Forward kinematics and clearance at `q`.
+    pub fn check_state(&self, q: &JointVector) -> CheckedState {
+        self.state_with(q, |arm| {
+            let nearest = self_clearance_in(&arm.franka_frames(), SELF_COLLISION_MARGIN);
+            (nearest, SelfBounds::nearest_only(&nearest))
+        })
+    }
+
+    /// The state at `q` with its box and floor clearances measured and its self-clearance
+    /// and per-pair bounds from `self_clearance`.
+    fn state_with(
+        &self,
+        q: &JointVector,
+        self_clearance: impl FnOnce(&ArmState) -> (SelfClearance, SelfBounds),
+    ) -> CheckedState {
+        let arm = forward_kinematics(q);
+        let clearance = arm_clearance(&arm, &self.obstacles, self.model);
+        let (self_clearance, self_bounds) = self_clearance(&arm);
+        CheckedState {
+            q: *q,
+            self_clearance,
+            self_bounds,
+            floor: self
+                .floor
+                .map(|floor| floor_clearance(&arm, self.model, floor)),
+            arm,
+            clearance,
+        }
+    }
+
+    /// Checks the straight joint-space motion from the (free) state `from` to `to`.
+    ///
+    /// Returns the checked state at `to` when the whole motion is free, or where it is
+    /// blocked.
+    pub fn check_motion(
+        &self,
+        from: &CheckedState,
+        to: &JointVector,
+    ) -> Result<CheckedState, Blocked> {
+        let delta = to - from.q;
+        let sweep: f64 = (0..DOF).map(|j| delta[j].abs() * self.sweep_radii[j]).sum();
+        let mut pairs = PairBounds::starting_at(from, self.pair_sweeps(&delta));
+        let mut state = *from;
+        let mut t = 0.0;
+        while t < 1.0 {
+            let safe_advance = (state.box_or_floor_distance().max(MOTION_RESOLUTION) / sweep)
+                .min(pairs.safe_advance(t));
+            t = if safe_advance.is_finite() {
+                (t + safe_advance).min(1.0)
+            } else {
+                1.0
+            };
+            let q = if t < 1.0 { from.q + delta * t } else { *to };
+            let bound = pairs.nearest_at(t);
+            state = if pairs.stands_in(&bound) {
+                self.state_with(&q, |_| (bound, pairs.bounds_at(t)))
+            } else {
+                self.state_with(&q, |arm| pairs.measure(arm, t))
+            };
+            if let Some(contact) = state.contact() {
+                return Err(Blocked { q, contact });
+            }
+        }
+        Ok(state)
+    }
+
+    /// How far each checked pair's links can close in over the motion `delta`.
+    fn pair_sweeps(&self, delta: &JointVector) -> [f64; PAIRS] {
+        self.pair_sweep_radii
+            .map(|radii| (0..DOF).map(|j| delta[j].abs() * radii[j]).sum())
+    }
+}
+
+/// Lower bounds on every checked pair's clearance along one motion `t ∈ [0, 1]`: each pair's
+/// clearance as last measured (or as the start state bounds it), at `measured_at`, less how
+/// far its links can have closed in since.
+#[derive(Debug, Clone, Copy)]
+struct PairBounds {
+    /// How far each pair's links can close in over the whole motion.
+    sweeps: [f64; PAIRS],
+    /// Each pair's clearance, or a lower bound on it, at `measured_at`.
+    measured: [f64; PAIRS],
+    measured_at: f64,
+    /// The pair nearest at `measured_at`.
+    nearest: usize,
+    /// The self-clearance measured last, here or on the way to the motion's start.
+    reference: f64,
+}
+
+impl PairBounds {
+    /// The bounds at a motion's start, as `start` carries them.
+    fn starting_at(start: &CheckedState, sweeps: [f64; PAIRS]) -> Self {
+        PairBounds {
+            sweeps,
+            measured: start.self_bounds.pairs,
+            measured_at: 0.0,
+            nearest: pair_index(&start.self_clearance),
+            reference: start.self_bounds.measured,
+        }
+    }
+
+    /// Measures the self-clearances of `arm`, at `t` along the motion, as the new bounds, and
+    /// returns the nearest pair with them.
+    fn measure(&mut self, arm: &ArmState, t: f64) -> (SelfClearance, SelfBounds) {
+        let SelfClearances { nearest, pairs } =
+            self_clearances_in(&arm.franka_frames(), SELF_COLLISION_MARGIN);
+        *self = PairBounds {
+            measured: pairs,
+            measured_at: t,
+            nearest: pair_index(&nearest),
+            reference: nearest.distance,
+            ..*self
+        };
+        (nearest, self.bounds_at(t))
+    }
+
+    /// Every pair's bound at `t`, as the state there carries them.
+    fn bounds_at(&self, t: f64) -> SelfBounds {
+        SelfBounds {
+            pairs: std::array::from_fn(|pair| self.at(pair, t)),
+            measured: self.reference,
+        }
+    }
+
+    /// Pair `pair`'s bound at `t`.
+    fn at(&self, pair: usize, t: f64) -> f64 {
+        self.measured[pair] - self.sweeps[pair] * (t - self.measured_at)
+    }
+
+    /// The lowest bound at `t` and its pair, the pair measured nearest on ties.
+    fn nearest_at(&self, t: f64) -> SelfClearance {
+        let mut nearest = (self.nearest, self.at(self.nearest, t));
+        for pair in 0..PAIRS {
+            let bound = self.at(pair, t);
+            if bound < nearest.1 {
+                nearest = (pair, bound);
+            }
+        }
+        let (first, second) = SELF_COLLISION_PAIRS[nearest.0];
+        SelfClearance {
+            distance: nearest.1,
+            first,
+            second,
+        }
+    }
+
+    /// Whether `bound` may stand in for a measurement: it is above zero and above half the
+    /// self-clearance measured last, so a skipped query never reports a contact and the
+    /// bounds are measured again before they run down.
+    fn stands_in(&self, bound: &SelfClearance) -> bool {
+        bound.distance > 0.5 * self.reference && bound.distance > 0.0
+    }
+
+    /// How far along the motion from `t` no pair can close its bound at `t` (at least
+    /// [`MOTION_RESOLUTION`]); infinite when no pair's links move relative to each other.
+    fn safe_advance(&self, t: f64) -> f64 {
+        (0..PAIRS)
+            .filter(|&pair| self.sweeps[pair] > 0.0)
+            .map(|pair| self.at(pair, t).max(MOTION_RESOLUTION) / self.sweeps[pair])
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// The index in [`SELF_COLLISION_PAIRS`] of `clearance`'s pair; the first pair for a
+/// clearance that names none (a query at a non-finite configuration finds no nearest pair).
+fn pair_index(clearance: &SelfClearance) -> usize {
+    SELF_COLLISION_PAIRS
+        .iter()
+        .position(|&pair| pair == (clearance.first, clearance.second))
+        .unwrap_or(0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::arm_arm::link_pair_clearance_in;
+    use crate::robot::RobotProfile;
+    use crate::robot::link_frames::link_frames;
+    use crate::scene::Scene;
+    use rand::{RngExt, SeedableRng};
+
+    #[test]
+    fn the_bounds_a_motion_check_carries_never_exceed_a_pairs_clearance() {
+        let ready = JointVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+        let robot = RobotProfile::panda();
+        let problem =
+            PlanningProblem::new(robot, Scene::default(), LinkModel::CAPSULES, ready, ready)
+                .expect("the ready pose is free");
+        let checker = ValidityChecker::new(&problem);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
+        let mut state = checker.check_state(&ready);
+        let mut accepted = 0;
+        for _ in 0..600 {
+            let mut to = state.q + JointVector::from_fn(|_, _| rng.random_range(-0.3..=0.3));
+            problem.robot.limits.clamp(&mut to);
+            let Ok(end) = checker.check_motion(&state, &to) else {
+                continue;
+            };
+            for (p, pair) in SELF_COLLISION_PAIRS.into_iter().enumerate() {
+                let bound = end.self_bounds.pairs[p];
+                let exact = link_pair_clearance_in(&link_frames(&to), SELF_COLLISION_MARGIN, pair);
+                assert!(
+                    bound <= exact + 1e-12,
+                    "{pair:?}: {bound} > {exact} at {to:?}"
+                );
+            }
+            state = end;
+            accepted += 1;
+        }
+        assert!(accepted >= 300, "{accepted} motions accepted");
+    }
+}

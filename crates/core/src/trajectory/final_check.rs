@@ -1,0 +1,297 @@
+//! The final dense check of a timed trajectory, the last thing that runs before it is
+//! returned: every 1 ms sample against the scene, the arm itself, the floor and every limit
+//! of the robot profile, exactly as the robot will receive it.
+//!
+//! # Behaviour
+//! The trajectory is sampled at the robot's control period ([`CONTROL_PERIOD`]), whatever
+//! period the response uses, from 0 to the first sample at or after its end. Each sample is
+//! checked with the plan's [`ValidityChecker`] (the selected link model against the boxes
+//! and the floor, and Franka's self-collision capsules), and against the profile's joint
+//! ranges. Velocity, acceleration and jerk are the robot's own estimates: backward
+//! differences of the positions at 1 ms, with the robot holding the first sample before the
+//! motion and the last one after it (three cycles each, enough for the jerk of the hold to
+//! show). The first sample that breaks a rule is reported with its index, time, the rule
+//! and by how much. The check also keeps the smallest clearance from a box, from the floor
+//! and between the self-collision capsules over every sample, so it runs to the end even
+//! after a failure: the closest pairs it reports are those of the whole trajectory.
+//!
+//! The planner's checks and the time law make a failure impossible by construction (the arm
+//! moves only on motion-checked segments, under limits with Franka's margins below the
+//! robot's); this check is there so that a broken assumption is never returned as success.
+//!
+//! # Cost
+//! One state check (forward kinematics, box clearance, self-clearance, floor) and a few
+//! vector differences per millisecond of motion.
+
+use super::CONTROL_PERIOD;
+use super::sample::sample_count;
+use super::timing::Trajectory;
+use crate::collision::{Clearance, FloorClearance, SelfClearance};
+use crate::planner::{Hazard, ValidityChecker};
+use crate::robot::{DOF, JointLimits, JointVector};
+
+/// Samples the robot holds the last command for after the motion, in the check.
+const HOLD_SAMPLES: usize = 3;
+
+/// A clearance and the sample where it was smallest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AtSample<T> {
+    pub value: T,
+    pub sample: usize,
+}
+
+impl<T> AtSample<T> {
+    /// The sample's time, s.
+    pub fn t(&self) -> f64 {
+        self.sample as f64 * CONTROL_PERIOD
+    }
+}
+
+/// Which rule a sample broke.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Violation {
+    /// The arm touches a box, itself or the floor.
+    Collision(Hazard),
+    /// A joint outside its range, or moving faster, accelerating or jerking more than its
+    /// limit (1-based joint number, the value, the limit it breaks).
+    Limit {
+        quantity: Quantity,
+        joint: usize,
+        value: f64,
+        limit: f64,
+    },
+}
+
+/// A limited quantity of one joint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    Position,
+    Velocity,
+    Acceleration,
+    Jerk,
+}
+
+impl Quantity {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Quantity::Position => "position",
+            Quantity::Velocity => "velocity",
+            Quantity::Acceleration => "acceleration",
+            Quantity::Jerk => "jerk",
+        }
+    }
+
+    fn unit(self) -> &'static str {
+        match self {
+            Quantity::Position => "rad",
+            Quantity::Velocity => "rad/s",
+            Quantity::Acceleration => "rad/s²",
+            Quantity::Jerk => "rad/s³",
+        }
+    }
+}
+
+/// The first sample that broke a rule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Failure {
+    /// Index of the 1 ms sample; samples past the end are the robot holding the goal.
+    pub sample: usize,
+    pub violation: Violation,
+}
+
+impl Failure {
+    /// The sample's time, s.
+    pub fn t(&self) -> f64 {
+        self.sample as f64 * CONTROL_PERIOD
+    }
+
+    /// The check's name on the wire: `collision`, `self_collision`, `floor`, `position`,
+    /// `velocity`, `acceleration` or `jerk`.
+    pub fn check(&self) -> &'static str {
+        match self.violation {
+            Violation::Collision(Hazard::Box(_)) => "collision",
+            Violation::Collision(Hazard::SelfCollision(_)) => "self_collision",
+            Violation::Collision(Hazard::Floor(_)) => "floor",
+            Violation::Limit { quantity, .. } => quantity.as_str(),
+        }
+    }
+
+    /// By how much the rule is broken: the penetration depth (m) of a contact, or how far
+    /// the value lies beyond its limit.
+    pub fn excess(&self) -> f64 {
+        match self.violation {
+            Violation::Collision(hazard) => -hazard.distance(),
+            // A range is broken on one side, a rate limit by its magnitude.
+            Violation::Limit {
+                quantity: Quantity::Position,
+                value,
+                limit,
+                ..
+            } => (value - limit).abs(),
+            Violation::Limit { value, limit, .. } => value.abs() - limit,
+        }
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "sample {} (t = {:.3} s): ", self.sample, self.t())?;
+        match self.violation {
+            Violation::Collision(hazard) => {
+                write!(f, "the arm touches {hazard}, {:.6} m deep", self.excess())
+            }
+            Violation::Limit {
+                quantity,
+                joint,
+                value,
+                limit,
+            } => write!(
+                f,
+                "joint {joint} {} {value} {unit} is beyond the limit {limit} {unit} by {:.6}",
+                quantity.as_str(),
+                self.excess(),
+                unit = quantity.unit()
+            ),
+        }
+    }
+}
+
+/// What the final check found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FinalCheck {
+    /// 1 ms samples of the motion checked (the hold samples not counted).
+    pub samples: usize,
+    /// The closest link–box pair over the checked samples; `None` without boxes.
+    pub min_clearance: Option<AtSample<Clearance>>,
+    /// The closest pair of self-collision capsules.
+    pub min_self_clearance: Option<AtSample<SelfClearance>>,
+    /// The lowest link above the floor; `None` without a floor.
+    pub min_floor_clearance: Option<AtSample<FloorClearance>>,
+    /// The first sample that broke a rule; `None` when every sample passed.
+    pub failure: Option<Failure>,
+}
+
+impl FinalCheck {
+    pub fn passed(&self) -> bool {
+        self.failure.is_none()
+    }
+}
+
+fn keep_smaller<T: Copy>(
+    best: &mut Option<AtSample<T>>,
+    candidate: Option<T>,
+    sample: usize,
+    distance: impl Fn(&T) -> f64,
+) {
+    if let Some(value) = candidate
+        && best
+            .as_ref()
+            .is_none_or(|b| distance(&value) < distance(&b.value))
+    {
+        *best = Some(AtSample { value, sample });
+    }
+}
+
+/// Whether |value| ≤ limit; a NaN is never within.
+fn within(value: f64, limit: f64) -> bool {
+    value.abs() <= limit
+}
+
+/// The first limit of `limits` that `q`, `velocity`, `acceleration` or `jerk` breaks.
+fn limit_violation(
+    q: &JointVector,
+    derivatives: [(Quantity, JointVector); 3],
+    limits: &JointLimits,
+) -> Option<Violation> {
+    for j in 0..DOF {
+        if let Some(limit) = limits.position_bound_broken(j, q[j]) {
+            return Some(Violation::Limit {
+                quantity: Quantity::Position,
+                joint: j + 1,
+                value: q[j],
+                limit,
+            });
+        }
+        for (quantity, values) in &derivatives {
+            let limit = match quantity {
+                Quantity::Velocity => limits.velocity[j],
+                Quantity::Acceleration => limits.acceleration[j],
+                _ => limits.jerk[j],
+            };
+            if !within(values[j], limit) {
+                return Some(Violation::Limit {
+                    quantity: *quantity,
+                    joint: j + 1,
+                    value: values[j],
+                    limit,
+                });
+            }
+        }
+    }
+    None
+}
+
+/// Checks every 1 ms sample of `trajectory` with `checker` and against `limits`.
+pub fn final_check(
+    trajectory: &Trajectory,
+    checker: &ValidityChecker,
+    limits: &JointLimits,
+) -> FinalCheck {
+    let samples = sample_count(trajectory.duration(), CONTROL_PERIOD);
+    let mut check = FinalCheck {
+        samples,
+        min_clearance: None,
+        min_self_clearance: None,
+        min_floor_clearance: None,
+        failure: None,
+    };
+    let position = |k: usize| trajectory.at(k as f64 * CONTROL_PERIOD).position;
+    // The previous command and the robot's previous velocity and acceleration estimates:
+    // before the motion the robot holds the start, at rest.
+    let mut previous = position(0);
+    let mut previous_velocity = JointVector::zeros();
+    let mut previous_acceleration = JointVector::zeros();
+    for sample in 0..samples + HOLD_SAMPLES {
+        let q = if sample < samples {
+            position(sample)
+        } else {
+            previous
+        };
+        if sample < samples {
+            let state = checker.check_state(&q);
+            keep_smaller(&mut check.min_clearance, state.clearance, sample, |c| {
+                c.distance
+            });
+            keep_smaller(
+                &mut check.min_self_clearance,
+                Some(state.self_clearance),
+                sample,
+                |c| c.distance,
+            );
+            keep_smaller(&mut check.min_floor_clearance, state.floor, sample, |c| {
+                c.distance
+            });
+            if let Some(contact) = state.contact() {
+                check.failure.get_or_insert(Failure {
+                    sample,
+                    violation: Violation::Collision(contact),
+                });
+            }
+        }
+        let velocity = (q - previous) / CONTROL_PERIOD;
+        let acceleration = (velocity - previous_velocity) / CONTROL_PERIOD;
+        let jerk = (acceleration - previous_acceleration) / CONTROL_PERIOD;
+        let derivatives = [
+            (Quantity::Velocity, velocity),
+            (Quantity::Acceleration, acceleration),
+            (Quantity::Jerk, jerk),
+        ];
+        if let Some(violation) = limit_violation(&q, derivatives, limits) {
+            check.failure.get_or_insert(Failure { sample, violation });
+        }
+        previous = q;
+        previous_velocity = velocity;
+        previous_acceleration = acceleration;
+    }
+    check
+}

@@ -1,0 +1,67 @@
+//! Trajectories the Panda accepts: a planner's path shortened into straight segments that
+//! the validity checker approved, timed under the robot's velocity, acceleration and jerk
+//! limits so the arm starts and ends at rest, and sampled at the caller's period.
+//!
+//! [`path`] post-processes, [`jerk_profile`] is the 1-D motion along a segment (and the stop
+//! the robot client brakes with), [`timing`] is the time law over the whole path,
+//! [`limits`] the envelope it is timed under, [`sample`] the fixed-period samples, and
+//! [`final_check`] the dense check of every 1 ms sample before a trajectory is returned.
+
+pub mod final_check;
+pub mod jerk_profile;
+pub mod limits;
+pub mod path;
+pub mod sample;
+pub mod timing;
+
+pub use final_check::{FinalCheck, final_check};
+pub use jerk_profile::{JerkProfile, Kinematics1, Limits1};
+pub use limits::{CONTROL_PERIOD, MotionLimits, OptionError, Scaling, TrajectoryOptions};
+pub use path::{PathError, simplify};
+pub use sample::{MAX_SAMPLES, Sample, SampleError, SampledTrajectory};
+pub use timing::{JointMotion, Peaks, Trajectory, limits_along};
+
+use crate::planner::ValidityChecker;
+use crate::robot::{JointLimits, JointVector};
+use thiserror::Error;
+
+/// Why a path could not be turned into a trajectory.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum TrajectoryError {
+    #[error(transparent)]
+    Options(#[from] OptionError),
+    #[error(transparent)]
+    Path(#[from] PathError),
+    #[error(transparent)]
+    Samples(#[from] SampleError),
+}
+
+/// A path made into a timed, sampled trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedPath {
+    pub trajectory: Trajectory,
+    pub sampled: SampledTrajectory,
+}
+
+impl TimedPath {
+    /// Shortens `path` (start first, goal last) with `checker`, times it within
+    /// `robot_limits` scaled by `options`, and samples it at `options.sample_period`.
+    /// `seed` drives the random shortcuts.
+    pub fn new(
+        path: &[JointVector],
+        checker: &ValidityChecker,
+        robot_limits: &JointLimits,
+        options: &TrajectoryOptions,
+        seed: u64,
+    ) -> Result<Self, TrajectoryError> {
+        options.validate()?;
+        let waypoints = simplify(path, checker, seed)?;
+        let limits = MotionLimits::streaming(robot_limits).scaled(options.scaling);
+        let trajectory = Trajectory::new(&waypoints, &limits);
+        let sampled = SampledTrajectory::new(&trajectory, options.sample_period)?;
+        Ok(TimedPath {
+            trajectory,
+            sampled,
+        })
+    }
+}

@@ -1,0 +1,179 @@
+//! The time law: a jerk-limited rest-to-rest motion along each straight joint-space segment
+//! of a path, so that the arm moves exactly on the segments the validity checker approved.
+//!
+//! # Behaviour
+//! Segment `k` from `w_k` to `w_{k+1}` is run as `q(t) = w_k + (w_{k+1} − w_k) s(t)` with
+//! `s` a [`JerkProfile::rest_to_rest`] from 0 to 1. Joint `j` moves `|Δ_j|` per unit of `s`, so
+//! the profile's limits are the tightest `limit_j / |Δ_j|` over the joints: every joint stays
+//! within its own velocity, acceleration and jerk limit and the joints arrive together. The
+//! arm is at rest (zero velocity and acceleration) at every waypoint, the start and the goal.
+//!
+//! # Cost
+//! Building is O(segments); evaluating at a time is a binary search over the segments and
+//! over one profile's phases.
+
+use super::jerk_profile::{JerkProfile, Limits1};
+use super::limits::MotionLimits;
+use crate::robot::{DOF, JointVector};
+
+/// Position, velocity, acceleration and jerk of every joint at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointMotion {
+    pub position: JointVector,
+    pub velocity: JointVector,
+    pub acceleration: JointVector,
+    pub jerk: JointVector,
+}
+
+/// One straight segment and its 1-D profile along it.
+#[derive(Debug, Clone, PartialEq)]
+struct Segment {
+    from: JointVector,
+    to: JointVector,
+    start_time: f64,
+    profile: JerkProfile,
+}
+
+impl Segment {
+    fn end_time(&self) -> f64 {
+        self.start_time + self.profile.duration()
+    }
+
+    fn at(&self, t: f64) -> JointMotion {
+        let delta = self.to - self.from;
+        let s = self.profile.at(t - self.start_time);
+        let position = if t >= self.end_time() {
+            self.to
+        } else {
+            self.from + delta * s.position
+        };
+        JointMotion {
+            position,
+            velocity: delta * s.velocity,
+            acceleration: delta * s.acceleration,
+            jerk: delta * s.jerk,
+        }
+    }
+}
+
+/// A timed path: continuous in position, velocity and acceleration, at rest at both ends.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    waypoints: Vec<JointVector>,
+    segments: Vec<Segment>,
+}
+
+/// The largest |velocity|, |acceleration| and |jerk| each joint reaches.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Peaks {
+    pub velocity: [f64; DOF],
+    pub acceleration: [f64; DOF],
+    pub jerk: [f64; DOF],
+}
+
+/// The 1-D limits for a segment that moves the joints by `delta` per unit of path parameter.
+pub fn limits_along(delta: &JointVector, limits: &MotionLimits) -> Limits1 {
+    let tightest = |per_joint: &[f64; DOF]| {
+        (0..DOF)
+            .filter(|&j| delta[j] != 0.0)
+            .map(|j| per_joint[j] / delta[j].abs())
+            .fold(f64::INFINITY, f64::min)
+    };
+    Limits1 {
+        velocity: tightest(&limits.velocity),
+        acceleration: tightest(&limits.acceleration),
+        jerk: tightest(&limits.jerk),
+    }
+}
+
+impl Trajectory {
+    /// Times the straight segments between consecutive `waypoints` (at least one) under
+    /// `limits`. Repeated waypoints add no motion.
+    pub fn new(waypoints: &[JointVector], limits: &MotionLimits) -> Self {
+        assert!(
+            !waypoints.is_empty(),
+            "a trajectory needs at least one waypoint"
+        );
+        let mut segments = Vec::with_capacity(waypoints.len().saturating_sub(1));
+        let mut time = 0.0;
+        for pair in waypoints.windows(2) {
+            let delta = pair[1] - pair[0];
+            if delta == JointVector::zeros() {
+                continue;
+            }
+            let profile = JerkProfile::rest_to_rest(1.0, limits_along(&delta, limits));
+            let segment = Segment {
+                from: pair[0],
+                to: pair[1],
+                start_time: time,
+                profile,
+            };
+            time = segment.end_time();
+            segments.push(segment);
+        }
+        Trajectory {
+            waypoints: waypoints.to_vec(),
+            segments,
+        }
+    }
+
+    /// The waypoints the arm moves between, start first and goal last.
+    pub fn waypoints(&self) -> &[JointVector] {
+        &self.waypoints
+    }
+
+    /// Time from the start to rest at the goal, s.
+    pub fn duration(&self) -> f64 {
+        self.segments.last().map_or(0.0, Segment::end_time)
+    }
+
+    pub fn start(&self) -> JointVector {
+        self.waypoints[0]
+    }
+
+    pub fn goal(&self) -> JointVector {
+        self.waypoints[self.waypoints.len() - 1]
+    }
+
+    /// The motion at time `t`: at rest at the start before 0 and at the goal after the end.
+    /// (Without segments every waypoint is the start.)
+    pub fn at(&self, t: f64) -> JointMotion {
+        let at_rest = |position| JointMotion {
+            position,
+            velocity: JointVector::zeros(),
+            acceleration: JointVector::zeros(),
+            jerk: JointVector::zeros(),
+        };
+        if t <= 0.0 || self.segments.is_empty() {
+            return at_rest(self.start());
+        }
+        if t >= self.duration() {
+            return at_rest(self.goal());
+        }
+        let index = self
+            .segments
+            .partition_point(|s| s.start_time <= t)
+            .saturating_sub(1);
+        self.segments[index].at(t)
+    }
+
+    /// The peaks each joint reaches over the whole trajectory.
+    pub fn peaks(&self) -> Peaks {
+        let mut peaks = Peaks {
+            velocity: [0.0; DOF],
+            acceleration: [0.0; DOF],
+            jerk: [0.0; DOF],
+        };
+        for segment in &self.segments {
+            let delta = segment.to - segment.from;
+            let along = segment.profile.peaks();
+            for j in 0..DOF {
+                let scale = delta[j].abs();
+                peaks.velocity[j] = peaks.velocity[j].max(scale * along.velocity);
+                peaks.acceleration[j] = peaks.acceleration[j].max(scale * along.acceleration);
+                peaks.jerk[j] = peaks.jerk[j].max(scale * along.jerk);
+            }
+        }
+        peaks
+    }
+}
