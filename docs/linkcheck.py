@@ -16,7 +16,8 @@ Rules:
   on the published book, so they fail too: write repository paths as code, not links.
 - In the README, each relative Markdown link or image must name an existing file; a link
   to a book page (`docs/src/<page>.md`, with an optional `#fragment`) must name a page the
-  book built, and its fragment a heading id of that page.
+  book built, and its fragment a heading id of that page. (docs/book.toml turns off mdBook's
+  index preprocessor, so every `<page>.md` becomes `<page>.html`, README.md included.)
 
 Exit status 0 when every link resolves, 1 otherwise (each broken link is printed).
 """
@@ -128,8 +129,7 @@ def readme_broken_links(readme: Path, book: Book, book_src: Path) -> list[str]:
         src = book_src.resolve()
         if path.suffix == ".md" and path.is_relative_to(src):
             relative = path.relative_to(src)
-            name = "index.html" if relative.name == "README.md" else relative.with_suffix(".html").name
-            html = book.root / relative.parent / name
+            html = book.root / relative.with_suffix(".html")
             problem = book.problem(html, unquote(parts.fragment))
             if problem:
                 broken.append(f"{where}: {problem} (is the page in SUMMARY.md?)")

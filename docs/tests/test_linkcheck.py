@@ -13,6 +13,7 @@ def _book(tmp_path: Path, page_b: str) -> Path:
     (book / "records").mkdir(parents=True)
     (book / "index.html").write_text('<a href="a.html">A</a><a href="records/">records</a>')
     (book / "records" / "index.html").write_text('<a href="../a.html#top">up</a>')
+    (book / "records" / "README.html").write_text('<a href="../index.html">home</a>')
     (book / "a.html").write_text(
         '<h2 id="top">Top</h2><a href="b.html#part">B</a><a href="https://example.org/x">x</a>'
         '<img src="picture.png"><a href="#top">self</a><a href="mailto:someone@example.org">m</a>'
