@@ -19,5 +19,10 @@ fi
 # schemathesis for the contract test; schema validators and pytest for deploy/tests.
 python3 -m pip install --quiet --disable-pip-version-check --root-user-action=ignore \
   'schemathesis==4.32.5' -r deploy/requirements.txt
+# mdBook for the book in docs/ (scripts/test.sh builds it): only the renderer and its search,
+# without the serve/watch web stack, so a fresh machine builds it in about three minutes.
+if [ "$(mdbook --version 2>/dev/null)" != "mdbook v0.5.4" ]; then
+  cargo install mdbook --version 0.5.4 --locked --no-default-features --features search --quiet
+fi
 # The dashboard's files (npm packages, the Panda meshes from PyPI) into web/dist.
 bash scripts/dashboard-assets.sh

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every check CI runs: formatting, lints (with and without the real-robot feature), all
 # tests, the OpenAPI contract test against a live server, and the lab dashboard's page test
-# in headless Chromium.
+# in headless Chromium, the deployment checks, and the book in docs/ with its links.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -21,3 +21,8 @@ bash scripts/dashboard-test.sh
 shellcheck -x deploy/*.sh deploy/image/*.sh scripts/*.sh .ci/run
 python3 -m pytest deploy/tests -q -p no:cacheprovider
 PANDA_PLANNER_BIN=target/debug/panda-planner bash deploy/replicas-test.sh
+# The book (docs/) builds, and every internal link of its pages and every link of the README
+# into docs/ resolves, anchors included (docs/linkcheck.py says why it is not a plugin).
+mdbook build docs
+python3 -m pytest docs/tests -q -p no:cacheprovider
+python3 docs/linkcheck.py
