@@ -1,7 +1,7 @@
 //! `diagnostics.final_check` of a plan response: what the dense check of the trajectory's
 //! 1 ms samples found, in the shape `openapi/openapi.json` documents (`FinalCheck`).
 
-use super::plan::ClearanceReport;
+use super::clearance::ClearanceReport;
 use panda_planner_core::trajectory::CONTROL_PERIOD;
 use panda_planner_core::trajectory::final_check::{AtSample, FinalCheck, Violation};
 use serde::Serialize;

@@ -4,15 +4,18 @@
 //! The CLI and the HTTP service share everything here, so `panda-planner plan` prints the
 //! same document `POST /v1/plan` answers.
 
+pub mod clearance;
 pub mod convert;
 pub mod course_pairs;
 pub mod error;
 pub mod final_check;
 pub mod map;
 pub mod plan;
+pub mod response;
 pub mod robot;
 pub mod trajectory;
 
 pub use convert::{PlanJob, RequestLimits, parse_plan_request, robot_profile};
 pub use error::{ApiError, ErrorKind};
-pub use plan::{PlanRequest, PlanResponse, run_plan};
+pub use plan::PlanRequest;
+pub use response::{PlanResponse, run_plan};

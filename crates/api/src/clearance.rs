@@ -1,0 +1,86 @@
+//! What the arm is nearest to, or touches, as plan responses report it: a box, another link
+//! of the arm, or the floor (`Clearance` in `openapi/openapi.json`).
+
+use panda_planner_core::collision::{Clearance, FloorClearance, SelfClearance};
+use panda_planner_core::planner::{ClearanceAt, Hazard};
+use panda_planner_core::robot::LINKS;
+use serde::Serialize;
+
+/// What a link is nearest to, or touches, and the distance: a box, another link of the arm
+/// (self-collision) or the floor.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClearanceReport {
+    /// `box`, `self` or `floor`.
+    pub kind: &'static str,
+    /// Metres between the surfaces; ≤ 0 is contact.
+    pub distance: f64,
+    /// The link: a course link named by its two control points (`joint5-joint6`), or for
+    /// `self` the base-side Franka link (`link1`).
+    pub link: String,
+    /// For `box`: the box's index in the map.
+    #[serde(rename = "box", skip_serializing_if = "Option::is_none")]
+    pub obstacle: Option<usize>,
+    /// For `self`: the other Franka link (`hand`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub other_link: Option<&'static str>,
+    /// For `floor`: the floor's height, metres.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub floor_height: Option<f64>,
+    /// Row of the full (unthinned) path where it occurred; absent for a contact.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub path_index: Option<usize>,
+}
+
+impl ClearanceReport {
+    pub fn at(c: &ClearanceAt) -> Self {
+        ClearanceReport {
+            path_index: Some(c.path_index),
+            ..Self::of_box(&c.clearance)
+        }
+    }
+
+    pub fn of_box(c: &Clearance) -> Self {
+        ClearanceReport {
+            kind: "box",
+            distance: c.distance,
+            link: LINKS[c.link].name(),
+            obstacle: Some(c.obstacle),
+            other_link: None,
+            floor_height: None,
+            path_index: None,
+        }
+    }
+
+    pub fn of_self(c: &SelfClearance) -> Self {
+        let (first, second) = c.names();
+        ClearanceReport {
+            kind: "self",
+            distance: c.distance,
+            link: first.to_string(),
+            obstacle: None,
+            other_link: Some(second),
+            floor_height: None,
+            path_index: None,
+        }
+    }
+
+    pub fn of_floor(c: &FloorClearance) -> Self {
+        ClearanceReport {
+            kind: "floor",
+            distance: c.distance,
+            link: LINKS[c.link].name(),
+            obstacle: None,
+            other_link: None,
+            floor_height: Some(c.floor_height),
+            path_index: None,
+        }
+    }
+
+    pub fn contact(hazard: &Hazard) -> Self {
+        match hazard {
+            Hazard::Box(c) => Self::of_box(c),
+            Hazard::SelfCollision(c) => Self::of_self(c),
+            Hazard::Floor(c) => Self::of_floor(c),
+        }
+    }
+}
