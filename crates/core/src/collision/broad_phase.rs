@@ -17,7 +17,7 @@
 //! range query costs the subtrees within the distance. None allocates.
 
 use super::ObstacleShape;
-use super::arm_boxes::{LinkVolume, NearPairs};
+use super::link_box::{LinkVolume, NearPairs};
 use nalgebra::Vector3;
 use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhNode};
 use std::cell::RefCell;

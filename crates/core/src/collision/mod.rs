@@ -19,6 +19,7 @@
 pub mod arm_arm;
 pub mod arm_boxes;
 pub mod broad_phase;
+pub mod link_box;
 pub mod link_floor;
 pub mod link_model;
 pub mod point_box;
@@ -30,8 +31,9 @@ pub use arm_arm::{
     SelfClearance, SelfClearances, link_pair_clearance_in, self_clearance, self_clearance_in,
     self_clearances_in,
 };
-pub use arm_boxes::{Clearance, Contact, arm_clearance, first_contact};
+pub use arm_boxes::{Contact, arm_clearance, first_contact};
 pub use broad_phase::BroadPhase;
+pub use link_box::Clearance;
 pub use link_floor::{FloorClearance, floor_clearance};
 pub use link_model::{LinkModel, LinkShape, MarginError};
 

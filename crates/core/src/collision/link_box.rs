@@ -1,0 +1,166 @@
+//! One link against one box: the link's volume (its segment, bounding box and radius), the
+//! clearance between them, and the record of the link–box pairs whose closed-form clearance
+//! came near the smallest one ([`NearPairs`]). The whole-arm queries ([`super::arm_boxes`])
+//! and the broad phase ([`super::broad_phase`]) are both built on these.
+
+use super::segment_box::{segment_box_distance, segment_box_distance_closed_form};
+use super::{LinkModel, ObstacleShape, Obstacles};
+use crate::robot::{ArmState, LINKS};
+use nalgebra::Vector3;
+
+/// The smallest distance between the arm's link surfaces and a box, and where it occurs.
+/// `distance` is ≤ 0 when a link touches or overlaps the box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clearance {
+    pub distance: f64,
+    pub link: usize,
+    pub obstacle: usize,
+}
+
+impl Clearance {
+    /// Whether `self` is a better answer than `other`: smaller, or as small at a lower link
+    /// and box.
+    #[inline]
+    pub(super) fn beats(&self, other: &Clearance) -> bool {
+        (self.distance, self.link, self.obstacle) < (other.distance, other.link, other.obstacle)
+    }
+}
+
+/// How far above the smallest closed-form clearance `bound` a pair's closed form may lie and
+/// still need its GJK value: well above GJK's relative tolerance at any scale.
+#[inline]
+pub fn gjk_margin(bound: f64) -> f64 {
+    1e-6 * (1.0 + bound.abs())
+}
+
+/// One link as its segment, its bounding box and its radius.
+#[derive(Debug, Clone, Copy)]
+pub struct LinkVolume<'a> {
+    pub index: usize,
+    pub a: &'a Vector3<f64>,
+    pub b: &'a Vector3<f64>,
+    pub min: Vector3<f64>,
+    pub max: Vector3<f64>,
+    pub radius: f64,
+}
+
+impl<'a> LinkVolume<'a> {
+    pub fn new(arm: &'a ArmState, index: usize, model: LinkModel) -> Self {
+        let (a, b) = (&arm.points[LINKS[index].from], &arm.points[LINKS[index].to]);
+        LinkVolume {
+            index,
+            a,
+            b,
+            min: a.inf(b),
+            max: a.sup(b),
+            radius: model.radius(index),
+        }
+    }
+
+    /// Whether the gap between the link's and the box's bounding boxes, less the radius (a
+    /// lower bound on their clearance), is at most `reach`.
+    #[inline]
+    pub fn may_reach(&self, shape: &ObstacleShape, reach: f64) -> bool {
+        let limit = reach + self.radius;
+        if limit < 0.0 {
+            return false;
+        }
+        // Plain comparisons: every value is finite, so no NaN handling is needed.
+        let gap = |box_min: f64, box_max: f64, min: f64, max: f64| {
+            let below = box_min - max;
+            let above = min - box_max;
+            let gap = if below > above { below } else { above };
+            if gap > 0.0 { gap } else { 0.0 }
+        };
+        let x = gap(shape.min.x, shape.max.x, self.min.x, self.max.x);
+        let y = gap(shape.min.y, shape.max.y, self.min.y, self.max.y);
+        let z = gap(shape.min.z, shape.max.z, self.min.z, self.max.z);
+        x * x + y * y + z * z <= limit * limit
+    }
+
+    /// The closed-form clearance from `shape`.
+    #[inline]
+    pub fn closed_form(&self, shape: &ObstacleShape) -> f64 {
+        segment_box_distance_closed_form(self.a, self.b, shape) - self.radius
+    }
+
+    /// The GJK clearance from `shape`, the value reported.
+    #[inline]
+    pub fn clearance(&self, shape: &ObstacleShape, obstacle: usize) -> Clearance {
+        let distance = segment_box_distance(self.a, self.b, shape) - self.radius;
+        Clearance {
+            distance,
+            link: self.index,
+            obstacle,
+        }
+    }
+}
+
+/// How many near pairs the first pass remembers before the second pass has to look again.
+const NEAR_PAIR_CAPACITY: usize = 8;
+
+/// The first pass's result: the smallest closed-form clearance `bound`, and the pairs whose
+/// closed form came within [`gjk_margin`] of the smallest one seen so far.
+#[derive(Debug, Clone, Copy)]
+pub struct NearPairs {
+    bound: f64,
+    pairs: [(usize, usize, f64); NEAR_PAIR_CAPACITY],
+    len: usize,
+    overflowed: bool,
+}
+
+impl NearPairs {
+    pub(super) fn new() -> Self {
+        NearPairs {
+            bound: f64::INFINITY,
+            pairs: [(0, 0, 0.0); NEAR_PAIR_CAPACITY],
+            len: 0,
+            overflowed: false,
+        }
+    }
+
+    /// The largest closed-form clearance a pair may have and still need its GJK value.
+    #[inline]
+    pub fn reach(&self) -> f64 {
+        self.bound + gjk_margin(self.bound)
+    }
+
+    /// Records the closed-form clearance of link `link` from box `obstacle`.
+    #[inline]
+    pub fn offer(&mut self, link: usize, obstacle: usize, closed_form: f64) {
+        self.bound = self.bound.min(closed_form);
+        if closed_form <= self.reach() {
+            if self.len == NEAR_PAIR_CAPACITY {
+                self.overflowed = true;
+            } else {
+                self.pairs[self.len] = (link, obstacle, closed_form);
+                self.len += 1;
+            }
+        }
+    }
+
+    /// The smallest GJK clearance over the near pairs, or `None` when the pairs did not fit
+    /// (or there are none).
+    pub(super) fn best(
+        &self,
+        arm: &ArmState,
+        obstacles: &Obstacles,
+        model: LinkModel,
+    ) -> Option<Clearance> {
+        if self.overflowed {
+            return None;
+        }
+        let reach = self.reach();
+        let mut best: Option<Clearance> = None;
+        for &(link, obstacle, closed_form) in &self.pairs[..self.len] {
+            if closed_form <= reach {
+                let candidate = LinkVolume::new(arm, link, model)
+                    .clearance(&obstacles.shapes[obstacle], obstacle);
+                if best.is_none_or(|b| candidate.beats(&b)) {
+                    best = Some(candidate);
+                }
+            }
+        }
+        best
+    }
+}
