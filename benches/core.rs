@@ -12,7 +12,7 @@
 
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::apf::{ApfParams, ApfPlanner, gradient_step};
-use panda_planner::core::planner::{PlanningProblem, Termination, ValidityChecker};
+use panda_planner::core::planner::{PlanningProblem, Termination};
 use panda_planner::core::robot::{JointVector, RobotProfile, forward_kinematics};
 use panda_planner::core::scene::{BoxObstacle, Scene, course_pair};
 use rand::{RngExt, SeedableRng};
@@ -96,17 +96,17 @@ fn ten_box_problem() -> PlanningProblem {
 /// Median cost of one iteration from the problem's start.
 fn iteration_seconds(problem: &PlanningProblem) -> f64 {
     let params = ApfParams::default();
-    let checker = ValidityChecker::new(problem);
-    let goal_points = forward_kinematics(&problem.goal).points;
-    let state = checker.check_state(&problem.start);
+    let checker = problem.checker();
+    let goal_points = forward_kinematics(&problem.goal()).points;
+    let state = checker.check_state(&problem.start());
     median_seconds(|| {
         let next = gradient_step(
             black_box(&state),
             &goal_points,
             checker.obstacles(),
-            problem.scene.floor,
+            problem.scene().floor,
             &params,
-            &problem.robot.limits,
+            &problem.robot().limits,
         );
         let _ = black_box(checker.check_motion(&state, &next));
     })

@@ -21,7 +21,6 @@ use panda_planner::core::planner::apf::ApfParams;
 use panda_planner::core::planner::rrt::RrtParams;
 use panda_planner::core::planner::{
     Outcome, Planner, PlannerChoice, PlanningProblem, StageKind, Status, Termination,
-    ValidityChecker,
 };
 use panda_planner::core::robot::{JointVector, LINKS, RobotProfile, forward_kinematics};
 use panda_planner::core::scene::{BUILTIN_MAPS, BoxObstacle, COURSE_PAIRS, Scene};
@@ -192,7 +191,7 @@ fn generated_problems(
             else {
                 continue;
             };
-            let checker = ValidityChecker::new(&problem);
+            let checker = problem.checker();
             if checker
                 .check_motion(&checker.check_state(&start), &goal)
                 .is_err()

@@ -7,15 +7,16 @@
 //! 2. What the final dense check adds to a plan: on the map3 course pair, with the default
 //!    planner (`auto`, capsules) and with `apf` (segments), the median time of
 //!    `final_check` over the trajectory's 1 ms samples, per sample, and against the whole
-//!    `run_plan` (planning, shortcutting, timing, sampling and the check) it is part of.
+//!    the pipeline (planning, shortcutting, timing, sampling and the check) it is part of.
 //!
 //! Run: `cargo bench --bench safety`. Without `--bench` (as `cargo test --all-targets` runs
 //! it) it measures a little once, as a smoke test.
 
-use panda_planner::api::{PlanJob, RequestLimits, parse_plan_request, run_plan};
+use panda_planner::api::{RequestLimits, parse_plan_request, plan_job};
 use panda_planner::core::collision::self_capsules::SELF_COLLISION_MARGIN;
 use panda_planner::core::collision::self_clearance;
-use panda_planner::core::planner::{Termination, ValidityChecker};
+use panda_planner::core::pipeline;
+use panda_planner::core::planner::Termination;
 use panda_planner::core::robot::{JointVector, RobotProfile};
 use panda_planner::core::scene::COURSE_PAIRS;
 use panda_planner::core::trajectory::{TimedPath, final_check};
@@ -90,24 +91,33 @@ fn main() {
     let measure = std::env::args().any(|a| a == "--bench");
     let runs = if measure { 41 } else { 1 };
     self_collision_figures(if measure { 100_000 } else { 100 });
-    println!("| map3 course pair | samples | final check | per sample | run_plan | check share |");
+    println!("| map3 course pair | samples | final check | per sample | pipeline | check share |");
     println!("|---|---|---|---|---|---|");
     for planner in ["auto", "apf"] {
         let body = json!({"map": "map3", "start": [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707],
                           "goal": [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707], "planner": planner});
         let request = parse_plan_request(body.to_string().as_bytes()).unwrap();
-        let job = PlanJob::from_request(request, &RequestLimits::default()).unwrap();
+        let job = plan_job(request, &RequestLimits::default()).unwrap();
         let outcome = job
             .planner
             .solve(&job.problem, job.seed, &Termination::unbounded());
-        let checker = ValidityChecker::new(&job.problem);
-        let limits = &job.problem.robot.limits;
-        let timed = TimedPath::new(&outcome.path, &checker, limits, &job.trajectory, job.seed)
-            .expect("the map3 course pair is timed");
-        let check = final_check(&timed.trajectory, &checker, limits);
+        let checker = job.problem.checker();
+        let limits = &job.problem.robot().limits;
+        let timed = TimedPath::new(
+            &outcome.path,
+            checker,
+            limits,
+            &job.trajectory,
+            job.seed,
+            &Termination::unbounded(),
+        )
+        .expect("the map3 course pair is timed");
+        let check = final_check(&timed.trajectory, checker, limits);
         assert!(check.passed(), "{:?}", check.failure);
-        let check_time = median(runs, || final_check(&timed.trajectory, &checker, limits));
-        let plan_time = median(runs, || run_plan(&job, &Termination::unbounded(), 1000));
+        let check_time = median(runs, || final_check(&timed.trajectory, checker, limits));
+        let plan_time = median(runs, || {
+            pipeline::run(&job, &Termination::unbounded(), 1000)
+        });
         println!(
             "| {planner} | {} | {:.3} ms | {:.2} µs | {:.3} ms | {:.1} % |",
             check.samples,

@@ -18,7 +18,8 @@
 //! window), since a lone request on a VM pays for resuming the vCPUs that halted while it
 //! was being planned.
 
-use panda_planner::api::{PlanJob, RequestLimits, parse_plan_request, run_plan};
+use panda_planner::api::{PlanJob, PlanResponse, RequestLimits, parse_plan_request, plan_job};
+use panda_planner::core::pipeline;
 use panda_planner::core::planner::Termination;
 #[path = "../tests/common/process.rs"]
 mod process;
@@ -57,14 +58,16 @@ fn spread(values: &[f64], scale: f64) -> [f64; 3] {
     [median(values), sorted[0], sorted[sorted.len() - 1]].map(|v| v * scale)
 }
 
-/// What a planning worker does for one request: `run_plan` (with the service's default
-/// 1000 path rows), then the JSON body. Returns the plan's status and the body.
+/// What a planning worker does for one request: the pipeline (with the service's default
+/// 1000 path rows), its response document, then the JSON body. Returns the plan's status
+/// and the body.
 fn plan_and_serialize(job: &PlanJob) -> (&'static str, Vec<u8>) {
-    let response = run_plan(job, &Termination::with_timeout(job.timeout), 1000);
+    let result = pipeline::run(job, &Termination::with_timeout(job.timeout), 1000);
+    let response = PlanResponse::new(job, &result);
     (response.status, serde_json::to_vec(&response).unwrap())
 }
 
-/// Median seconds of `run_plan` plus serialising the response, on this thread, and the
+/// Median seconds of a plan plus serialising the response, on this thread, and the
 /// body's size in bytes.
 fn in_process(job: &PlanJob) -> (f64, usize) {
     let mut bytes = 0;
@@ -229,7 +232,7 @@ fn main() {
         return;
     }
     let [job, sparse_job] = [BODY, SPARSE_BODY].map(|body| {
-        PlanJob::from_request(
+        plan_job(
             parse_plan_request(body.as_bytes()).unwrap(),
             &RequestLimits::default(),
         )
@@ -295,7 +298,7 @@ fn main() {
         println!("idle CPUs: {policy}");
     }
     println!(
-        "in-process map3 plan (run_plan + JSON, {} kB body): median {:.3} ms over {ROUNDS} rounds",
+        "in-process map3 plan (pipeline + JSON, {} kB body): median {:.3} ms over {ROUNDS} rounds",
         body_bytes / 1000,
         median(&in_process_medians) * 1e3
     );

@@ -11,7 +11,7 @@
 //! Run: `cargo bench --bench trajectory`. Without `--bench` (as `cargo test --all-targets`
 //! runs it) it measures one path once, as a smoke test.
 
-use panda_planner::core::planner::ValidityChecker;
+use panda_planner::core::planner::Termination;
 use panda_planner::core::robot::{DOF, JointVector, RobotProfile};
 use panda_planner::core::trajectory::{
     CONTROL_PERIOD, MotionLimits, SampledTrajectory, TimedPath, Trajectory, TrajectoryOptions,
@@ -95,11 +95,27 @@ fn main() {
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     let mut ratios = Vec::new();
     for (i, (problem, path)) in detours::map1_detours(paths).into_iter().enumerate() {
-        let checker = ValidityChecker::new(&problem);
-        let timed = TimedPath::new(&path, &checker, &robot.limits, &options, 0).unwrap();
+        let checker = problem.checker();
+        let timed = TimedPath::new(
+            &path,
+            checker,
+            &robot.limits,
+            &options,
+            0,
+            &Termination::unbounded(),
+        )
+        .unwrap();
         let waypoints = timed.trajectory.waypoints().to_vec();
         let full = time(runs, || {
-            TimedPath::new(&path, &checker, &robot.limits, &options, 0).unwrap()
+            TimedPath::new(
+                &path,
+                checker,
+                &robot.limits,
+                &options,
+                0,
+                &Termination::unbounded(),
+            )
+            .unwrap()
         });
         let law = time(runs, || {
             let t = Trajectory::new(&waypoints, &limits);

@@ -7,8 +7,9 @@
 mod common;
 
 use common::{SELF_COLLIDING, assert_every_sample_free, assert_within_robot_limits};
-use panda_planner::api::{PlanJob, RequestLimits, parse_plan_request, run_plan};
+use panda_planner::api::{PlanJob, PlanResponse, RequestLimits, parse_plan_request, plan_job};
 use panda_planner::core::collision::LinkModel;
+use panda_planner::core::pipeline;
 use panda_planner::core::planner::{Hazard, PlanningProblem, Termination, ValidityChecker};
 use panda_planner::core::robot::{JointLimits, JointVector, RobotProfile};
 use panda_planner::core::scene::{BUILTIN_MAPS, Floor, Scene, builtin_map, course_pair};
@@ -73,8 +74,8 @@ fn recheck(job: &PlanJob, body: &Value, label: &str) {
             .into_iter()
             .map(JointVector::from)
             .collect();
-    let limits = &job.problem.robot.limits;
-    let checker = ValidityChecker::new(&job.problem);
+    let limits = &job.problem.robot().limits;
+    let checker = job.problem.checker();
     let timed = Trajectory::new(
         &waypoints,
         &MotionLimits::streaming(limits).scaled(job.trajectory.scaling),
@@ -84,7 +85,7 @@ fn recheck(job: &PlanJob, body: &Value, label: &str) {
         .map(|k| timed.at(k as f64 * CONTROL_PERIOD).position)
         .collect();
     assert_within_robot_limits(label, &positions, limits);
-    assert_every_sample_free(label, &positions, &checker);
+    assert_every_sample_free(label, &positions, checker);
     if trajectory["sample_period"] == CONTROL_PERIOD {
         let returned: Vec<JointVector> = trajectory["samples"]
             .as_array()
@@ -94,12 +95,13 @@ fn recheck(job: &PlanJob, body: &Value, label: &str) {
             .map(JointVector::from)
             .collect();
         assert_eq!(
-            returned[0], job.problem.start,
+            returned[0],
+            job.problem.start(),
             "{label}: the samples' start"
         );
         let label = format!("{label}, returned 1 ms samples");
         assert_within_robot_limits(&label, &returned, limits);
-        assert_every_sample_free(&label, &returned, &checker);
+        assert_every_sample_free(&label, &returned, checker);
     }
 }
 
@@ -182,19 +184,16 @@ fn no_returned_trajectory_fails_the_final_check() {
             sample_period,
         }
         .request();
-        let Ok(job) = PlanJob::from_request(
+        let Ok(job) = plan_job(
             parse_plan_request(body.to_string().as_bytes()).unwrap(),
             &RequestLimits::default(),
         ) else {
             continue;
         };
         tallies[planner].plans += 1;
-        let response = serde_json::to_value(run_plan(
-            &job,
-            &Termination::with_timeout(job.timeout),
-            1000,
-        ))
-        .unwrap();
+        let termination = Termination::with_timeout(job.timeout);
+        let result = pipeline::run(&job, &termination, 1000);
+        let response = serde_json::to_value(PlanResponse::new(&job, &result)).unwrap();
         let label = format!(
             "round {round} ({}, {robot}, floor {floor}, sample period {sample_period})",
             PLANNERS[planner]
@@ -238,7 +237,7 @@ fn checker(scene: Scene, start: [f64; 7], profile: RobotProfile) -> ValidityChec
         start.into(),
     )
     .unwrap();
-    ValidityChecker::new(&problem)
+    problem.checker().clone()
 }
 
 #[test]

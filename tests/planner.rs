@@ -4,7 +4,7 @@
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::apf::{ApfParams, ApfPlanner};
 use panda_planner::core::planner::{
-    Hazard, Outcome, PlanningProblem, ProblemError, Status, Termination, ValidityChecker,
+    Hazard, Outcome, PlanningProblem, ProblemError, Status, Termination,
 };
 use panda_planner::core::robot::{JointVector, RobotProfile};
 use panda_planner::core::scene::{COURSE_PAIRS, builtin_map, course_pair};
@@ -35,7 +35,7 @@ fn course(name: &str) -> PlanningProblem {
 
 /// Every row of the path is free and every step between rows is a free motion.
 fn assert_path_is_free(problem: &PlanningProblem, outcome: &Outcome) {
-    let checker = ValidityChecker::new(problem);
+    let checker = problem.checker();
     let mut state = checker.check_state(&outcome.path[0]);
     assert!(state.is_free());
     for (i, q) in outcome.path.iter().enumerate().skip(1) {
@@ -57,8 +57,8 @@ fn map3_course_pair_reaches_the_goal_exactly_on_a_free_path() {
     let problem = course("map3-demo");
     let outcome = plan(&problem, 0);
     assert_eq!(outcome.status, Status::Reached, "{}", outcome.summary());
-    assert_eq!(outcome.path.first(), Some(&problem.start));
-    assert_eq!(outcome.path.last(), Some(&problem.goal));
+    assert_eq!(outcome.path.first(), Some(&problem.start()));
+    assert_eq!(outcome.path.last(), Some(&problem.goal()));
     assert!(outcome.diagnostics.final_error < ApfParams::default().tolerance);
     let clearance = outcome.diagnostics.min_clearance.unwrap();
     assert!(clearance.clearance.distance > 0.0);
@@ -108,7 +108,7 @@ fn map2_course_pair_ends_with_its_cause_and_a_free_partial_path() {
         );
     }
     if outcome.status == Status::Reached {
-        assert_eq!(outcome.path.last(), Some(&problem.goal));
+        assert_eq!(outcome.path.last(), Some(&problem.goal()));
     }
     assert_path_is_free(&problem, &outcome);
 }
@@ -174,7 +174,7 @@ fn seed_report_map2_pair_is_the_course_demo_and_is_valid() {
         [1.9, 1.57, -1.57, -1.57, 1.57, 1.57, 0.707],
     )
     .unwrap();
-    assert_eq!(seed_pair.start, course("map2-demo").start);
+    assert_eq!(seed_pair.start(), course("map2-demo").start());
 }
 
 #[test]
@@ -255,7 +255,7 @@ fn a_deadline_stops_the_planner_with_its_partial_path() {
         outcome.path.len() as u64,
         outcome.diagnostics.iterations + 1
     );
-    assert_eq!(outcome.path[0], problem.start);
+    assert_eq!(outcome.path[0], problem.start());
 }
 
 #[test]

@@ -69,9 +69,9 @@ fn assert_collision_free_at(
     step: f64,
     what: &str,
 ) {
-    let obstacles = Obstacles::new(&problem.scene);
+    let obstacles = Obstacles::new(problem.scene());
     let radii = sweep_radii();
-    let limits = &problem.robot.limits;
+    let limits = &problem.robot().limits;
     for (row, q) in path.iter().enumerate() {
         for j in 0..DOF {
             assert!(
@@ -87,7 +87,7 @@ fn assert_collision_free_at(
         let steps = (sweep / step).ceil().max(1.0) as usize;
         for k in 0..=steps {
             let q = pair[0] + delta * (k as f64 / steps as f64);
-            let contact = first_contact(&forward_kinematics(&q), &obstacles, problem.link_model);
+            let contact = first_contact(&forward_kinematics(&q), &obstacles, problem.link_model());
             assert!(
                 contact.is_none(),
                 "{what}: segment {segment} at {k}/{steps} touches {contact:?}"
@@ -103,8 +103,8 @@ fn assert_reaches(problem: &PlanningProblem, outcome: &Outcome, what: &str) {
         "{what}: {}",
         outcome.summary()
     );
-    assert_eq!(outcome.path.first(), Some(&problem.start), "{what}");
-    assert_eq!(outcome.path.last(), Some(&problem.goal), "{what}");
+    assert_eq!(outcome.path.first(), Some(&problem.start()), "{what}");
+    assert_eq!(outcome.path.last(), Some(&problem.goal()), "{what}");
     assert_collision_free(problem, &outcome.path, what);
 }
 
@@ -198,11 +198,18 @@ fn auto_hands_over_to_rrt_connect_when_the_field_stops_and_says_so() {
         "{}",
         outcome.summary()
     );
+    let auto = Planner::new(
+        PlannerChoice::Auto,
+        ApfParams::default(),
+        RrtParams::default(),
+    );
+    let reported = *auto.unwrap().apf_params();
     assert_eq!(
-        (d.params.max_iterations, d.params.max_random_walks),
+        (reported.max_iterations, reported.max_random_walks),
         (AUTO_FIELD_ITERATIONS, AUTO_RANDOM_WALKS),
         "auto's field runs within its budget"
     );
+    assert!(d.stages[0].iterations <= AUTO_FIELD_ITERATIONS);
 }
 
 #[test]
@@ -240,20 +247,15 @@ fn rrt_connect_stops_at_the_deadline_and_on_cancellation_with_a_free_partial_pat
     let (map, start, goal) = pair(1);
     let problem = problem(map, start, goal, LinkModel::CAPSULES);
     let planner = RrtConnect::new(RrtParams::default()).unwrap();
-    let apf = ApfParams::default();
-    let timed_out = planner.solve(
-        &problem,
-        &apf,
-        1,
-        &Termination::with_timeout(Duration::ZERO),
-    );
+    let _apf = ApfParams::default();
+    let timed_out = planner.solve(&problem, 1, &Termination::with_timeout(Duration::ZERO));
     assert_eq!(timed_out.status, Status::Timeout);
     let flag = Arc::new(AtomicBool::new(true));
     let cancelled = Termination::unbounded().with_cancel_flag(flag);
-    let cancelled = planner.solve(&problem, &apf, 1, &cancelled);
+    let cancelled = planner.solve(&problem, 1, &cancelled);
     assert_eq!(cancelled.status, Status::Cancelled);
     for outcome in [timed_out, cancelled] {
-        assert_eq!(outcome.path.first(), Some(&problem.start));
+        assert_eq!(outcome.path.first(), Some(&problem.start()));
         assert_collision_free(&problem, &outcome.path, "a stopped plan");
     }
 }
@@ -262,7 +264,7 @@ fn rrt_connect_stops_at_the_deadline_and_on_cancellation_with_a_free_partial_pat
 fn shortcutting_shortens_the_path_and_keeps_it_free() {
     let (map, start, goal) = pair(0);
     let problem = problem(map, start, goal, LinkModel::SEGMENTS);
-    let apf = ApfParams::default();
+    let _apf = ApfParams::default();
     let solve = |shortcut_attempts| {
         let params = RrtParams {
             shortcut_attempts,
@@ -270,7 +272,7 @@ fn shortcutting_shortens_the_path_and_keeps_it_free() {
         };
         RrtConnect::new(params)
             .unwrap()
-            .solve(&problem, &apf, 4, &Termination::unbounded())
+            .solve(&problem, 4, &Termination::unbounded())
     };
     let (raw, short) = (solve(0), solve(RrtParams::default().shortcut_attempts));
     assert_reaches(&problem, &short, "shortcut path");
@@ -326,7 +328,7 @@ fn auto_solves_a_thousand_box_scene_on_a_collision_free_path() {
     assert_eq!(outcome.status, Status::Reached, "{}", outcome.summary());
     assert_eq!(
         (outcome.path.first(), outcome.path.last()),
-        (Some(&problem.start), Some(&problem.goal))
+        (Some(&problem.start()), Some(&problem.goal()))
     );
     // The boxes are at least 1 cm thick: samples 3 mm apart cannot step over one.
     assert_collision_free_at(&problem, &outcome.path, 0.003, "auto among 1000 boxes");
@@ -336,7 +338,7 @@ fn auto_solves_a_thousand_box_scene_on_a_collision_free_path() {
 fn the_dense_recheck_refuses_the_straight_line_through_map1s_plate() {
     let (map, start, goal) = pair(0);
     let problem = problem(map, start, goal, LinkModel::SEGMENTS);
-    let straight = [problem.start, problem.goal];
+    let straight = [problem.start(), problem.goal()];
     let refused = std::panic::catch_unwind(|| assert_collision_free(&problem, &straight, "line"));
     assert!(refused.is_err(), "the straight line crosses the plate");
 }

@@ -13,7 +13,7 @@ use panda_planner::core::collision::{LinkModel, link_pair_clearance_in, self_cle
 use panda_planner::core::planner::apf::{ApfParams, gradient_step, total_forces};
 use panda_planner::core::planner::rrt::{RrtConnect, RrtParams};
 use panda_planner::core::planner::{
-    CheckedState, Hazard, PlanningProblem, ProblemError, Status, Termination, ValidityChecker,
+    CheckedState, Hazard, PlanningProblem, ProblemError, Status, Termination,
 };
 use panda_planner::core::robot::link_frames::{
     FRANKA_LINK_COUNT, FRANKA_LINK_NAMES, HAND, link_frames,
@@ -235,7 +235,7 @@ fn assert_accepted_soundly(from: &JointVector, to: &JointVector, end: &CheckedSt
 #[test]
 fn the_motion_check_never_passes_through_a_self_collision() {
     let problem = problem(Scene::default(), READY.into(), READY.into()).unwrap();
-    let checker = ValidityChecker::new(&problem);
+    let checker = problem.checker();
     let mut rng = ChaCha8Rng::seed_from_u64(17);
     let (mut accepted, mut refused) = (0, 0);
     for _ in 0..10_000 {
@@ -274,7 +274,7 @@ fn the_motion_check_never_passes_through_a_self_collision() {
 #[test]
 fn chained_motion_checks_carry_sound_bounds_from_one_motion_to_the_next() {
     let problem = problem(Scene::default(), READY.into(), READY.into()).unwrap();
-    let checker = ValidityChecker::new(&problem);
+    let checker = problem.checker();
     let limits = RobotProfile::panda().limits;
     let mut rng = ChaCha8Rng::seed_from_u64(18);
     // A walk of short motions like the potential field's, each starting from the state the
@@ -362,14 +362,13 @@ fn planning_goes_around_the_floor_where_the_straight_motion_dips_below_it() {
         let Ok(problem) = problem(scene.clone(), start, goal) else {
             continue;
         };
-        let checker = ValidityChecker::new(&problem);
+        let checker = problem.checker();
         let blocked = checker.check_motion(&checker.check_state(&start), &goal);
         if !matches!(blocked, Err(b) if matches!(b.contact, Hazard::Floor(_))) {
             continue;
         }
         let outcome = RrtConnect::new(RrtParams::default()).unwrap().solve(
             &problem,
-            &ApfParams::default(),
             1,
             &Termination::with_timeout(Duration::from_secs(10)),
         );
@@ -402,10 +401,10 @@ fn the_potential_field_pushes_the_arm_up_off_a_floor_it_nears() {
         pair.goal.into(),
     )
     .unwrap();
-    let checker = ValidityChecker::new(&problem);
-    let goal_points = forward_kinematics(&problem.goal).points;
+    let checker = problem.checker();
+    let goal_points = forward_kinematics(&problem.goal()).points;
     let params = ApfParams::default();
-    let state = checker.check_state(&problem.start);
+    let state = checker.check_state(&problem.start());
     let lowest = (0..CONTROL_POINT_COUNT)
         .min_by(|&a, &b| state.arm.points[a].z.total_cmp(&state.arm.points[b].z))
         .unwrap();
@@ -427,7 +426,7 @@ fn the_potential_field_pushes_the_arm_up_off_a_floor_it_nears() {
             checker.obstacles(),
             floor,
             &params,
-            &problem.robot.limits,
+            &problem.robot().limits,
         );
         forward_kinematics(&next).points[lowest].z
     };

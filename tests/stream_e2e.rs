@@ -10,7 +10,7 @@ use common::{
 };
 use panda_planner::api::trajectory::TrajectoryReport;
 use panda_planner::core::collision::LinkModel;
-use panda_planner::core::planner::{PlanningProblem, ValidityChecker};
+use panda_planner::core::planner::PlanningProblem;
 use panda_planner::core::robot::{JointLimits, JointVector, RobotProfile};
 use panda_planner::core::scene::{COURSE_PAIRS, builtin_map};
 use panda_planner_client::plan::ReceivedPlan;
@@ -213,7 +213,7 @@ fn panda_stream_takes_the_services_plans_to_the_goal_in_the_simulator() {
             pair.goal.into(),
         )
         .unwrap();
-        let checker = ValidityChecker::new(&problem);
+        let checker = problem.checker();
         assert!(
             sent.iter().all(|q| checker.check_state(q).is_free()),
             "{}: a command touches a box",

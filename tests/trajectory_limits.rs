@@ -5,7 +5,7 @@
 
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::apf::{ApfParams, ApfPlanner};
-use panda_planner::core::planner::{PlanningProblem, Status, Termination, ValidityChecker};
+use panda_planner::core::planner::{PlanningProblem, Status, Termination};
 use panda_planner::core::robot::{DOF, JointLimits, JointVector, RobotProfile};
 use panda_planner::core::scene::builtin_map;
 use panda_planner::core::trajectory::{Scaling, TimedPath, TrajectoryOptions};
@@ -103,13 +103,14 @@ fn sampled_trajectories_stay_within_the_robots_limits_and_clear_of_obstacles() {
     assert!(plans.len() >= 12, "only {} plans reached", plans.len());
     let limits = RobotProfile::panda().limits;
     for plan in &plans {
-        let checker = ValidityChecker::new(&plan.problem);
+        let checker = plan.problem.checker();
         let timed = TimedPath::new(
             &plan.path,
-            &checker,
+            checker,
             &limits,
             &TrajectoryOptions::default(),
             plan.seed,
+            &Termination::unbounded(),
         )
         .unwrap_or_else(|e| panic!("{}: {e}", plan.label));
         let samples = &timed.sampled.samples;
@@ -122,9 +123,9 @@ fn sampled_trajectories_stay_within_the_robots_limits_and_clear_of_obstacles() {
             timed.sampled.duration,
             samples.len()
         );
-        assert_eq!(positions[0], plan.problem.start, "{}", plan.label);
+        assert_eq!(positions[0], plan.problem.start(), "{}", plan.label);
         assert!(
-            (positions[positions.len() - 1] - plan.problem.goal).norm() < 1e-9,
+            (positions[positions.len() - 1] - plan.problem.goal()).norm() < 1e-9,
             "{}",
             plan.label
         );
@@ -153,9 +154,17 @@ fn detour_around_the_plate() -> (PlanningProblem, Vec<JointVector>) {
 #[test]
 fn shortcuts_never_cut_through_map1s_plate() {
     let (problem, path) = detour_around_the_plate();
-    let checker = ValidityChecker::new(&problem);
+    let checker = problem.checker();
     let limits = RobotProfile::panda().limits;
-    let timed = TimedPath::new(&path, &checker, &limits, &TrajectoryOptions::default(), 7).unwrap();
+    let timed = TimedPath::new(
+        &path,
+        checker,
+        &limits,
+        &TrajectoryOptions::default(),
+        7,
+        &Termination::unbounded(),
+    )
+    .unwrap();
     let waypoints = timed.trajectory.waypoints();
     assert!(
         waypoints.len() >= 3,
@@ -178,26 +187,50 @@ fn shortcuts_never_cut_through_map1s_plate() {
     }
     let positions: Vec<JointVector> = timed.sampled.samples.iter().map(|s| s.position).collect();
     assert_within_robot_limits("map1 detour", &positions, &limits);
-    assert_every_sample_free("map1 detour", &positions, &checker);
+    assert_every_sample_free("map1 detour", &positions, checker);
 }
 
 #[test]
 fn the_same_seed_gives_the_same_trajectory() {
     let (problem, path) = detour_around_the_plate();
-    let checker = ValidityChecker::new(&problem);
+    let checker = problem.checker();
     let limits = RobotProfile::panda().limits;
     let options = TrajectoryOptions::default();
-    let first = TimedPath::new(&path, &checker, &limits, &options, 3).unwrap();
-    let again = TimedPath::new(&path, &checker, &limits, &options, 3).unwrap();
+    let first = TimedPath::new(
+        &path,
+        checker,
+        &limits,
+        &options,
+        3,
+        &Termination::unbounded(),
+    )
+    .unwrap();
+    let again = TimedPath::new(
+        &path,
+        checker,
+        &limits,
+        &options,
+        3,
+        &Termination::unbounded(),
+    )
+    .unwrap();
     assert_eq!(first, again);
 }
 
 #[test]
 fn scaling_factors_bound_the_peaks_and_slow_the_motion() {
     let (problem, path) = detour_around_the_plate();
-    let checker = ValidityChecker::new(&problem);
+    let checker = problem.checker();
     let limits = RobotProfile::panda().limits;
-    let full = TimedPath::new(&path, &checker, &limits, &TrajectoryOptions::default(), 0).unwrap();
+    let full = TimedPath::new(
+        &path,
+        checker,
+        &limits,
+        &TrajectoryOptions::default(),
+        0,
+        &Termination::unbounded(),
+    )
+    .unwrap();
     let scaling = Scaling {
         velocity: 0.3,
         acceleration: 0.2,
@@ -206,7 +239,15 @@ fn scaling_factors_bound_the_peaks_and_slow_the_motion() {
         scaling,
         sample_period: 0.004,
     };
-    let slow = TimedPath::new(&path, &checker, &limits, &options, 0).unwrap();
+    let slow = TimedPath::new(
+        &path,
+        checker,
+        &limits,
+        &options,
+        0,
+        &Termination::unbounded(),
+    )
+    .unwrap();
     assert_eq!(
         slow.trajectory.waypoints(),
         full.trajectory.waypoints(),

@@ -7,7 +7,8 @@ use super::values::Numbers;
 use clap::Args;
 use panda_planner::api::map::{InlineText, MapSpec};
 use panda_planner::api::plan::{FloorHeight, FloorSpec, GainValue, ParamsRequest, PlanRequest};
-use panda_planner::api::{ApiError, ErrorKind, PlanJob, RequestLimits, run_plan};
+use panda_planner::api::{ApiError, ErrorKind, PlanResponse, RequestLimits, plan_job};
+use panda_planner::core::pipeline;
 use panda_planner::core::planner::Termination;
 use panda_planner::core::scene::builtin_map;
 use std::process::ExitCode;
@@ -152,10 +153,12 @@ fn print_json<T: serde::Serialize>(value: &T) {
 
 pub fn run(args: PlanArgs) -> ExitCode {
     let max_path_rows = args.max_path_rows;
-    let job = request(args).and_then(|r| PlanJob::from_request(r, &RequestLimits::default()));
+    let job = request(args).and_then(|r| plan_job(r, &RequestLimits::default()));
     match job {
         Ok(job) => {
-            let response = run_plan(&job, &Termination::with_timeout(job.timeout), max_path_rows);
+            let termination = Termination::with_timeout(job.timeout);
+            let response =
+                PlanResponse::new(&job, &pipeline::run(&job, &termination, max_path_rows));
             print_json(&response);
             if response.status == "reached" {
                 ExitCode::SUCCESS

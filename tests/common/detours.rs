@@ -3,7 +3,7 @@
 //! tests and `benches/trajectory.rs` (which includes this file by path).
 
 use panda_planner::core::collision::LinkModel;
-use panda_planner::core::planner::{PlanningProblem, ValidityChecker};
+use panda_planner::core::planner::PlanningProblem;
 use panda_planner::core::robot::{JointVector, RobotProfile};
 use panda_planner::core::scene::builtin_map;
 use rand::{RngExt, SeedableRng};
@@ -31,7 +31,7 @@ pub fn map1_detours(count: usize) -> Vec<(PlanningProblem, Vec<JointVector>)> {
         ) else {
             continue;
         };
-        let checker = ValidityChecker::new(&problem);
+        let checker = problem.checker();
         let (s, v) = (checker.check_state(&start), checker.check_state(&via));
         if !v.is_free()
             || checker.check_motion(&s, &goal).is_ok()

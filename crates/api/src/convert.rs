@@ -10,6 +10,7 @@ use super::map::MapSpec;
 use super::plan::{FloorSpec, GainValue, ParamsRequest, PlanRequest};
 use panda_planner_core::collision::link_model::MAX_MARGIN;
 use panda_planner_core::collision::{LinkModel, LinkShape};
+use panda_planner_core::pipeline::PlanJob;
 use panda_planner_core::planner::apf::{ApfParams, Gain};
 use panda_planner_core::planner::rrt::RrtParams;
 use panda_planner_core::planner::{Planner, PlannerChoice, PlanningProblem};
@@ -41,16 +42,6 @@ impl Default for RequestLimits {
     }
 }
 
-/// A request turned into everything a planner needs.
-#[derive(Debug, Clone)]
-pub struct PlanJob {
-    pub problem: PlanningProblem,
-    pub planner: Planner,
-    pub seed: u64,
-    pub timeout: Duration,
-    pub trajectory: TrajectoryOptions,
-}
-
 /// Parses a JSON body; errors name the JSON path of the offending value.
 pub fn parse_plan_request(body: &[u8]) -> Result<PlanRequest, ApiError> {
     let deserializer = &mut serde_json::Deserializer::from_slice(body);
@@ -65,39 +56,37 @@ pub fn parse_plan_request(body: &[u8]) -> Result<PlanRequest, ApiError> {
     })
 }
 
-impl PlanJob {
-    /// Validates a parsed request.
-    pub fn from_request(request: PlanRequest, limits: &RequestLimits) -> Result<Self, ApiError> {
-        let scene = scene(&request.map, limits.max_boxes)?;
-        let start = joint_vector("start", &request.start)?;
-        let goal = joint_vector("goal", &request.goal)?;
-        let choice = planner_choice(request.planner.as_deref())?;
-        let planner = Planner::new(choice, apf_params(&request.params)?, RrtParams::default())
-            .map_err(|e| ApiError::invalid(e.to_string()))?;
-        let timeout = timeout(request.timeout_ms, limits)?;
-        let link_model = link_model(choice, request.link_model.as_deref(), request.link_radius)?;
-        let trajectory = TrajectoryOptions {
-            scaling: Scaling {
-                velocity: request.max_velocity_scaling_factor.unwrap_or(1.0),
-                acceleration: request.max_acceleration_scaling_factor.unwrap_or(1.0),
-            },
-            sample_period: request.sample_period.unwrap_or(CONTROL_PERIOD),
-        };
-        trajectory
-            .validate()
-            .map_err(|e| ApiError::invalid(e.to_string()))?;
-        let robot = robot_profile("robot", request.robot.as_deref())?;
-        let scene = scene.with_floor(floor(request.floor.as_ref(), limits.default_floor)?);
-        let problem = PlanningProblem::new(robot, scene, link_model, start, goal)
-            .map_err(|e| ApiError::invalid(e.to_string()))?;
-        Ok(PlanJob {
-            problem,
-            planner,
-            seed: request.seed.unwrap_or(0),
-            timeout,
-            trajectory,
-        })
-    }
+/// Validates a parsed request into the job the pipeline runs.
+pub fn plan_job(request: PlanRequest, limits: &RequestLimits) -> Result<PlanJob, ApiError> {
+    let scene = scene(&request.map, limits.max_boxes)?;
+    let start = joint_vector("start", &request.start)?;
+    let goal = joint_vector("goal", &request.goal)?;
+    let choice = planner_choice(request.planner.as_deref())?;
+    let planner = Planner::new(choice, apf_params(&request.params)?, RrtParams::default())
+        .map_err(|e| ApiError::invalid(e.to_string()))?;
+    let timeout = timeout(request.timeout_ms, limits)?;
+    let link_model = link_model(choice, request.link_model.as_deref(), request.link_radius)?;
+    let trajectory = TrajectoryOptions {
+        scaling: Scaling {
+            velocity: request.max_velocity_scaling_factor.unwrap_or(1.0),
+            acceleration: request.max_acceleration_scaling_factor.unwrap_or(1.0),
+        },
+        sample_period: request.sample_period.unwrap_or(CONTROL_PERIOD),
+    };
+    trajectory
+        .validate()
+        .map_err(|e| ApiError::invalid(e.to_string()))?;
+    let robot = robot_profile("robot", request.robot.as_deref())?;
+    let scene = scene.with_floor(floor(request.floor.as_ref(), limits.default_floor)?);
+    let problem = PlanningProblem::new(robot, scene, link_model, start, goal)
+        .map_err(|e| ApiError::invalid(e.to_string()))?;
+    Ok(PlanJob {
+        problem,
+        planner,
+        seed: request.seed.unwrap_or(0),
+        timeout,
+        trajectory,
+    })
 }
 
 /// Resolves the `map` field into a scene of at most `max_boxes` boxes.

@@ -15,7 +15,8 @@ pub mod response;
 pub mod robot;
 pub mod trajectory;
 
-pub use convert::{PlanJob, RequestLimits, parse_plan_request, robot_profile};
+pub use convert::{RequestLimits, parse_plan_request, plan_job, robot_profile};
 pub use error::{ApiError, ErrorKind};
+pub use panda_planner_core::pipeline::PlanJob;
 pub use plan::PlanRequest;
-pub use response::{PlanResponse, run_plan};
+pub use response::PlanResponse;

@@ -2,9 +2,11 @@
 //!
 //! It knows no HTTP, no async runtime and no global state. Time enters only through the
 //! [`planner::Termination`] value a caller passes in, and randomness only through the seed of
-//! a request.
+//! a request. [`pipeline`] runs a whole plan: the planners of [`planner`], then the
+//! shortening, timing and final check of [`trajectory`], all on one validity checker.
 
 pub mod collision;
+pub mod pipeline;
 pub mod planner;
 pub mod robot;
 pub mod scene;

@@ -1,7 +1,8 @@
 //! `POST /v1/plan`: validate on the async side (cheap), plan on the pool under the
 //! request's deadline, and cancel the plan if the client hangs up.
 
-use crate::api::{ApiError, ErrorKind, PlanJob, parse_plan_request, run_plan};
+use crate::api::{ApiError, ErrorKind, PlanResponse, parse_plan_request, plan_job};
+use crate::core::pipeline;
 use crate::core::planner::Termination;
 use crate::http::error::Problem;
 use crate::http::state::AppState;
@@ -78,7 +79,7 @@ pub async fn plan(
     }
     let body = body.map_err(|r| refuse("body", body_error(r)))?;
     let request = parse_plan_request(&body).map_err(|e| refuse("malformed", e))?;
-    let job = PlanJob::from_request(request, &state.limits).map_err(|e| refuse("invalid", e))?;
+    let job = plan_job(request, &state.limits).map_err(|e| refuse("invalid", e))?;
 
     let cancel = Arc::new(AtomicBool::new(false));
     let _guard = CancelOnDrop(Arc::clone(&cancel));
@@ -86,7 +87,7 @@ pub async fn plan(
     let max_rows = state.max_path_rows;
     let worker_state = state.clone();
     let submitted = state.pool.try_submit(move || {
-        let response = run_plan(&job, &termination, max_rows);
+        let response = PlanResponse::new(&job, &pipeline::run(&job, &termination, max_rows));
         worker_state
             .metrics
             .record_plan(response.status, response.diagnostics.planning_time_ms / 1e3);

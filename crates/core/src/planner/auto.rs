@@ -58,6 +58,11 @@ impl AutoPlanner {
         })
     }
 
+    /// The potential field's parameters within the budget: the ones it runs with.
+    pub fn apf_params(&self) -> &ApfParams {
+        self.apf.params()
+    }
+
     pub fn solve(
         &self,
         problem: &PlanningProblem,
@@ -71,9 +76,7 @@ impl AutoPlanner {
         ) {
             return field;
         }
-        let mut sampled = self
-            .rrt
-            .solve(problem, self.apf.params(), seed, termination);
+        let mut sampled = self.rrt.solve(problem, seed, termination);
         let mut stages = field.diagnostics.stages;
         stages.append(&mut sampled.diagnostics.stages);
         sampled.diagnostics.stages = stages;

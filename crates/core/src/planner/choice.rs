@@ -54,7 +54,9 @@ impl PlannerChoice {
     }
 }
 
-/// A chosen planner with validated parameters.
+/// A chosen planner with validated parameters. Every plan reports the potential-field
+/// parameters it was asked for (the wire contract's effective parameters), so the sampling
+/// planner keeps them beside its own.
 #[derive(Debug, Clone)]
 pub enum Planner {
     Apf(ApfPlanner),
@@ -74,6 +76,16 @@ impl Planner {
         })
     }
 
+    /// The potential-field parameters the plan reports: the request's, within `auto`'s
+    /// budget for `auto`.
+    pub fn apf_params(&self) -> &ApfParams {
+        match self {
+            Planner::Apf(apf) => apf.params(),
+            Planner::RrtConnect(_, apf) => apf,
+            Planner::Auto(auto) => auto.apf_params(),
+        }
+    }
+
     pub fn solve(
         &self,
         problem: &PlanningProblem,
@@ -82,7 +94,7 @@ impl Planner {
     ) -> Outcome {
         match self {
             Planner::Apf(apf) => apf.solve(problem, seed, termination),
-            Planner::RrtConnect(rrt, apf) => rrt.solve(problem, apf, seed, termination),
+            Planner::RrtConnect(rrt, _) => rrt.solve(problem, seed, termination),
             Planner::Auto(auto) => auto.solve(problem, seed, termination),
         }
     }

@@ -10,9 +10,11 @@
 pub mod apf;
 pub mod auto;
 pub mod choice;
+pub mod motion;
 pub mod outcome;
 pub mod problem;
 pub mod rrt;
+pub mod shortcut;
 pub mod termination;
 pub mod validity;
 

@@ -14,7 +14,7 @@
 //! measured cheapest on the generated 5-box problems of `benches/planners.rs` (instruction
 //! counts under callgrind: 4 probes +6 %, 2 probes +26 %, 16 probes +14 %).
 
-use crate::planner::validity::{CheckedState, ValidityChecker};
+use super::validity::{CheckedState, ValidityChecker};
 use crate::robot::kinematics::sweep_radii;
 use crate::robot::{DOF, JointVector};
 

@@ -2,7 +2,7 @@
 //! diagnostics that explain it, including which planner produced the path and how the time
 //! was split between the stages of the plan.
 
-use super::apf::ApfParams;
+use super::termination::StopReason;
 use super::validity::Hazard;
 use crate::collision::Clearance;
 use crate::robot::JointVector;
@@ -13,7 +13,8 @@ use std::time::Duration;
 pub enum Status {
     /// Within the tolerance of the goal; the path ends exactly at the goal.
     Reached,
-    /// The next step would have touched a box; the arm stopped before it.
+    /// The next step would have touched a box, the floor or the arm itself; the arm stopped
+    /// before it.
     Collision,
     /// Stalled far from the goal and no random walk was left or could escape.
     LocalMinimum,
@@ -27,6 +28,16 @@ pub enum Status {
     /// (collision or a limit at a 1 ms sample); no trajectory is returned. Set after
     /// planning, by whoever times and checks the path, never by a planner.
     FinalCheckFailed,
+}
+
+impl From<StopReason> for Status {
+    /// The status of a plan stopped from outside: by its deadline, or by its caller.
+    fn from(reason: StopReason) -> Self {
+        match reason {
+            StopReason::Timeout => Status::Timeout,
+            StopReason::Cancelled => Status::Cancelled,
+        }
+    }
 }
 
 impl Status {
@@ -121,7 +132,8 @@ pub struct Diagnostics {
     pub path_length: f64,
     pub planning_time: Duration,
     pub seed: u64,
-    pub params: ApfParams,
+    /// The iteration cap of the method whose path this is.
+    pub iteration_cap: u64,
     /// The method whose path this is.
     pub planner: Method,
     /// Every stage that ran, in order; their times add up to at most `planning_time`.
@@ -169,10 +181,7 @@ impl Outcome {
                 )
             }
             Status::MaxIterations => {
-                format!(
-                    "stopped: iteration cap of {} reached",
-                    d.params.max_iterations
-                )
+                format!("stopped: iteration cap of {} reached", d.iteration_cap)
             }
             Status::Timeout => {
                 format!("stopped: deadline passed after {} iterations", d.iterations)

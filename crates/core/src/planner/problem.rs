@@ -1,6 +1,11 @@
 //! A planning problem: robot, scene, link model, start and goal, validated on construction
 //! so that a planner only ever sees a start and goal inside the limits and free of contact
 //! with the boxes, the floor and the arm itself.
+//!
+//! The problem owns the one [`ValidityChecker`] of its scene and link model: it is built
+//! once, to validate the start and goal, and every stage of the plan (the planners,
+//! shortcutting, timing, the final check) asks the same one. The fields are read through
+//! accessors, so the checker can never disagree with the scene it was built for.
 
 use super::validity::{Hazard, ValidityChecker};
 use crate::collision::LinkModel;
@@ -32,6 +37,11 @@ pub enum ProblemError {
         index: usize,
         value: f64,
         limit: f64,
+    },
+    #[error("course pair {pair:?} names {map:?}, which is not a built-in map")]
+    UnknownCourseMap {
+        pair: &'static str,
+        map: &'static str,
     },
     #[error("{field} is in collision with box {obstacle} (link {link})")]
     InCollision {
@@ -66,11 +76,12 @@ pub enum ProblemError {
 /// A validated planning problem.
 #[derive(Debug, Clone)]
 pub struct PlanningProblem {
-    pub robot: RobotProfile,
-    pub scene: Scene,
-    pub link_model: LinkModel,
-    pub start: JointVector,
-    pub goal: JointVector,
+    robot: RobotProfile,
+    scene: Scene,
+    link_model: LinkModel,
+    start: JointVector,
+    goal: JointVector,
+    checker: ValidityChecker,
 }
 
 impl PlanningProblem {
@@ -87,25 +98,31 @@ impl PlanningProblem {
         for (field, q) in [("start", &start), ("goal", &goal)] {
             check_limits(&robot, field, q)?;
         }
-        let problem = PlanningProblem {
+        let checker = ValidityChecker::new(&scene, link_model);
+        for (field, q) in [("start", &start), ("goal", &goal)] {
+            if let Some(contact) = checker.check_state(q).contact() {
+                return Err(ProblemError::in_contact(field, contact));
+            }
+        }
+        Ok(PlanningProblem {
             robot,
             scene,
             link_model,
             start,
             goal,
-        };
-        let checker = ValidityChecker::new(&problem);
-        for (field, q) in [("start", &problem.start), ("goal", &problem.goal)] {
-            if let Some(contact) = checker.check_state(q).contact() {
-                return Err(ProblemError::in_contact(field, contact));
-            }
-        }
-        Ok(problem)
+            checker,
+        })
     }
 
     /// A course pair on its built-in map, for the Panda with the course's segment links.
     pub fn course(pair: &CoursePair) -> Result<Self, ProblemError> {
-        let scene = builtin_map(pair.map).map(|m| m.scene()).unwrap_or_default();
+        let scene =
+            builtin_map(pair.map)
+                .map(|m| m.scene())
+                .ok_or(ProblemError::UnknownCourseMap {
+                    pair: pair.name,
+                    map: pair.map,
+                })?;
         PlanningProblem::new(
             RobotProfile::panda(),
             scene,
@@ -113,6 +130,31 @@ impl PlanningProblem {
             JointVector::from(pair.start),
             JointVector::from(pair.goal),
         )
+    }
+
+    pub fn robot(&self) -> &RobotProfile {
+        &self.robot
+    }
+
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    pub fn link_model(&self) -> LinkModel {
+        self.link_model
+    }
+
+    pub fn start(&self) -> JointVector {
+        self.start
+    }
+
+    pub fn goal(&self) -> JointVector {
+        self.goal
+    }
+
+    /// The validity checker of the problem's scene and link model, shared by every stage.
+    pub fn checker(&self) -> &ValidityChecker {
+        &self.checker
     }
 }
 

@@ -1,28 +1,31 @@
 //! Random shortcutting of a collision-free path: replace a stretch between two random points
-//! of the path by the straight joint-space motion between them when that motion is free.
+//! of the path by the straight joint-space motion between them when that motion is free. The
+//! sampling planner shortens its path with it, and so does the trajectory stage
+//! ([`simplify`](crate::trajectory::simplify)) for every planner's path.
 //!
 //! # Behaviour
 //! Each attempt draws two arc-length positions from the seeded RNG; if they fall on different
-//! segments, the stretch between them is replaced by the straight motion when
-//! [`ValidityChecker::check_motion`] accepts it and it is shorter. The path keeps its first
-//! and last rows, every new row lies on the old path, and every segment stays motion-checked,
-//! so the result is as collision-free as the input and never longer. The termination value
-//! is polled before every attempt; a stopped shortcut returns the path as it is then.
+//! segments, the stretch between them is replaced by the straight motion when it is shorter
+//! and [`ProbedMotion`] (the probes, then [`ValidityChecker::check_motion`]) accepts it. The
+//! path keeps its first and last rows, every new row lies on the old path, and every segment
+//! stays motion-checked, so the result is as collision-free as the input and never longer.
+//! The termination value is polled before every attempt; a stopped shortcut returns the path
+//! as it is then. The same path, RNG state and attempts give the same result.
 //!
 //! # Cost
-//! One attempt is one clearance query and one motion check, plus a pass over the path's
-//! segment lengths.
+//! One attempt is one state check and one motion check, plus a pass over the path's segment
+//! lengths.
 
 use super::motion::ProbedMotion;
-use crate::planner::outcome::Status;
-use crate::planner::termination::{StopReason, Termination};
-use crate::planner::validity::ValidityChecker;
+use super::outcome::Status;
+use super::termination::Termination;
+use super::validity::ValidityChecker;
 use crate::robot::JointVector;
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-/// Shortening smaller than this (rad) is not worth an extra row.
-const MIN_GAIN: f64 = 1e-9;
+/// Joint-space distance (rad) below which a shortcut is not worth taking.
+pub const MIN_GAIN: f64 = 1e-9;
 
 /// How a shortcut pass ended: `Reached` after every attempt, otherwise what stopped it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -31,58 +34,41 @@ pub struct ShortcutRun {
     pub attempts: u64,
 }
 
-/// A point on the path: segment `segment` (rows `segment` to `segment + 1`) at fraction `t`.
-#[derive(Debug, Clone, Copy)]
-struct PathPoint {
-    segment: usize,
-    t: f64,
+/// The point at arc length `u` along `path` (`cumulative` holds each row's arc length): the
+/// index of the segment it lies on and the point.
+fn point_at(path: &[JointVector], cumulative: &[f64], u: f64) -> (usize, JointVector) {
+    let segment = cumulative
+        .partition_point(|&c| c <= u)
+        .clamp(1, path.len() - 1)
+        - 1;
+    let span = cumulative[segment + 1] - cumulative[segment];
+    let fraction = if span > 0.0 {
+        ((u - cumulative[segment]) / span).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (
+        segment,
+        path[segment] + (path[segment + 1] - path[segment]) * fraction,
+    )
 }
 
-fn locate(lengths: &[f64], mut s: f64) -> PathPoint {
-    for (segment, &length) in lengths.iter().enumerate() {
-        if s <= length || segment + 1 == lengths.len() {
-            let t = if length > 0.0 {
-                (s / length).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            return PathPoint { segment, t };
-        }
-        s -= length;
-    }
-    PathPoint { segment: 0, t: 0.0 }
-}
-
-fn interpolate(path: &[JointVector], point: PathPoint) -> JointVector {
-    let (a, b) = (path[point.segment], path[point.segment + 1]);
-    a + (b - a) * point.t
-}
-
-/// Shortens `path` in place with up to `attempts` random shortcuts.
+/// Shortens `path` in place with up to `attempts` random shortcuts drawn from `rng`.
 pub fn shortcut(
     path: &mut Vec<JointVector>,
     checker: &ValidityChecker,
-    motion: &ProbedMotion,
     rng: &mut ChaCha8Rng,
     attempts: u32,
     termination: &Termination,
 ) -> ShortcutRun {
-    let mut lengths: Vec<f64> = Vec::with_capacity(path.len());
+    let motion = ProbedMotion::default();
+    let mut cumulative: Vec<f64> = Vec::with_capacity(path.len());
     for attempt in 0..u64::from(attempts) {
-        match termination.poll() {
-            Some(StopReason::Timeout) => {
-                return ShortcutRun {
-                    status: Status::Timeout,
-                    attempts: attempt,
-                };
-            }
-            Some(StopReason::Cancelled) => {
-                return ShortcutRun {
-                    status: Status::Cancelled,
-                    attempts: attempt,
-                };
-            }
-            None => {}
+        if let Some(reason) = termination.poll() {
+            return ShortcutRun {
+                status: Status::from(reason),
+                attempts: attempt,
+            };
         }
         if path.len() < 3 {
             return ShortcutRun {
@@ -90,28 +76,34 @@ pub fn shortcut(
                 attempts: attempt,
             };
         }
-        lengths.clear();
-        lengths.extend(path.windows(2).map(|w| (w[1] - w[0]).norm()));
-        let total: f64 = lengths.iter().sum();
-        let (s1, s2) = (rng.random_range(0.0..=total), rng.random_range(0.0..=total));
-        let (from, to) = (locate(&lengths, s1.min(s2)), locate(&lengths, s1.max(s2)));
-        if from.segment == to.segment {
+        cumulative.clear();
+        let mut total = 0.0;
+        cumulative.push(0.0);
+        for w in path.windows(2) {
+            total += (w[1] - w[0]).norm();
+            cumulative.push(total);
+        }
+        let (u, v) = (rng.random_range(0.0..=total), rng.random_range(0.0..=total));
+        let (a_segment, a) = point_at(path, &cumulative, u.min(v));
+        let (b_segment, b) = point_at(path, &cumulative, u.max(v));
+        if a_segment == b_segment {
             continue;
         }
-        let (a, b) = (interpolate(path, from), interpolate(path, to));
-        let replaced = lengths[from.segment] * (1.0 - from.t)
-            + lengths[from.segment + 1..to.segment].iter().sum::<f64>()
-            + lengths[to.segment] * to.t;
+        let replaced = (a - path[a_segment + 1]).norm()
+            + (cumulative[b_segment] - cumulative[a_segment + 1])
+            + (b - path[b_segment]).norm();
         if (b - a).norm() >= replaced - MIN_GAIN {
             continue;
         }
-        let start = checker.check_state(&a);
-        if !start.is_free() || motion.check(checker, &start, &b).is_none() {
+        let a_state = checker.check_state(&a);
+        if !a_state.is_free() || motion.check(checker, &a_state, &b).is_none() {
             continue;
         }
-        let (before, after) = (path[from.segment], path[to.segment + 1]);
-        let ends = [a, b].into_iter().filter(|q| *q != before && *q != after);
-        path.splice(from.segment + 1..=to.segment, ends);
+        let ends = [
+            (a != path[a_segment]).then_some(a),
+            (b != path[b_segment + 1]).then_some(b),
+        ];
+        path.splice(a_segment + 1..=b_segment, ends.into_iter().flatten());
     }
     ShortcutRun {
         status: Status::Reached,

@@ -26,7 +26,6 @@
 //! self-collision query when the bound has run down, and a few operations per checked
 //! pair; near them one of each per `MOTION_RESOLUTION` of displacement.
 
-use super::problem::PlanningProblem;
 use crate::collision::arm_arm::pair_sweep_radii;
 use crate::collision::self_capsules::{SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS};
 use crate::collision::{
@@ -35,7 +34,7 @@ use crate::collision::{
 };
 use crate::robot::kinematics::sweep_radii;
 use crate::robot::{ArmState, DOF, JointVector, LINKS, forward_kinematics};
-use crate::scene::Floor;
+use crate::scene::{Floor, Scene};
 
 /// The largest arm displacement (metres) a motion check steps over without looking.
 pub const MOTION_RESOLUTION: f64 = 0.0005;
@@ -199,7 +198,8 @@ pub struct Blocked {
     pub contact: Hazard,
 }
 
-/// Answers state and motion validity for one problem's scene and link model.
+/// Answers state and motion validity for one scene and link model. A
+/// [`PlanningProblem`](super::PlanningProblem) builds one and every stage of its plan uses it.
 #[derive(Debug, Clone)]
 pub struct ValidityChecker {
     obstacles: Obstacles,
@@ -210,11 +210,11 @@ pub struct ValidityChecker {
 }
 
 impl ValidityChecker {
-    pub fn new(problem: &PlanningProblem) -> Self {
+    pub fn new(scene: &Scene, model: LinkModel) -> Self {
         ValidityChecker {
-            obstacles: Obstacles::new(&problem.scene),
-            floor: problem.scene.floor,
-            model: problem.link_model,
+            obstacles: Obstacles::new(scene),
+            floor: scene.floor,
+            model,
             sweep_radii: sweep_radii(),
             pair_sweep_radii: pair_sweep_radii(),
         }
@@ -408,23 +408,19 @@ mod tests {
     use crate::collision::arm_arm::link_pair_clearance_in;
     use crate::robot::RobotProfile;
     use crate::robot::link_frames::link_frames;
-    use crate::scene::Scene;
     use rand::{RngExt, SeedableRng};
 
     #[test]
     fn the_bounds_a_motion_check_carries_never_exceed_a_pairs_clearance() {
         let ready = JointVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
-        let robot = RobotProfile::panda();
-        let problem =
-            PlanningProblem::new(robot, Scene::default(), LinkModel::CAPSULES, ready, ready)
-                .expect("the ready pose is free");
-        let checker = ValidityChecker::new(&problem);
+        let limits = RobotProfile::panda().limits;
+        let checker = ValidityChecker::new(&Scene::default(), LinkModel::CAPSULES);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
         let mut state = checker.check_state(&ready);
         let mut accepted = 0;
         for _ in 0..600 {
             let mut to = state.q + JointVector::from_fn(|_, _| rng.random_range(-0.3..=0.3));
-            problem.robot.limits.clamp(&mut to);
+            limits.clamp(&mut to);
             let Ok(end) = checker.check_motion(&state, &to) else {
                 continue;
             };

@@ -21,7 +21,7 @@ pub use path::{PathError, simplify};
 pub use sample::{MAX_SAMPLES, Sample, SampleError, SampledTrajectory};
 pub use timing::{JointMotion, Peaks, Trajectory, limits_along};
 
-use crate::planner::ValidityChecker;
+use crate::planner::{Termination, ValidityChecker};
 use crate::robot::{JointLimits, JointVector};
 use thiserror::Error;
 
@@ -46,16 +46,17 @@ pub struct TimedPath {
 impl TimedPath {
     /// Shortens `path` (start first, goal last) with `checker`, times it within
     /// `robot_limits` scaled by `options`, and samples it at `options.sample_period`.
-    /// `seed` drives the random shortcuts.
+    /// `seed` drives the random shortcuts, which stop early when `termination` does.
     pub fn new(
         path: &[JointVector],
         checker: &ValidityChecker,
         robot_limits: &JointLimits,
         options: &TrajectoryOptions,
         seed: u64,
+        termination: &Termination,
     ) -> Result<Self, TrajectoryError> {
         options.validate()?;
-        let waypoints = simplify(path, checker, seed)?;
+        let waypoints = simplify(path, checker, seed, termination)?;
         let limits = MotionLimits::streaming(robot_limits).scaled(options.scaling);
         let trajectory = Trajectory::new(&waypoints, &limits);
         let sampled = SampledTrajectory::new(&trajectory, options.sample_period)?;

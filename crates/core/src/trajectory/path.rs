@@ -8,25 +8,26 @@
 //! 1. Repeated configurations are dropped.
 //! 2. Greedy reduction: from each kept configuration, jump to the farthest later one whose
 //!    straight motion is free (found by doubling the jump, then bisecting).
-//! 3. Random shortcuts, seeded: two points picked uniformly along the path, each on a checked
-//!    segment, are joined directly when that motion is free and shorter.
+//! 3. Random shortcuts, seeded: [`SHORTCUT_ATTEMPTS`] of the planners' own
+//!    [`shortcut`](crate::planner::shortcut) routine, under the plan's termination value.
 //! 4. A waypoint on the straight line between its neighbours is merged away when the merged
 //!    motion is free.
 //!
-//! The same path and seed always give the same result.
+//! The same path and seed always give the same result, unless the termination value stops
+//! the shortcuts early (the path is then as free, only longer).
 
+use crate::planner::shortcut::shortcut;
 use crate::planner::validity::CheckedState;
-use crate::planner::{Hazard, ValidityChecker};
+use crate::planner::{Hazard, Termination, ValidityChecker};
 use crate::robot::JointVector;
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use thiserror::Error;
 
 /// Random shortcut attempts after the greedy reduction.
-pub const SHORTCUT_ATTEMPTS: usize = 100;
+pub const SHORTCUT_ATTEMPTS: u32 = 100;
 
-/// Joint-space distance (rad) within which a waypoint counts as on its neighbours' line, and
-/// below which a shortcut is not worth taking.
+/// Joint-space distance (rad) within which a waypoint counts as on its neighbours' line.
 pub const COLLINEAR_TOLERANCE: f64 = 1e-9;
 
 /// Why a path cannot be post-processed.
@@ -44,11 +45,13 @@ pub enum PathError {
 }
 
 /// Shortens `path` into straight segments that are all free; the first and last
-/// configurations are kept exactly.
+/// configurations are kept exactly. `seed` drives the random shortcuts, which stop early
+/// when `termination` does.
 pub fn simplify(
     path: &[JointVector],
     checker: &ValidityChecker,
     seed: u64,
+    termination: &Termination,
 ) -> Result<Vec<JointVector>, PathError> {
     let mut unique: Vec<JointVector> = Vec::with_capacity(path.len());
     for q in path {
@@ -59,8 +62,15 @@ pub fn simplify(
     if unique.is_empty() {
         return Err(PathError::Empty);
     }
-    let reduced = reduce_greedily(&unique, checker)?;
-    let shortened = shortcut(reduced, checker, &mut ChaCha8Rng::seed_from_u64(seed));
+    let mut shortened = reduce_greedily(&unique, checker)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    shortcut(
+        &mut shortened,
+        checker,
+        &mut rng,
+        SHORTCUT_ATTEMPTS,
+        termination,
+    );
     Ok(merge_collinear(shortened, checker))
 }
 
@@ -129,71 +139,6 @@ fn reduce_greedily(
         anchor_state = good_state;
     }
     Ok(kept)
-}
-
-/// The point at arc length `u` along `path`: the index of the segment it lies on and the point.
-fn point_at(path: &[JointVector], cumulative: &[f64], u: f64) -> (usize, JointVector) {
-    let segment = cumulative
-        .partition_point(|&c| c <= u)
-        .clamp(1, path.len() - 1)
-        - 1;
-    let span = cumulative[segment + 1] - cumulative[segment];
-    let fraction = if span > 0.0 {
-        ((u - cumulative[segment]) / span).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (
-        segment,
-        path[segment] + (path[segment + 1] - path[segment]) * fraction,
-    )
-}
-
-/// Joins random pairs of points along the path directly when that motion is free.
-fn shortcut(
-    mut path: Vec<JointVector>,
-    checker: &ValidityChecker,
-    rng: &mut ChaCha8Rng,
-) -> Vec<JointVector> {
-    for _ in 0..SHORTCUT_ATTEMPTS {
-        if path.len() < 3 {
-            break;
-        }
-        let mut cumulative = Vec::with_capacity(path.len());
-        let mut total = 0.0;
-        cumulative.push(0.0);
-        for w in path.windows(2) {
-            total += (w[1] - w[0]).norm();
-            cumulative.push(total);
-        }
-        let (u, v) = (rng.random_range(0.0..=total), rng.random_range(0.0..=total));
-        let (first, second) = (u.min(v), u.max(v));
-        let (a_segment, a) = point_at(&path, &cumulative, first);
-        let (b_segment, b) = point_at(&path, &cumulative, second);
-        if a_segment == b_segment {
-            continue;
-        }
-        let replaced = (a - path[a_segment + 1]).norm()
-            + (cumulative[b_segment] - cumulative[a_segment + 1])
-            + (b - path[b_segment]).norm();
-        if (b - a).norm() >= replaced - COLLINEAR_TOLERANCE {
-            continue;
-        }
-        let a_state = checker.check_state(&a);
-        if !a_state.is_free() || checker.check_motion(&a_state, &b).is_err() {
-            continue;
-        }
-        let mut next = path[..=a_segment].to_vec();
-        if a != path[a_segment] {
-            next.push(a);
-        }
-        if b != path[b_segment + 1] {
-            next.push(b);
-        }
-        next.extend_from_slice(&path[b_segment + 1..]);
-        path = next;
-    }
-    path
 }
 
 /// Drops waypoints that lie on the straight line between their neighbours, when the merged

@@ -28,7 +28,7 @@ use super::outcome::{
     ClearanceAt, Diagnostics, Method, Outcome, Stage, StageKind, Status, path_length,
 };
 use super::problem::PlanningProblem;
-use super::termination::{StopReason, Termination};
+use super::termination::Termination;
 use super::validity::{Blocked, CheckedState, ValidityChecker};
 use crate::collision::Obstacles;
 use crate::robot::{
@@ -76,7 +76,7 @@ impl ApfPlanner {
 struct Run<'a> {
     params: ApfParams,
     problem: &'a PlanningProblem,
-    checker: ValidityChecker,
+    checker: &'a ValidityChecker,
     goal_points: [Vector3<f64>; CONTROL_POINT_COUNT],
     rng: ChaCha8Rng,
     seed: u64,
@@ -91,8 +91,8 @@ impl<'a> Run<'a> {
         Run {
             params,
             problem,
-            checker: ValidityChecker::new(problem),
-            goal_points: forward_kinematics(&problem.goal).points,
+            checker: problem.checker(),
+            goal_points: forward_kinematics(&problem.goal()).points,
             rng: ChaCha8Rng::seed_from_u64(seed),
             seed,
             path: Vec::new(),
@@ -104,8 +104,8 @@ impl<'a> Run<'a> {
 
     fn execute(mut self, termination: &Termination) -> Outcome {
         let started = termination.elapsed();
-        let goal = self.problem.goal;
-        let mut state = self.checker.check_state(&self.problem.start);
+        let goal = self.problem.goal();
+        let mut state = self.checker.check_state(&self.problem.start());
         self.record(&state);
         let mut stall = StallDetector::new(self.params.minimum_progress);
         let mut contact = None;
@@ -124,19 +124,17 @@ impl<'a> Run<'a> {
             if self.iterations >= self.params.max_iterations {
                 break Status::MaxIterations;
             }
-            match termination.poll() {
-                Some(StopReason::Timeout) => break Status::Timeout,
-                Some(StopReason::Cancelled) => break Status::Cancelled,
-                None => {}
+            if let Some(reason) = termination.poll() {
+                break Status::from(reason);
             }
             self.iterations += 1;
             let next = gradient_step(
                 &state,
                 &self.goal_points,
                 self.checker.obstacles(),
-                self.problem.scene.floor,
+                self.problem.scene().floor,
                 &self.params,
-                &self.problem.robot.limits,
+                &self.problem.robot().limits,
             );
             match self.checker.check_motion(&state, &next) {
                 Ok(free) => state = free,
@@ -178,7 +176,7 @@ impl<'a> Run<'a> {
                 path_length: path_length(&self.path),
                 planning_time,
                 seed: self.seed,
-                params: self.params,
+                iteration_cap: self.params.max_iterations,
                 planner: Method::Apf,
                 stages: vec![stage],
             },
@@ -188,8 +186,8 @@ impl<'a> Run<'a> {
 
     /// Ends the path exactly at the goal, checking the last short motion like every other.
     fn close_at_goal(&mut self, state: &CheckedState) -> Result<(), Blocked> {
-        if state.q != self.problem.goal {
-            let at_goal = self.checker.check_motion(state, &self.problem.goal)?;
+        if state.q != self.problem.goal() {
+            let at_goal = self.checker.check_motion(state, &self.problem.goal())?;
             self.record(&at_goal);
         }
         Ok(())
@@ -218,7 +216,7 @@ impl<'a> Run<'a> {
             for j in 0..DOF {
                 target[j] += self.rng.random_range(-size..=size);
             }
-            self.problem.robot.limits.clamp(&mut target);
+            self.problem.robot().limits.clamp(&mut target);
             if let Ok(landed) = self.checker.check_motion(state, &target) {
                 return Some(landed);
             }

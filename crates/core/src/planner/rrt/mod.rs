@@ -6,9 +6,9 @@
 //! joint limits from the request's seeded RNG, extends the current tree one step of at most
 //! `range` toward it, and, if that step was free, greedily extends the other tree toward the
 //! new node until it reaches it (a path) or is blocked; then the trees swap roles. Every
-//! step passes the cheap probes of [`motion`] and then [`ValidityChecker::check_motion`], so
+//! step passes the cheap probes of [`motion`](super::motion) and then [`ValidityChecker::check_motion`], so
 //! every edge is collision-free at the checker's resolution (it cannot pass through map1's
-//! 6.35 mm plate). The found path is then shortened by [`shortcut`]. The termination value is
+//! 6.35 mm plate). The found path is then shortened by [`shortcut`](super::shortcut). The termination value is
 //! polled before every extension step. The same problem, parameters and seed give the same
 //! path.
 //!
@@ -20,25 +20,23 @@
 //! touches. Trees grow by doubling up to `max_nodes` (so a plan pays for the nodes it adds,
 //! not for the cap); otherwise the sampling loop allocates nothing.
 
-pub mod motion;
 pub mod params;
-pub mod shortcut;
 pub mod tree;
 
 pub use params::RrtParams;
 
-use super::apf::{ApfParams, ParamError};
+use super::apf::ParamError;
+use super::motion::ProbedMotion;
 use super::outcome::{
     ClearanceAt, Diagnostics, Method, Outcome, Stage, StageKind, Status, path_length,
 };
 use super::problem::PlanningProblem;
-use super::termination::{StopReason, Termination};
+use super::shortcut::shortcut;
+use super::termination::Termination;
 use super::validity::{CheckedState, ValidityChecker};
 use crate::robot::{DOF, JointVector};
-use motion::ProbedMotion;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use shortcut::shortcut;
 use tree::Tree;
 
 /// The sampling planner with validated parameters.
@@ -73,16 +71,14 @@ impl RrtConnect {
         &self.params
     }
 
-    /// Plans from the problem's start to its goal. `apf_params` are only reported back in the
-    /// diagnostics (the effective parameters of the request).
+    /// Plans from the problem's start to its goal.
     pub fn solve(
         &self,
         problem: &PlanningProblem,
-        apf_params: &ApfParams,
         seed: u64,
         termination: &Termination,
     ) -> Outcome {
-        Run::new(self.params, problem, seed).execute(apf_params, termination)
+        Run::new(self.params, problem, seed).execute(termination)
     }
 }
 
@@ -90,7 +86,7 @@ impl RrtConnect {
 struct Run<'a> {
     params: RrtParams,
     problem: &'a PlanningProblem,
-    checker: ValidityChecker,
+    checker: &'a ValidityChecker,
     motion: ProbedMotion,
     rng: ChaCha8Rng,
     seed: u64,
@@ -102,7 +98,7 @@ impl<'a> Run<'a> {
         Run {
             params,
             problem,
-            checker: ValidityChecker::new(problem),
+            checker: problem.checker(),
             motion: ProbedMotion::default(),
             rng: ChaCha8Rng::seed_from_u64(seed),
             seed,
@@ -110,10 +106,10 @@ impl<'a> Run<'a> {
         }
     }
 
-    fn execute(mut self, apf_params: &ApfParams, termination: &Termination) -> Outcome {
+    fn execute(mut self, termination: &Termination) -> Outcome {
         let started = termination.elapsed();
-        let start = self.checker.check_state(&self.problem.start);
-        let goal = self.checker.check_state(&self.problem.goal);
+        let start = self.checker.check_state(&self.problem.start());
+        let goal = self.checker.check_state(&self.problem.goal());
         let mut trees = [
             Tree::new(&start, self.params.max_nodes),
             Tree::new(&goal, self.params.max_nodes),
@@ -132,7 +128,7 @@ impl<'a> Run<'a> {
         let (status, mut path) = match search {
             Search::Found(path) => (Status::Reached, path),
             Search::Stopped(status) => {
-                let closest = trees[0].nearest(&self.problem.goal);
+                let closest = trees[0].nearest(&self.problem.goal());
                 let mut branch: Vec<JointVector> = trees[0].branch(closest).collect();
                 branch.reverse();
                 (status, branch)
@@ -141,8 +137,7 @@ impl<'a> Run<'a> {
         if status == Status::Reached {
             let run = shortcut(
                 &mut path,
-                &self.checker,
-                &self.motion,
+                self.checker,
                 &mut self.rng,
                 self.params.shortcut_attempts,
                 termination,
@@ -154,19 +149,19 @@ impl<'a> Run<'a> {
                 time: termination.elapsed().saturating_sub(searched),
             });
         }
-        let last = path.last().copied().unwrap_or(self.problem.start);
+        let last = path.last().copied().unwrap_or(self.problem.start());
         Outcome {
             status,
             diagnostics: Diagnostics {
                 iterations: self.iterations,
                 random_walks: 0,
-                final_error: (last - self.problem.goal).norm(),
+                final_error: (last - self.problem.goal()).norm(),
                 min_clearance: self.min_clearance(&path),
                 contact: None,
                 path_length: path_length(&path),
                 planning_time: termination.elapsed(),
                 seed: self.seed,
-                params: *apf_params,
+                iteration_cap: self.params.max_iterations,
                 planner: Method::RrtConnect,
                 stages,
             },
@@ -183,10 +178,10 @@ impl<'a> Run<'a> {
     ) -> Search {
         if self
             .motion
-            .check(&self.checker, start, &self.problem.goal)
+            .check(self.checker, start, &self.problem.goal())
             .is_some()
         {
-            return Search::Found(vec![self.problem.start, self.problem.goal]);
+            return Search::Found(vec![self.problem.start(), self.problem.goal()]);
         }
         let mut active = 0;
         loop {
@@ -219,8 +214,7 @@ impl<'a> Run<'a> {
     /// Why to stop before the next round, if at all.
     fn stop_reason(&self, termination: &Termination) -> Option<Status> {
         match termination.poll() {
-            Some(StopReason::Timeout) => Some(Status::Timeout),
-            Some(StopReason::Cancelled) => Some(Status::Cancelled),
+            Some(reason) => Some(Status::from(reason)),
             None => {
                 (self.iterations >= self.params.max_iterations).then_some(Status::MaxIterations)
             }
@@ -229,7 +223,7 @@ impl<'a> Run<'a> {
 
     /// A configuration drawn uniformly inside the joint limits.
     fn sample(&mut self) -> JointVector {
-        let limits = &self.problem.robot.limits;
+        let limits = &self.problem.robot().limits;
         let mut q = JointVector::zeros();
         for j in 0..DOF {
             q[j] = self.rng.random_range(limits.lower[j]..=limits.upper[j]);
@@ -251,7 +245,7 @@ impl<'a> Run<'a> {
         } else {
             state.q + offset * (self.params.range / distance)
         };
-        match self.motion.check(&self.checker, &state, &next) {
+        match self.motion.check(self.checker, &state, &next) {
             Some(free) => {
                 let node = tree.push(&free, from);
                 if reaches {
@@ -279,10 +273,8 @@ impl<'a> Run<'a> {
                 Extension::Reached(node) => return Ok(Some(node)),
                 Extension::Advanced(node) => from = node,
             }
-            match termination.poll() {
-                Some(StopReason::Timeout) => return Err(Status::Timeout),
-                Some(StopReason::Cancelled) => return Err(Status::Cancelled),
-                None => {}
+            if let Some(reason) = termination.poll() {
+                return Err(Status::from(reason));
             }
         }
     }

@@ -1,0 +1,287 @@
+//! One plan, whole: plan → shortcut → time → final check, the pipeline every request runs
+//! (`POST /v1/plan`, `panda-planner plan`, the benches), so that what the service answers is
+//! decided here and the wire layer only converts it.
+//!
+//! # Behaviour
+//! The job's planner solves its problem under the caller's termination value. A reached path
+//! is shortened, timed and sampled ([`TimedPath`]), and the timed trajectory is checked at
+//! every 1 ms sample ([`final_check`]); a trajectory that fails the check is never returned
+//! and turns the status into [`Status::FinalCheckFailed`]. Every stage asks the problem's one
+//! [`ValidityChecker`](crate::planner::ValidityChecker), built when the problem was. The path
+//! is thinned to at most `max_path_rows` rows for the answer, each with its distance to the
+//! goal and its clearance from the nearest box.
+//!
+//! # Cost
+//! The planner's, then shortcutting (at most [`SHORTCUT_ATTEMPTS`](crate::trajectory::path::SHORTCUT_ATTEMPTS)
+//! motion checks after the greedy reduction), timing, and one forward kinematics and
+//! clearance query per 1 ms sample of the final check, plus one per returned row.
+
+use crate::collision::arm_clearance;
+use crate::planner::{Outcome, Planner, PlanningProblem, Status, Termination};
+use crate::robot::{JointVector, forward_kinematics};
+use crate::trajectory::final_check::FinalCheck;
+use crate::trajectory::{TimedPath, TrajectoryOptions, final_check};
+use std::time::Duration;
+
+/// A validated request: everything the pipeline needs.
+#[derive(Debug, Clone)]
+pub struct PlanJob {
+    pub problem: PlanningProblem,
+    pub planner: Planner,
+    pub seed: u64,
+    /// The plan's deadline, from the moment the caller starts its termination value.
+    pub timeout: Duration,
+    pub trajectory: TrajectoryOptions,
+}
+
+/// One returned row of the path, with what the answer plots along it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathRow {
+    pub q: JointVector,
+    /// ‖q − goal‖, rad: the measure of the tolerance and of the final error.
+    pub distance_to_goal: f64,
+    /// The arm's clearance from the nearest box with the problem's link model, metres (the box
+    /// query alone: self-collision and the floor are not plotted); `None` without boxes.
+    pub clearance: Option<f64>,
+}
+
+/// The final check of a timed trajectory, and what it cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckRun {
+    pub check: FinalCheck,
+    pub time: Duration,
+}
+
+/// What one plan produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanResult {
+    /// The planner's status, unless its trajectory failed the final check.
+    pub status: Status,
+    /// The status in words.
+    pub message: String,
+    /// The planner's own answer: its status, full path and diagnostics.
+    pub outcome: Outcome,
+    /// The path thinned to at most the requested number of rows.
+    pub rows: Vec<PathRow>,
+    /// The timed trajectory of a reached plan that passed the final check, or why there is
+    /// none.
+    pub trajectory: Result<TimedPath, String>,
+    /// The final check, when a trajectory was timed.
+    pub final_check: Option<CheckRun>,
+}
+
+/// Runs `job` under `termination`: plans, shortens, times and checks, and thins the path to
+/// at most `max_path_rows` rows.
+pub fn run(job: &PlanJob, termination: &Termination, max_path_rows: usize) -> PlanResult {
+    let outcome = job.planner.solve(&job.problem, job.seed, termination);
+    let (trajectory, final_check) = timed_and_checked(job, &outcome, termination);
+    let (status, message) = verdict(&outcome, &trajectory, final_check.as_ref());
+    let rows = path_rows(&job.problem, &outcome.path, max_path_rows);
+    PlanResult {
+        status,
+        message,
+        outcome,
+        rows,
+        trajectory,
+        final_check,
+    }
+}
+
+/// Times a reached plan and runs the final check on it.
+fn timed_and_checked(
+    job: &PlanJob,
+    outcome: &Outcome,
+    termination: &Termination,
+) -> (Result<TimedPath, String>, Option<CheckRun>) {
+    if outcome.status != Status::Reached {
+        let reason = format!(
+            "no trajectory: the plan ended with status {}",
+            outcome.status.as_str()
+        );
+        return (Err(reason), None);
+    }
+    let problem = &job.problem;
+    let timed = TimedPath::new(
+        &outcome.path,
+        problem.checker(),
+        &problem.robot().limits,
+        &job.trajectory,
+        job.seed,
+        termination,
+    );
+    match timed {
+        Ok(timed) => checked(problem, timed, termination),
+        Err(e) => (Err(format!("no trajectory: {e}")), None),
+    }
+}
+
+/// The final check of `timed`: the trajectory when it passes, or why it cannot be returned.
+fn checked(
+    problem: &PlanningProblem,
+    timed: TimedPath,
+    termination: &Termination,
+) -> (Result<TimedPath, String>, Option<CheckRun>) {
+    let started = termination.elapsed();
+    let check = final_check(
+        &timed.trajectory,
+        problem.checker(),
+        &problem.robot().limits,
+    );
+    let time = termination.elapsed().saturating_sub(started);
+    let trajectory = match &check.failure {
+        None => Ok(timed),
+        Some(failure) => Err(format!(
+            "no trajectory: the final check failed at {failure} ({} profile)",
+            problem.robot().name
+        )),
+    };
+    (trajectory, Some(CheckRun { check, time }))
+}
+
+/// The status and message of a plan: the planner's, unless its trajectory failed the final
+/// check, which is never reported as success.
+fn verdict(
+    outcome: &Outcome,
+    trajectory: &Result<TimedPath, String>,
+    final_check: Option<&CheckRun>,
+) -> (Status, String) {
+    let failed = final_check.is_some_and(|run| run.check.failure.is_some());
+    match trajectory {
+        Err(reason) if failed => (
+            Status::FinalCheckFailed,
+            format!("{}; {reason}", outcome.summary()),
+        ),
+        _ => (outcome.status, outcome.summary()),
+    }
+}
+
+/// Keeps at most `max_rows` rows, evenly spread (row `k * last / (kept - 1)` for the k-th
+/// kept row), always the first and the last.
+pub fn thin_path(path: &[JointVector], max_rows: usize) -> Vec<JointVector> {
+    if path.len() <= max_rows.max(2) {
+        return path.to_vec();
+    }
+    let keep = max_rows.max(2);
+    let last = path.len() - 1;
+    (0..keep).map(|k| path[k * last / (keep - 1)]).collect()
+}
+
+/// The thinned path with the distance to the goal and the box clearance at each row.
+fn path_rows(problem: &PlanningProblem, path: &[JointVector], max_rows: usize) -> Vec<PathRow> {
+    let checker = problem.checker();
+    thin_path(path, max_rows)
+        .into_iter()
+        .map(|q| {
+            let arm = forward_kinematics(&q);
+            let clearance = arm_clearance(&arm, checker.obstacles(), checker.link_model());
+            PathRow {
+                q,
+                distance_to_goal: (q - problem.goal()).norm(),
+                clearance: clearance.map(|c| c.distance),
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::LinkModel;
+    use crate::planner::apf::ApfParams;
+    use crate::planner::rrt::RrtParams;
+    use crate::planner::{Hazard, PlannerChoice};
+    use crate::robot::RobotProfile;
+    use crate::scene::{COURSE_PAIRS, builtin_map};
+    use crate::trajectory::final_check::Violation;
+    use crate::trajectory::{CONTROL_PERIOD, MotionLimits, SampledTrajectory, Trajectory};
+
+    fn path(n: usize) -> Vec<JointVector> {
+        (0..n)
+            .map(|i| JointVector::from_element(i as f64))
+            .collect()
+    }
+
+    #[test]
+    fn short_paths_are_returned_whole() {
+        assert_eq!(thin_path(&path(5), 10).len(), 5);
+        assert_eq!(thin_path(&path(10), 10).len(), 10);
+    }
+
+    #[test]
+    fn long_paths_keep_the_first_and_last_rows() {
+        let thinned = thin_path(&path(1001), 11);
+        assert_eq!(thinned.len(), 11);
+        assert_eq!(thinned[0][0], 0.0);
+        assert_eq!(thinned[10][0], 1000.0);
+        assert_eq!(thinned[5][0], 500.0);
+    }
+
+    /// The map1 course pair with the defaults of a request (`auto`, capsules, seed 1).
+    fn map1_job() -> PlanJob {
+        let pair = COURSE_PAIRS.iter().find(|p| p.name == "map1-demo").unwrap();
+        let problem = PlanningProblem::new(
+            RobotProfile::panda(),
+            builtin_map("map1").unwrap().scene(),
+            LinkModel::CAPSULES,
+            JointVector::from(pair.start),
+            JointVector::from(pair.goal),
+        )
+        .unwrap();
+        let planner = Planner::new(
+            PlannerChoice::Auto,
+            ApfParams::default(),
+            RrtParams::default(),
+        )
+        .unwrap();
+        PlanJob {
+            problem,
+            planner,
+            seed: 1,
+            timeout: Duration::from_secs(5),
+            trajectory: TrajectoryOptions::default(),
+        }
+    }
+
+    #[test]
+    fn a_trajectory_failing_the_final_check_is_never_reported_as_reached() {
+        // The planner goes around map1's plate; the straight motion crosses it (notes §5).
+        let job = map1_job();
+        let result = run(&job, &Termination::unbounded(), 1000);
+        assert_eq!(result.status, Status::Reached, "{}", result.message);
+        assert!(result.final_check.as_ref().unwrap().check.passed());
+        assert!(result.trajectory.is_ok());
+
+        let problem = &job.problem;
+        let limits = MotionLimits::streaming(&problem.robot().limits);
+        let trajectory = Trajectory::new(&[problem.start(), problem.goal()], &limits);
+        let sampled = SampledTrajectory::new(&trajectory, CONTROL_PERIOD).unwrap();
+        let straight = TimedPath {
+            trajectory,
+            sampled,
+        };
+        let (trajectory, check) = checked(problem, straight, &Termination::unbounded());
+        let (status, message) = verdict(&result.outcome, &trajectory, check.as_ref());
+        assert_eq!(status, Status::FinalCheckFailed);
+        assert!(
+            message.contains("the final check failed at sample"),
+            "{message}"
+        );
+        assert!(trajectory.is_err());
+        let failure = check.unwrap().check.failure.unwrap();
+        assert!(
+            matches!(failure.violation, Violation::Collision(Hazard::Box(c)) if c.obstacle == 0),
+            "{failure}"
+        );
+    }
+
+    #[test]
+    fn rows_measure_the_goal_distance_and_the_box_clearance() {
+        let job = map1_job();
+        let result = run(&job, &Termination::unbounded(), 7);
+        assert_eq!(result.rows.len(), 7);
+        let last = result.rows.last().unwrap();
+        assert_eq!(last.q, job.problem.goal());
+        assert_eq!(last.distance_to_goal, 0.0);
+        assert!(result.rows.iter().all(|row| row.clearance.unwrap() > 0.0));
+    }
+}
