@@ -6,6 +6,10 @@ subtree names a path in the other (`use crate::a::b`, `super::b`, `crate::a::b::
 Such a cycle means neither can be understood, tested or moved without the other; the crate
 graph keeps the layers apart, this keeps the modules inside a layer acyclic. Exits 1 and
 prints each cycle when one exists.
+
+Comments and test modules (everything from a file's first `#[cfg(test)]` on: this code base
+keeps them at the end of a file) are left out, since a test may use what it likes. Binaries
+(`src/bin/`) are leaves and are left out too.
 """
 import re
 import sys

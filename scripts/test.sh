@@ -7,6 +7,9 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 export CARGO_TERM_COLOR=never
 cargo fmt --all -- --check
+# No import cycle between the modules inside any crate (the crates keep the layers apart).
+python3 -m pytest scripts/tests -q -p no:cacheprovider
+python3 scripts/module-cycles.py
 cargo clippy --all-targets -- -D warnings
 # The real-robot backend of panda-stream is a feature: keep it building and lint-clean.
 cargo clippy --features franka --all-targets -- -D warnings
