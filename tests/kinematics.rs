@@ -3,13 +3,10 @@
 
 use nalgebra::{Matrix3, Vector3};
 use panda_planner::core::robot::{
-    CONTROL_POINT_COUNT, DOF, JointVector, RobotProfile, forward_kinematics,
+    CONTROL_POINT_COUNT, DOF, HANDOUT_POSE, JointVector, RobotProfile, forward_kinematics,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
-
-const HANDOUT: [f64; 7] = [0.0, 0.0, 0.0, -FRAC_PI_2, 0.0, FRAC_PI_2, FRAC_PI_4];
 
 fn assert_points(q: [f64; 7], expected: &[(usize, [f64; 3])], tolerance: f64) {
     let arm = forward_kinematics(&JointVector::from(q));
@@ -26,7 +23,7 @@ fn assert_points(q: [f64; 7], expected: &[(usize, [f64; 3])], tolerance: f64) {
 #[test]
 fn handout_pose_matches_notes_2c_and_2d() {
     assert_points(
-        HANDOUT,
+        HANDOUT_POSE,
         &[
             (0, [0.0, 0.0, 0.141]),
             (1, [0.0, 0.0, 0.333]),
@@ -41,7 +38,7 @@ fn handout_pose_matches_notes_2c_and_2d() {
         ],
         1e-4,
     );
-    let (rotation, position) = forward_kinematics(&JointVector::from(HANDOUT)).end_effector();
+    let (rotation, position) = forward_kinematics(&JointVector::from(HANDOUT_POSE)).end_effector();
     let expected = Matrix3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
     assert!((rotation - expected).norm() < 1e-9, "{rotation}");
     assert!((position - Vector3::new(0.5545, 0.0, 0.5215)).norm() < 1e-4);
@@ -100,7 +97,7 @@ fn simulator_neutral_end_effector_matches_notes_2c() {
 
 #[test]
 fn end_effector_jacobian_at_the_handout_pose_matches_notes_2c() {
-    let jac = forward_kinematics(&JointVector::from(HANDOUT)).end_effector_jacobian();
+    let jac = forward_kinematics(&JointVector::from(HANDOUT_POSE)).end_effector_jacobian();
     #[rustfmt::skip]
     let expected = [
         [0.0, 0.1885, 0.0, 0.1275, 0.0, 0.21, 0.0],
@@ -155,7 +152,7 @@ fn every_point_jacobian_matches_central_differences_at_random_configurations() {
 
 #[test]
 fn joint_7_moves_only_the_hand_points() {
-    let mut q = JointVector::from(HANDOUT);
+    let mut q = JointVector::from(HANDOUT_POSE);
     let before = forward_kinematics(&q).points;
     q[6] += 0.5;
     let after = forward_kinematics(&q).points;

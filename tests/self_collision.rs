@@ -19,7 +19,7 @@ use panda_planner::core::robot::link_frames::{
     FRANKA_LINK_COUNT, FRANKA_LINK_NAMES, HAND, link_frames,
 };
 use panda_planner::core::robot::{
-    CONTROL_POINT_COUNT, DOF, JointVector, RobotProfile, forward_kinematics,
+    CONTROL_POINT_COUNT, DOF, HANDOUT_POSE, JointVector, RobotProfile, forward_kinematics,
 };
 use panda_planner::core::scene::{
     COURSE_PAIRS, Floor, MAX_FLOOR_HEIGHT, Scene, builtin_map, course_pair,
@@ -199,7 +199,7 @@ fn the_hand_folded_onto_link5_is_refused_naming_both() {
 fn ordinary_poses_and_every_course_pair_are_clear_of_self_collision() {
     let ordinary = [
         READY,
-        [0.0, 0.0, 0.0, -FRAC_PI_2, 0.0, FRAC_PI_2, FRAC_PI_4],
+        HANDOUT_POSE,
         [0.0, -FRAC_PI_8, 0.0, -FRAC_PI_4, 0.0, PI, -FRAC_PI_4],
     ];
     for q in ordinary {

@@ -7,7 +7,7 @@ use panda_planner_core::collision::self_capsules::{
 };
 use panda_planner_core::robot::link_frames::FRANKA_LINK_NAMES;
 use panda_planner_core::robot::{
-    CONTROL_POINT_NAMES, JointVector, LINKS, RobotProfile, forward_kinematics,
+    CONTROL_POINT_NAMES, HANDOUT_POSE, JointVector, LINKS, RobotProfile, forward_kinematics,
 };
 use serde::Serialize;
 
@@ -112,8 +112,6 @@ pub fn control_points(q: &JointVector) -> Vec<ControlPointReport> {
 
 /// The report for one robot profile, with control points at the course's handout pose.
 pub fn robot_report(robot: &RobotProfile) -> RobotReport {
-    use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
-    let reference = [0.0, 0.0, 0.0, -FRAC_PI_2, 0.0, FRAC_PI_2, FRAC_PI_4];
     RobotReport {
         name: robot.name,
         joint_limits: limits_report(robot),
@@ -124,8 +122,8 @@ pub fn robot_report(robot: &RobotProfile) -> RobotReport {
                 joint_limits: limits_report(profile),
             })
             .collect(),
-        reference_configuration: reference,
-        control_points: control_points(&JointVector::from(reference)),
+        reference_configuration: HANDOUT_POSE,
+        control_points: control_points(&JointVector::from(HANDOUT_POSE)),
         links: LINKS
             .iter()
             .map(|l| [CONTROL_POINT_NAMES[l.from], CONTROL_POINT_NAMES[l.to]])

@@ -4,10 +4,12 @@
 //! Everything here is pure arithmetic on fixed-size nalgebra types, so the planner's hot loop
 //! can call it without allocating.
 
+pub mod handout;
 pub mod kinematics;
 pub mod link_frames;
 pub mod panda;
 
+pub use handout::HANDOUT_POSE;
 pub use kinematics::{ArmState, forward_kinematics};
 pub use panda::{
     CONTROL_POINT_COUNT, CONTROL_POINT_NAMES, ControlPoint, DOF, JointLimits, JointVector, LINKS,

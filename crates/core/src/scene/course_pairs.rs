@@ -3,6 +3,8 @@
 //!
 //! They are test vectors for every planner and the presets of the dashboard's form.
 
+use crate::robot::HANDOUT_POSE;
+
 /// One start/goal pair on a built-in map.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CoursePair {
@@ -13,16 +15,6 @@ pub struct CoursePair {
     /// Where the pair was published.
     pub source: &'static str,
 }
-
-const HANDOUT: [f64; 7] = [
-    0.0,
-    0.0,
-    0.0,
-    -std::f64::consts::FRAC_PI_2,
-    0.0,
-    std::f64::consts::FRAC_PI_2,
-    std::f64::consts::FRAC_PI_4,
-];
 
 /// Every course pair, official ones first.
 pub const COURSE_PAIRS: [CoursePair; 9] = [
@@ -50,7 +42,7 @@ pub const COURSE_PAIRS: [CoursePair; 9] = [
     CoursePair {
         name: "map2-student",
         map: "map2",
-        start: HANDOUT,
+        start: HANDOUT_POSE,
         goal: [
             0.40586, 0.01584, 0.38218, -1.86523, -0.0062, 1.87991, 1.57528,
         ],
