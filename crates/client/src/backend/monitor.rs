@@ -2,26 +2,22 @@
 //! names (`PANDA-LIMITS.md`; names as libfranka's `getErrorName` spells them).
 //!
 //! # Behaviour
-//! The robot differentiates the commanded positions by backward Euler at 1 ms. The first
-//! command must be the robot's position (it starts at rest); every command must lie within
-//! the joint ranges, its velocity within the velocity limits, the change of velocity within
-//! the acceleration limits (`velocity_discontinuity`) and the change of acceleration within
-//! the jerk limits (`acceleration_discontinuity`). After the final command the robot holds
-//! it, so a motion that ends while moving breaks the same limits one cycle later.
+//! The first command must be the robot's position (it starts at rest). Every command is then
+//! held to the rules of [`panda_planner_core::trajectory::command_stream`], the same the
+//! service's final check applies: within the joint ranges, the backward-difference velocity
+//! within the velocity limits, the change of velocity within the acceleration limits
+//! (`velocity_discontinuity`) and the change of acceleration within the jerk limits
+//! (`acceleration_discontinuity`). After the final command the robot holds it, so a motion
+//! that ends while moving breaks the same limits one cycle later.
 
 use panda_planner_core::robot::{DOF, JointLimits, JointVector};
+use panda_planner_core::trajectory::command_stream::{
+    CommandStream, HOLD_CYCLES, LimitBreach, Quantity, within,
+};
 use thiserror::Error;
-
-/// The control period, s.
-const DT: f64 = 0.001;
 
 /// How far (rad) the first command may be from the robot's position.
 pub const START_POSE_TOLERANCE: f64 = 1e-6;
-
-/// Whether |value| ≤ limit; a NaN is never within.
-fn within(value: f64, limit: f64) -> bool {
-    value.abs() <= limit
-}
 
 /// A motion generator error the robot reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -46,6 +42,16 @@ impl RobotError {
             }
         }
     }
+
+    /// The error the robot reports for a command that breaks the limit of `quantity`.
+    fn of_limit(quantity: Quantity) -> Self {
+        match quantity {
+            Quantity::Position => RobotError::PositionLimits,
+            Quantity::Velocity => RobotError::VelocityLimits,
+            Quantity::Acceleration => RobotError::VelocityDiscontinuity,
+            Quantity::Jerk => RobotError::AccelerationDiscontinuity,
+        }
+    }
 }
 
 /// A command the robot refuses: which rule, at which command and joint, by how much.
@@ -65,12 +71,27 @@ pub struct Violation {
     pub limit: f64,
 }
 
+impl Violation {
+    /// The robot's error for command `command`, which broke a limit as `breach` says.
+    fn of_limit(command: u64, breach: LimitBreach) -> Self {
+        Violation {
+            error: RobotError::of_limit(breach.quantity),
+            command,
+            joint: breach.joint,
+            quantity: breach.quantity.as_str(),
+            value: breach.value,
+            limit: breach.limit,
+        }
+    }
+}
+
 /// Checks commands one at a time, as the robot receives them.
 #[derive(Debug, Clone)]
 pub struct MotionMonitor {
     limits: JointLimits,
-    /// The last four commanded positions, newest first; the robot's position before the first.
-    history: [JointVector; 4],
+    /// The commands accepted so far, as the robot has estimated their motion; before the
+    /// first, the robot at rest at its position.
+    stream: CommandStream,
     commands: u64,
 }
 
@@ -79,7 +100,7 @@ impl MotionMonitor {
     pub fn new(limits: JointLimits, position: JointVector) -> Self {
         MotionMonitor {
             limits,
-            history: [position; 4],
+            stream: CommandStream::at_rest(position),
             commands: 0,
         }
     }
@@ -89,86 +110,41 @@ impl MotionMonitor {
         self.commands
     }
 
-    /// Checks and accepts the next command.
+    /// Checks and accepts the next command; a refused command is not accepted.
     pub fn command(&mut self, q: &JointVector) -> Result<(), Violation> {
         let index = self.commands;
-        let violation = |error, joint: usize, quantity, value: f64, limit: f64| Violation {
-            error,
-            command: index,
-            joint: joint + 1,
-            quantity,
-            value,
-            limit,
-        };
         if index == 0 {
+            let position = self.stream.last();
             for j in 0..DOF {
-                let offset = q[j] - self.history[0][j];
+                let offset = q[j] - position[j];
                 if !within(offset, START_POSE_TOLERANCE) {
-                    return Err(violation(
-                        RobotError::StartPoseInvalid,
-                        j,
-                        "offset from the robot's position",
-                        offset,
-                        START_POSE_TOLERANCE,
-                    ));
+                    return Err(Violation {
+                        error: RobotError::StartPoseInvalid,
+                        command: index,
+                        joint: j + 1,
+                        quantity: "offset from the robot's position",
+                        value: offset,
+                        limit: START_POSE_TOLERANCE,
+                    });
                 }
             }
         }
-        let [h1, h2, h3, _] = self.history;
-        let velocity = (q - h1) / DT;
-        let previous_velocity = (h1 - h2) / DT;
-        let acceleration = (velocity - previous_velocity) / DT;
-        let previous_acceleration = (previous_velocity - (h2 - h3) / DT) / DT;
-        let jerk = (acceleration - previous_acceleration) / DT;
-        let limits = &self.limits;
-        for j in 0..DOF {
-            if let Some(limit) = limits.position_bound_broken(j, q[j]) {
-                return Err(violation(
-                    RobotError::PositionLimits,
-                    j,
-                    "position",
-                    q[j],
-                    limit,
-                ));
-            }
-            let checks = [
-                (
-                    RobotError::VelocityLimits,
-                    "velocity",
-                    velocity[j],
-                    limits.velocity[j],
-                ),
-                (
-                    RobotError::VelocityDiscontinuity,
-                    "acceleration",
-                    acceleration[j],
-                    limits.acceleration[j],
-                ),
-                (
-                    RobotError::AccelerationDiscontinuity,
-                    "jerk",
-                    jerk[j],
-                    limits.jerk[j],
-                ),
-            ];
-            for (error, quantity, value, limit) in checks {
-                if !within(value, limit) {
-                    return Err(violation(error, j, quantity, value, limit));
-                }
-            }
-        }
-        self.history = [*q, h1, h2, h3];
+        let mut stream = self.stream;
+        stream
+            .command(q, &self.limits)
+            .map_err(|breach| Violation::of_limit(index, breach))?;
+        self.stream = stream;
         self.commands += 1;
         Ok(())
     }
 
     /// Ends the motion: the robot holds the last command, which must leave the arm at rest.
     pub fn finish(&mut self) -> Result<(), Violation> {
-        let last = self.history[0];
-        for _ in 0..3 {
+        let last = self.stream.last();
+        for _ in 0..HOLD_CYCLES {
             self.command(&last)?;
         }
-        self.commands -= 3;
+        self.commands -= HOLD_CYCLES as u64;
         Ok(())
     }
 }
@@ -177,7 +153,7 @@ impl MotionMonitor {
 mod tests {
     use super::*;
     use panda_planner_core::robot::RobotProfile;
-    use panda_planner_core::trajectory::{JerkProfile, Limits1};
+    use panda_planner_core::trajectory::{CONTROL_PERIOD, JerkProfile, Limits1};
 
     const START: [f64; 7] = [0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0];
 
@@ -199,7 +175,7 @@ mod tests {
     /// Joint 1 under constant jerk from rest, one offset per cycle.
     fn constant_jerk(jerk: f64, cycles: usize) -> Vec<f64> {
         (0..=cycles)
-            .map(|k| jerk * (k as f64 * DT).powi(3) / 6.0)
+            .map(|k| jerk * (k as f64 * CONTROL_PERIOD).powi(3) / 6.0)
             .collect()
     }
 
@@ -216,9 +192,9 @@ mod tests {
             jerk: 7000.0,
         };
         let profile = JerkProfile::rest_to_rest(1.0, limits);
-        let cycles = (profile.duration() / DT).ceil() as usize;
+        let cycles = (profile.duration() / CONTROL_PERIOD).ceil() as usize;
         assert_eq!(
-            first_error((0..=cycles).map(|k| profile.at(k as f64 * DT).position)),
+            first_error((0..=cycles).map(|k| profile.at(k as f64 * CONTROL_PERIOD).position)),
             None
         );
     }
@@ -268,8 +244,9 @@ mod tests {
             jerk: 5000.0,
         };
         let profile = JerkProfile::rest_to_rest(3.0, limits);
-        let cycles = (profile.duration() / DT).ceil() as usize;
-        let error = first_error((0..=cycles).map(|k| profile.at(k as f64 * DT).position));
+        let cycles = (profile.duration() / CONTROL_PERIOD).ceil() as usize;
+        let error =
+            first_error((0..=cycles).map(|k| profile.at(k as f64 * CONTROL_PERIOD).position));
         assert_eq!(error, Some(RobotError::VelocityLimits));
     }
 

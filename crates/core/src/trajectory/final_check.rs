@@ -7,11 +7,11 @@
 //! period the response uses, from 0 to the first sample at or after its end. Each sample is
 //! checked with the plan's [`ValidityChecker`] (the selected link model against the boxes
 //! and the floor, and Franka's self-collision capsules), and against the profile's joint
-//! ranges. Velocity, acceleration and jerk are the robot's own estimates: backward
-//! differences of the positions at 1 ms, with the robot holding the first sample before the
-//! motion and the last one after it (three cycles each, enough for the jerk of the hold to
-//! show). The first sample that breaks a rule is reported with its index, time, the rule
-//! and by how much. The check also keeps the smallest clearance from a box, from the floor
+//! ranges. Velocity, acceleration and jerk are the robot's own estimates, by the rules of
+//! [`super::command_stream`] that the simulated Panda enforces too: backward differences of
+//! the positions at 1 ms, with the robot at rest at the first sample before the motion and
+//! holding the last one after it. The first sample that breaks a rule is reported with its
+//! index, time, the rule and by how much. The check also keeps the smallest clearance from a box, from the floor
 //! and between the self-collision capsules over every sample, so it runs to the end even
 //! after a failure: the closest pairs it reports are those of the whole trajectory.
 //!
@@ -24,14 +24,13 @@
 //! vector differences per millisecond of motion.
 
 use super::CONTROL_PERIOD;
+pub use super::command_stream::Quantity;
+use super::command_stream::{CommandStream, HOLD_CYCLES, LimitBreach};
 use super::sample::sample_count;
 use super::timing::Trajectory;
 use crate::collision::{Clearance, FloorClearance, SelfClearance};
 use crate::planner::{Hazard, ValidityChecker};
-use crate::robot::{DOF, JointLimits, JointVector};
-
-/// Samples the robot holds the last command for after the motion, in the check.
-const HOLD_SAMPLES: usize = 3;
+use crate::robot::JointLimits;
 
 /// A clearance and the sample where it was smallest.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,31 +61,13 @@ pub enum Violation {
     },
 }
 
-/// A limited quantity of one joint.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Quantity {
-    Position,
-    Velocity,
-    Acceleration,
-    Jerk,
-}
-
-impl Quantity {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Quantity::Position => "position",
-            Quantity::Velocity => "velocity",
-            Quantity::Acceleration => "acceleration",
-            Quantity::Jerk => "jerk",
-        }
-    }
-
-    fn unit(self) -> &'static str {
-        match self {
-            Quantity::Position => "rad",
-            Quantity::Velocity => "rad/s",
-            Quantity::Acceleration => "rad/s²",
-            Quantity::Jerk => "rad/s³",
+impl From<LimitBreach> for Violation {
+    fn from(breach: LimitBreach) -> Self {
+        Violation::Limit {
+            quantity: breach.quantity,
+            joint: breach.joint,
+            value: breach.value,
+            limit: breach.limit,
         }
     }
 }
@@ -192,45 +173,6 @@ fn keep_smaller<T: Copy>(
     }
 }
 
-/// Whether |value| ≤ limit; a NaN is never within.
-fn within(value: f64, limit: f64) -> bool {
-    value.abs() <= limit
-}
-
-/// The first limit of `limits` that `q`, `velocity`, `acceleration` or `jerk` breaks.
-fn limit_violation(
-    q: &JointVector,
-    derivatives: [(Quantity, JointVector); 3],
-    limits: &JointLimits,
-) -> Option<Violation> {
-    for j in 0..DOF {
-        if let Some(limit) = limits.position_bound_broken(j, q[j]) {
-            return Some(Violation::Limit {
-                quantity: Quantity::Position,
-                joint: j + 1,
-                value: q[j],
-                limit,
-            });
-        }
-        for (quantity, values) in &derivatives {
-            let limit = match quantity {
-                Quantity::Velocity => limits.velocity[j],
-                Quantity::Acceleration => limits.acceleration[j],
-                _ => limits.jerk[j],
-            };
-            if !within(values[j], limit) {
-                return Some(Violation::Limit {
-                    quantity: *quantity,
-                    joint: j + 1,
-                    value: values[j],
-                    limit,
-                });
-            }
-        }
-    }
-    None
-}
-
 /// Checks every 1 ms sample of `trajectory` with `checker` and against `limits`.
 pub fn final_check(
     trajectory: &Trajectory,
@@ -246,16 +188,13 @@ pub fn final_check(
         failure: None,
     };
     let position = |k: usize| trajectory.at(k as f64 * CONTROL_PERIOD).position;
-    // The previous command and the robot's previous velocity and acceleration estimates:
-    // before the motion the robot holds the start, at rest.
-    let mut previous = position(0);
-    let mut previous_velocity = JointVector::zeros();
-    let mut previous_acceleration = JointVector::zeros();
-    for sample in 0..samples + HOLD_SAMPLES {
+    // Before the motion the robot holds the start, at rest.
+    let mut stream = CommandStream::at_rest(position(0));
+    for sample in 0..samples + HOLD_CYCLES {
         let q = if sample < samples {
             position(sample)
         } else {
-            previous
+            stream.last()
         };
         if sample < samples {
             let state = checker.check_state(&q);
@@ -278,20 +217,12 @@ pub fn final_check(
                 });
             }
         }
-        let velocity = (q - previous) / CONTROL_PERIOD;
-        let acceleration = (velocity - previous_velocity) / CONTROL_PERIOD;
-        let jerk = (acceleration - previous_acceleration) / CONTROL_PERIOD;
-        let derivatives = [
-            (Quantity::Velocity, velocity),
-            (Quantity::Acceleration, acceleration),
-            (Quantity::Jerk, jerk),
-        ];
-        if let Some(violation) = limit_violation(&q, derivatives, limits) {
-            check.failure.get_or_insert(Failure { sample, violation });
+        if let Err(breach) = stream.command(&q, limits) {
+            check.failure.get_or_insert(Failure {
+                sample,
+                violation: breach.into(),
+            });
         }
-        previous = q;
-        previous_velocity = velocity;
-        previous_acceleration = acceleration;
     }
     check
 }

@@ -4,9 +4,11 @@
 //!
 //! [`path`] post-processes, [`jerk_profile`] is the 1-D motion along a segment (and the stop
 //! the robot client brakes with), [`timing`] is the time law over the whole path,
-//! [`limits`] the envelope it is timed under, [`sample`] the fixed-period samples, and
+//! [`limits`] the envelope it is timed under, [`sample`] the fixed-period samples,
+//! [`command_stream`] the rules the robot holds a 1 kHz command stream to, and
 //! [`final_check`] the dense check of every 1 ms sample before a trajectory is returned.
 
+pub mod command_stream;
 pub mod final_check;
 pub mod jerk_profile;
 pub mod limits;
