@@ -1,7 +1,7 @@
 //! `panda-planner fk Q`: the control points at one configuration, as JSON.
 
-use super::values::Numbers;
 use clap::Args;
+use panda_planner::api::args::NumberList;
 use panda_planner::api::convert::joint_vector;
 use panda_planner::api::robot::control_points;
 use panda_planner::core::robot::forward_kinematics;
@@ -12,7 +12,7 @@ use std::process::ExitCode;
 pub struct FkArgs {
     /// Seven comma-separated joint angles in radians.
     #[arg(allow_hyphen_values = true)]
-    q: Numbers,
+    q: NumberList,
 }
 
 pub fn run(args: FkArgs) -> ExitCode {

@@ -4,7 +4,6 @@ mod fk;
 mod health;
 mod maps;
 mod plan;
-mod values;
 
 use clap::{Parser, Subcommand};
 use panda_planner::config::ServeConfig;

@@ -3,14 +3,12 @@
 //! Exit status: 0 when the goal was reached, 1 when the planner ran but stopped short, 2
 //! when the input was refused (the RFC 9457 problem document is printed instead).
 
-use super::values::Numbers;
 use clap::Args;
-use panda_planner::api::map::{InlineText, MapSpec};
+use panda_planner::api::args::{NumberList, map_spec};
 use panda_planner::api::plan::{FloorHeight, FloorSpec, GainValue, ParamsRequest, PlanRequest};
 use panda_planner::api::{ApiError, ErrorKind, PlanResponse, RequestLimits, plan_job};
 use panda_planner::core::pipeline;
 use panda_planner::core::planner::Termination;
-use panda_planner::core::scene::builtin_map;
 use std::process::ExitCode;
 
 #[derive(Debug, Args)]
@@ -20,10 +18,10 @@ pub struct PlanArgs {
     map: String,
     /// Start configuration: seven comma-separated radians.
     #[arg(long, allow_hyphen_values = true)]
-    start: Numbers,
+    start: NumberList,
     /// Goal configuration: seven comma-separated radians.
     #[arg(long, allow_hyphen_values = true)]
-    goal: Numbers,
+    goal: NumberList,
     /// Seed of the random walks and of the sampling planner.
     #[arg(long)]
     seed: Option<u64>,
@@ -47,10 +45,10 @@ pub struct PlanArgs {
     step_size: Option<f64>,
     /// ζ: one number, or 10 comma-separated (one per control point).
     #[arg(long, allow_hyphen_values = true)]
-    attractive_gain: Option<Numbers>,
+    attractive_gain: Option<NumberList>,
     /// η: one number, or 10 comma-separated (one per control point).
     #[arg(long, allow_hyphen_values = true)]
-    repulsive_gain: Option<Numbers>,
+    repulsive_gain: Option<NumberList>,
     /// ρ0: influence distance of a box, m.
     #[arg(long, allow_hyphen_values = true)]
     influence_distance: Option<f64>,
@@ -89,8 +87,8 @@ pub struct PlanArgs {
     floor: Option<f64>,
 }
 
-fn gain(values: Option<Numbers>) -> Option<GainValue> {
-    values.map(|Numbers(v)| {
+fn gain(values: Option<NumberList>) -> Option<GainValue> {
+    values.map(|NumberList(v)| {
         if v.len() == 1 {
             GainValue::Uniform(v[0])
         } else {
@@ -99,22 +97,10 @@ fn gain(values: Option<Numbers>) -> Option<GainValue> {
     })
 }
 
-fn map_spec(map: &str) -> Result<MapSpec, ApiError> {
-    if builtin_map(map).is_some() {
-        return Ok(MapSpec::Name(map.to_string()));
-    }
-    match std::fs::read_to_string(map) {
-        Ok(text) => Ok(MapSpec::Text(InlineText { text })),
-        Err(err) => Err(ApiError::new(
-            ErrorKind::InvalidValue,
-            format!("map: {map:?} is neither a built-in map nor a readable map file ({err})"),
-        )),
-    }
-}
-
 fn request(args: PlanArgs) -> Result<PlanRequest, ApiError> {
     Ok(PlanRequest {
-        map: map_spec(&args.map)?,
+        map: map_spec("map", &args.map)
+            .map_err(|err| ApiError::new(ErrorKind::InvalidValue, err.to_string()))?,
         start: args.start.0,
         goal: args.goal.0,
         params: ParamsRequest {

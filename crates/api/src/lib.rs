@@ -4,6 +4,7 @@
 //! The CLI and the HTTP service share everything here, so `panda-planner plan` prints the
 //! same document `POST /v1/plan` answers.
 
+pub mod args;
 pub mod clearance;
 pub mod convert;
 pub mod course_pairs;

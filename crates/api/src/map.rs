@@ -4,7 +4,7 @@ use panda_planner_core::scene::{BUILTIN_MAPS, BuiltinMap};
 use serde::{Deserialize, Serialize};
 
 /// Which obstacles to plan among: a built-in map's name, inline boxes, or course map text.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(
     untagged,
     expecting = "a built-in map name, {\"boxes\": [...]} or {\"text\": \"...\"}"
@@ -15,13 +15,13 @@ pub enum MapSpec {
     Text(InlineText),
 }
 
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct InlineBoxes {
     pub boxes: Vec<Vec<f64>>,
 }
 
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct InlineText {
     pub text: String,

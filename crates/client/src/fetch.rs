@@ -2,10 +2,11 @@
 //! (what the service or `panda-planner plan` printed).
 
 use super::plan::ReceivedPlan;
+use panda_planner_api::PlanRequest;
+use panda_planner_api::map::MapSpec;
 use panda_planner_core::robot::JointVector;
-use panda_planner_core::scene::builtin_map;
 use panda_planner_core::trajectory::CONTROL_PERIOD;
-use serde_json::{Value, json};
+use serde_json::Value;
 use std::time::Duration;
 use thiserror::Error;
 
@@ -16,7 +17,7 @@ pub const REQUEST_TIMEOUT: Duration = Duration::from_secs(120);
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanQuery {
     /// A built-in map name, or the text of a course map file.
-    pub map: MapChoice,
+    pub map: MapSpec,
     pub start: JointVector,
     pub goal: JointVector,
     pub seed: Option<u64>,
@@ -24,28 +25,6 @@ pub struct PlanQuery {
     pub max_acceleration_scaling_factor: Option<f64>,
     /// The robot profile to plan for (the robot's own).
     pub robot: Option<String>,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-pub enum MapChoice {
-    Builtin(String),
-    Text(String),
-}
-
-impl MapChoice {
-    /// A built-in map by name, else the file at that path.
-    pub fn resolve(map: &str) -> Result<Self, FetchError> {
-        if builtin_map(map).is_some() {
-            return Ok(MapChoice::Builtin(map.to_string()));
-        }
-        std::fs::read_to_string(map)
-            .map(MapChoice::Text)
-            .map_err(|e| {
-                FetchError::Input(format!(
-                    "--map: {map:?} is neither a built-in map nor a readable map file ({e})"
-                ))
-            })
-    }
 }
 
 /// Why no plan could be had.
@@ -62,36 +41,24 @@ pub enum FetchError {
 }
 
 impl PlanQuery {
-    /// The request body; the sample period is always the robot's 1 ms.
-    pub fn body(&self) -> Value {
-        let map = match &self.map {
-            MapChoice::Builtin(name) => json!(name),
-            MapChoice::Text(text) => json!({ "text": text }),
-        };
-        let mut body = json!({
-            "map": map,
-            "start": self.start.as_slice(),
-            "goal": self.goal.as_slice(),
-            "sample_period": CONTROL_PERIOD,
-        });
-        let optional = [
-            ("seed", self.seed.map(|s| json!(s))),
-            (
-                "max_velocity_scaling_factor",
-                self.max_velocity_scaling_factor.map(|f| json!(f)),
-            ),
-            (
-                "max_acceleration_scaling_factor",
-                self.max_acceleration_scaling_factor.map(|f| json!(f)),
-            ),
-            ("robot", self.robot.as_ref().map(|r| json!(r))),
-        ];
-        for (key, value) in optional {
-            if let Some(value) = value {
-                body[key] = value;
-            }
+    /// The request; the sample period is always the robot's 1 ms.
+    pub fn request(&self) -> PlanRequest {
+        PlanRequest {
+            map: self.map.clone(),
+            start: self.start.as_slice().to_vec(),
+            goal: self.goal.as_slice().to_vec(),
+            params: Default::default(),
+            seed: self.seed,
+            timeout_ms: None,
+            planner: None,
+            link_model: None,
+            link_radius: None,
+            max_velocity_scaling_factor: self.max_velocity_scaling_factor,
+            max_acceleration_scaling_factor: self.max_acceleration_scaling_factor,
+            sample_period: Some(CONTROL_PERIOD),
+            robot: self.robot.clone(),
+            floor: None,
         }
-        body
     }
 }
 
@@ -108,7 +75,7 @@ pub async fn fetch_plan(server: &str, query: &PlanQuery) -> Result<ReceivedPlan,
         .map_err(unreachable)?;
     let response = client
         .post(&url)
-        .json(&query.body())
+        .json(&query.request())
         .send()
         .await
         .map_err(unreachable)?;

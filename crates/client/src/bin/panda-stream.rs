@@ -7,13 +7,15 @@
 //! stop was requested (Ctrl-C, SIGTERM, SIGHUP) and the arm was brought to rest.
 
 use clap::{Parser, ValueEnum};
+use panda_planner_api::args::{joints, map_spec};
 use panda_planner_client::backend::{Backend, SimulatedPanda};
-use panda_planner_client::fetch::{MapChoice, PlanQuery, fetch_plan, read_plan_file};
+use panda_planner_client::fetch::{PlanQuery, fetch_plan, read_plan_file};
 use panda_planner_client::plan::StreamPlan;
 use panda_planner_client::report::{Outcome, StreamReport};
 use panda_planner_client::sink::{CommandLog, LogFormat};
 use panda_planner_client::stream::{MAX_START_TOLERANCE, START_TOLERANCE, StreamOptions, stream};
-use panda_planner_core::robot::{DOF, JointVector, RobotProfile};
+use panda_planner_core::robot::{JointVector, RobotProfile};
+use panda_planner_core::trajectory::CONTROL_PERIOD;
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -24,28 +26,6 @@ enum BackendChoice {
     Sim,
     /// The real robot through franka-rs (needs the `franka` cargo feature and --robot).
     Franka,
-}
-
-/// Seven comma-separated radians.
-fn joints(text: &str) -> Result<JointVector, String> {
-    let values: Vec<f64> = text
-        .split(',')
-        .map(|v| {
-            v.trim()
-                .parse::<f64>()
-                .map_err(|e| format!("{v:?} is not a number ({e})"))
-        })
-        .collect::<Result<_, _>>()?;
-    if values.len() != DOF {
-        return Err(format!(
-            "expected {DOF} comma-separated joint values, got {}",
-            values.len()
-        ));
-    }
-    if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
-        return Err(format!("{bad} is not a finite number"));
-    }
-    Ok(JointVector::from_column_slice(&values))
 }
 
 /// A robot profile name.
@@ -164,7 +144,7 @@ fn get_plan(args: &Args, runtime: &tokio::runtime::Runtime) -> Result<StreamPlan
                 .as_deref()
                 .ok_or("--server is needed to ask for a plan")?;
             let query = PlanQuery {
-                map: MapChoice::resolve(map).map_err(|e| e.to_string())?,
+                map: map_spec("--map", map).map_err(|e| e.to_string())?,
                 start,
                 goal,
                 seed: args.seed,
@@ -286,7 +266,7 @@ fn run(args: &Args) -> StreamReport {
             eprintln!(
                 "panda-stream: streaming {} commands ({:.3} s) to {}",
                 playback.planned_commands(),
-                playback.planned_commands() as f64 * 1e-3,
+                playback.planned_commands() as f64 * CONTROL_PERIOD,
                 name
             );
         },
