@@ -18,7 +18,9 @@
 //! window), since a lone request on a VM pays for resuming the vCPUs that halted while it
 //! was being planned.
 
-use panda_planner::api::{PlanJob, PlanResponse, RequestLimits, parse_plan_request, plan_job};
+use panda_planner::api::{
+    PlanJob, PlanResponse, PlanStatus, RequestLimits, parse_plan_request, plan_job,
+};
 use panda_planner::core::pipeline;
 use panda_planner::core::planner::Termination;
 #[path = "../tests/common/process.rs"]
@@ -61,7 +63,7 @@ fn spread(values: &[f64], scale: f64) -> [f64; 3] {
 /// What a planning worker does for one request: the pipeline (with the service's default
 /// 1000 path rows), its response document, then the JSON body. Returns the plan's status
 /// and the body.
-fn plan_and_serialize(job: &PlanJob) -> (&'static str, Vec<u8>) {
+fn plan_and_serialize(job: &PlanJob) -> (PlanStatus, Vec<u8>) {
     let result = pipeline::run(job, &Termination::with_timeout(job.timeout), 1000);
     let response = PlanResponse::new(job, &result);
     (response.status, serde_json::to_vec(&response).unwrap())
@@ -75,7 +77,7 @@ fn in_process(job: &PlanJob) -> (f64, usize) {
         .map(|_| {
             let started = Instant::now();
             let (status, body) = plan_and_serialize(job);
-            assert_eq!(status, "reached");
+            assert_eq!(status, PlanStatus::Reached);
             bytes = std::hint::black_box(body).len();
             started.elapsed().as_secs_f64()
         })

@@ -7,6 +7,7 @@ mod common;
 use common::{
     GOAL, START, VIA, assert_within_robot_limits, distance_to_polyline, panda_with, plan_through,
 };
+use panda_planner::api::PlanStatus;
 use panda_planner::core::robot::{JointVector, RobotProfile};
 use panda_planner_client::backend::{Command, Cycle, MotionMonitor, SimulatedPanda};
 use panda_planner_client::fetch::read_plan_file;
@@ -368,7 +369,7 @@ fn a_plan_without_a_trajectory_or_at_another_period_is_not_streamed() {
             .to_string()
             .starts_with("trajectory.sample_period = 0.004")
     );
-    plan.status = "local_minimum".into();
+    plan.status = PlanStatus::LocalMinimum;
     plan.trajectory = None;
     plan.trajectory_error = Some("no trajectory: the plan ended with status local_minimum".into());
     let error = StreamPlan::new(&plan).unwrap_err().to_string();

@@ -6,7 +6,7 @@
 use clap::Args;
 use panda_planner::api::args::{NumberList, map_spec};
 use panda_planner::api::plan::{FloorHeight, FloorSpec, GainValue, ParamsRequest, PlanRequest};
-use panda_planner::api::{ApiError, ErrorKind, PlanResponse, RequestLimits, plan_job};
+use panda_planner::api::{ApiError, ErrorKind, PlanResponse, PlanStatus, RequestLimits, plan_job};
 use panda_planner::core::pipeline;
 use panda_planner::core::planner::Termination;
 use std::process::ExitCode;
@@ -146,7 +146,7 @@ pub fn run(args: PlanArgs) -> ExitCode {
             let response =
                 PlanResponse::new(&job, &pipeline::run(&job, &termination, max_path_rows));
             print_json(&response);
-            if response.status == "reached" {
+            if response.status == PlanStatus::Reached {
                 ExitCode::SUCCESS
             } else {
                 ExitCode::from(1)

@@ -4,6 +4,7 @@
 //! `plan_duration_seconds` (histogram of planner time, by status), `plans_total{status}`,
 //! `plan_queue_depth`, `plan_workers_busy`, `plan_workers`, `rejected_requests_total{reason}`.
 
+use crate::api::PlanStatus;
 use prometheus_client::encoding::EncodeLabelSet;
 use prometheus_client::encoding::text::encode;
 use prometheus_client::metrics::counter::Counter;
@@ -103,9 +104,9 @@ impl Metrics {
     }
 
     /// Records one finished plan.
-    pub fn record_plan(&self, status: &str, seconds: f64) {
+    pub fn record_plan(&self, status: PlanStatus, seconds: f64) {
         let label = StatusLabel {
-            status: status.to_string(),
+            status: status.as_str().to_string(),
         };
         self.plans.get_or_create(&label).inc();
         self.plan_duration.get_or_create(&label).observe(seconds);

@@ -6,6 +6,7 @@
 pub mod detours;
 pub mod service;
 
+use panda_planner::api::PlanStatus;
 use panda_planner::api::trajectory::TrajectoryReport;
 use panda_planner::core::planner::ValidityChecker;
 use panda_planner::core::robot::{DOF, JointLimits, JointVector, RobotProfile};
@@ -92,7 +93,7 @@ pub fn plan_through(waypoints: &[[f64; 7]], limits: &JointLimits) -> ReceivedPla
     let trajectory = Trajectory::new(&path, &MotionLimits::streaming(limits));
     let sampled = SampledTrajectory::new(&trajectory, CONTROL_PERIOD).unwrap();
     ReceivedPlan {
-        status: "reached".into(),
+        status: PlanStatus::Reached,
         message: "made by the test".into(),
         trajectory: Some(TrajectoryReport::new(trajectory.waypoints(), &sampled)),
         trajectory_error: None,

@@ -14,6 +14,7 @@ pub mod map;
 pub mod plan;
 pub mod response;
 pub mod robot;
+pub mod status;
 pub mod trajectory;
 
 pub use convert::{RequestLimits, parse_plan_request, plan_job, robot_profile};
@@ -21,3 +22,4 @@ pub use error::{ApiError, ErrorKind};
 pub use panda_planner_core::pipeline::PlanJob;
 pub use plan::PlanRequest;
 pub use response::PlanResponse;
+pub use status::PlanStatus;

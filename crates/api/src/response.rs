@@ -4,6 +4,7 @@
 use super::clearance::ClearanceReport;
 use super::final_check::FinalCheckReport;
 use super::plan::GainValue;
+use super::status::PlanStatus;
 use super::trajectory::TrajectoryReport;
 use panda_planner_core::pipeline::{PlanJob, PlanResult};
 use panda_planner_core::planner::apf::{ApfParams, Gain};
@@ -94,7 +95,7 @@ pub struct DiagnosticsReport {
 /// The answer to a plan request that ran.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PlanResponse {
-    pub status: &'static str,
+    pub status: PlanStatus,
     /// The robot profile the plan and its trajectory were made for.
     pub robot: &'static str,
     /// The status in words, e.g. "stopped: local minimum after 2 random walks".
@@ -130,7 +131,7 @@ impl PlanResponse {
             Err(reason) => (None, Some(reason.clone())),
         };
         PlanResponse {
-            status: result.status.as_str(),
+            status: result.status.into(),
             robot: problem.robot().name,
             message: result.message.clone(),
             path: result.rows.iter().map(|row| row.q.into()).collect(),

@@ -1,6 +1,7 @@
 //! The plan as the client streams it: a plan response read back (from the service or a
 //! saved file) and checked into 1 ms setpoints the robot can be given one per cycle.
 
+use panda_planner_api::PlanStatus;
 use panda_planner_api::trajectory::TrajectoryReport;
 use panda_planner_core::robot::JointVector;
 use panda_planner_core::trajectory::CONTROL_PERIOD;
@@ -10,7 +11,7 @@ use thiserror::Error;
 /// The parts of a plan response the client uses.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 pub struct ReceivedPlan {
-    pub status: String,
+    pub status: PlanStatus,
     pub message: String,
     pub trajectory: Option<TrajectoryReport>,
     #[serde(default)]
@@ -53,7 +54,7 @@ pub struct StreamPlan {
 pub enum PlanError {
     #[error("the plan has no trajectory (status {status}: {message}){}", reason.as_deref().map(|r| format!("; {r}")).unwrap_or_default())]
     NoTrajectory {
-        status: String,
+        status: PlanStatus,
         message: String,
         reason: Option<String>,
     },
@@ -69,11 +70,11 @@ impl StreamPlan {
     /// Checks a received plan: it reached, carries 1 ms samples that are finite, evenly
     /// timed and at rest at the end.
     pub fn new(plan: &ReceivedPlan) -> Result<Self, PlanError> {
-        let trajectory = match (&plan.trajectory, plan.status.as_str()) {
-            (Some(t), "reached") => t,
+        let trajectory = match (&plan.trajectory, plan.status) {
+            (Some(t), PlanStatus::Reached) => t,
             _ => {
                 return Err(PlanError::NoTrajectory {
-                    status: plan.status.clone(),
+                    status: plan.status,
                     message: plan.message.clone(),
                     reason: plan.trajectory_error.clone(),
                 });
