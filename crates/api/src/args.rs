@@ -97,10 +97,14 @@ mod tests {
 
     #[test]
     fn number_lists_name_the_bad_word() {
-        let message = |text: &str| text.parse::<NumberList>().unwrap_err().to_string();
-        assert_eq!(message("1,x,3"), "\"x\" is not a number");
-        assert_eq!(message("1, ,3"), "\"\" is not a number");
-        assert_eq!(message("1,2,"), "\"\" is not a number");
+        for (text, message) in [
+            ("1,x,3", "\"x\" is not a number"),
+            ("1, ,3", "\"\" is not a number"),
+            ("1,2,", "\"\" is not a number"),
+        ] {
+            let error = text.parse::<NumberList>().unwrap_err();
+            assert_eq!(error.to_string(), message, "{text}");
+        }
     }
 
     #[test]
@@ -109,18 +113,18 @@ mod tests {
             joints("-1.2,0,0,-2,0,1.57,0.785").unwrap(),
             JointVector::from([-1.2, 0.0, 0.0, -2.0, 0.0, 1.57, 0.785])
         );
-        let message = |text: &str| joints(text).unwrap_err().to_string();
-        assert_eq!(
-            message("-1,2"),
-            "expected 7 comma-separated joint values, got 2"
-        );
-        assert_eq!(
-            message("0,0,0,0,0,0,0,0"),
-            "expected 7 comma-separated joint values, got 8"
-        );
-        assert_eq!(message("0,0,0,NaN,0,0,0"), "NaN is not a finite number");
-        assert_eq!(message("0,0,0,-inf,0,0,0"), "-inf is not a finite number");
-        assert_eq!(message("0,0,zero,0,0,0,0"), "\"zero\" is not a number");
+        for (text, message) in [
+            ("-1,2", "expected 7 comma-separated joint values, got 2"),
+            (
+                "0,0,0,0,0,0,0,0",
+                "expected 7 comma-separated joint values, got 8",
+            ),
+            ("0,0,0,NaN,0,0,0", "NaN is not a finite number"),
+            ("0,0,0,-inf,0,0,0", "-inf is not a finite number"),
+            ("0,0,zero,0,0,0,0", "\"zero\" is not a number"),
+        ] {
+            assert_eq!(joints(text).unwrap_err().to_string(), message, "{text}");
+        }
     }
 
     #[test]
