@@ -5,29 +5,38 @@ use panda_planner_core::collision::{Clearance, FloorClearance, SelfClearance};
 use panda_planner_core::planner::{ClearanceAt, Hazard};
 use panda_planner_core::robot::LINKS;
 use serde::Serialize;
+use utoipa::ToSchema;
 
 /// What a link is nearest to, or touches, and the distance: a box, another link of the arm
 /// (self-collision) or the floor.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = Clearance)]
 pub struct ClearanceReport {
-    /// `box`, `self` or `floor`.
+    /// What the link is near: a box, another link of the arm (self-collision, Franka's
+    /// capsules with a 0.03 m margin) or the floor.
+    #[schema(value_type = crate::schema::ClearanceKind)]
     pub kind: &'static str,
     /// Metres between the surfaces; ≤ 0 is contact.
     pub distance: f64,
-    /// The link: a course link named by its two control points (`joint5-joint6`), or for
-    /// `self` the base-side Franka link (`link1`).
+    /// For `box` and `floor`: the link, named by its two control points, e.g.
+    /// `joint5-joint6`. For `self`: the base-side Franka link, e.g. `link1`.
     pub link: String,
-    /// For `box`: the box's index in the map.
+    /// For `box`: 0-based index of the box in the map.
     #[serde(rename = "box", skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = usize)]
     pub obstacle: Option<usize>,
-    /// For `self`: the other Franka link (`hand`).
+    /// For `self`: the other Franka link, e.g. `hand`.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = String)]
     pub other_link: Option<&'static str>,
     /// For `floor`: the floor's height, metres.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = f64, minimum = 0)]
     pub floor_height: Option<f64>,
-    /// Row of the full (unthinned) path where it occurred; absent for a contact.
+    /// Row of the full (unthinned) path where the clearance occurred; absent for a contact.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = usize)]
     pub path_index: Option<usize>,
 }
 

@@ -3,20 +3,29 @@
 
 use panda_planner_core::scene::{COURSE_PAIRS, CoursePair};
 use serde::Serialize;
+use utoipa::ToSchema;
 
 /// One start/goal pair and the built-in map it belongs to.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct CoursePairReport {
+    /// e.g. `map3-demo`.
     pub name: &'static str,
+    /// The built-in map (`GET /v1/maps/{name}`).
     pub map: &'static str,
+    #[schema(value_type = crate::schema::JointValues)]
     pub start: [f64; 7],
+    #[schema(value_type = crate::schema::JointValues)]
     pub goal: [f64; 7],
     /// Where the pair was published.
     pub source: &'static str,
 }
 
-#[derive(Debug, Clone, Serialize)]
+/// `GET /v1/course-pairs`.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct CoursePairList {
+    #[schema(inline)]
     pub pairs: Vec<CoursePairReport>,
 }
 

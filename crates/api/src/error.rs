@@ -4,6 +4,7 @@
 //! `detail` that names the field and the rule broken.
 
 use serde::Serialize;
+use utoipa::ToSchema;
 
 /// What kind of problem a request has.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -118,12 +119,15 @@ impl std::fmt::Display for ApiError {
 
 impl std::error::Error for ApiError {}
 
-/// An `application/problem+json` document (RFC 9457).
-#[derive(Debug, Clone, Serialize)]
+/// RFC 9457 problem details: an `application/problem+json` document.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct Problem {
+    /// A URI reference naming the kind of problem, e.g. `/problems/invalid-value`.
     #[serde(rename = "type")]
     pub problem_type: &'static str,
     pub title: &'static str,
     pub status: u16,
+    /// Names the field and the rule, e.g. `goal: expected 7 joint values, got 8`.
     pub detail: String,
 }

@@ -6,15 +6,17 @@ use panda_planner_core::trajectory::CONTROL_PERIOD;
 use panda_planner_core::trajectory::final_check::{AtSample, FinalCheck, Violation};
 use serde::Serialize;
 use std::time::Duration;
+use utoipa::ToSchema;
 
-/// A clearance and the 1 ms sample where it was smallest.
+/// A clearance and the 1 ms sample where it was smallest. Its schema is `Clearance`'s
+/// without `path_index`, plus `sample` and `t` ([`crate::schema`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SampleClearance {
     #[serde(flatten)]
     pub clearance: ClearanceReport,
     /// Index of the 1 ms sample.
     pub sample: usize,
-    /// Its time, s.
+    /// The sample's time, s.
     pub t: f64,
 }
 
@@ -29,47 +31,72 @@ impl SampleClearance {
 }
 
 /// The first sample that broke a rule.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct FailureReport {
+    /// Index of the 1 ms sample (past the end: the robot holding the goal).
     pub sample: usize,
+    #[schema(minimum = 0)]
     pub t: f64,
-    /// `collision`, `self_collision`, `floor`, `position`, `velocity`, `acceleration` or
-    /// `jerk`.
+    /// The rule broken.
+    #[schema(value_type = crate::schema::CheckName)]
     pub check: &'static str,
     /// By how much: the penetration depth (m) of a contact, or how far the value lies
     /// beyond its limit.
     pub excess: f64,
-    /// For a limit: the 1-based joint, its value and the limit.
+    /// For a limit: the joint, 1-based.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = usize, minimum = 1, maximum = 7)]
     pub joint: Option<usize>,
+    /// For a limit: the joint's position, velocity, acceleration or jerk.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = f64)]
     pub value: Option<f64>,
+    /// For a limit: the limit it breaks.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = f64)]
     pub limit: Option<f64>,
     /// For a collision: what the arm touches.
     #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = ClearanceReport)]
     pub contact: Option<ClearanceReport>,
-    /// The failure in words.
+    /// The failure in words, e.g. `sample 412 (t = 0.412 s): joint 2 velocity 1.02 rad/s is
+    /// beyond the limit 1 rad/s by 0.020000`.
     pub message: String,
 }
 
-/// The final check's result.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// The dense check run before any trajectory is returned: every 1 ms sample (whatever
+/// `sample_period` the response uses) against the boxes and the floor with the plan's link
+/// model, Franka's self-collision capsules, and every limit of the profile (position, and
+/// velocity, acceleration and jerk by backward differences at 1 ms as the robot computes
+/// them, holding the goal for three cycles after the end).
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = FinalCheck)]
 pub struct FinalCheckReport {
-    /// Whether every sample passed; when not, the plan's status is `final_check_failed`.
+    /// Whether every sample passed; when not, `status` is `final_check_failed`.
     pub passed: bool,
     /// 1 ms samples of the motion checked.
+    #[schema(minimum = 1)]
     pub samples: usize,
     /// Seconds between the checked samples: always the robot's 0.001.
+    #[schema(schema_with = crate::schema::control_period)]
     pub sample_period: f64,
     /// Time the check took, ms.
+    #[schema(minimum = 0)]
     pub time_ms: f64,
-    /// The closest link–box pair over the whole trajectory.
+    /// The closest link–box pair over the whole trajectory and its clearance; null without
+    /// boxes.
+    #[schema(required)]
     pub min_clearance: Option<SampleClearance>,
-    /// The closest pair of self-collision capsules.
+    /// The closest pair of self-collision capsules over the whole trajectory.
+    #[schema(required)]
     pub min_self_clearance: Option<SampleClearance>,
-    /// The lowest link above the floor, when there is one.
+    /// The lowest link above the floor over the whole trajectory; null without a floor.
+    #[schema(required)]
     pub min_floor_clearance: Option<SampleClearance>,
+    /// The first sample that broke a rule; null when every sample passed.
+    #[schema(required, inline)]
     pub failure: Option<FailureReport>,
 }
 

@@ -13,6 +13,7 @@ pub mod map;
 pub mod plan;
 pub mod response;
 pub mod robot;
+pub mod schema;
 pub mod trajectory;
 
 pub use convert::{PlanJob, RequestLimits, parse_plan_request, robot_profile};

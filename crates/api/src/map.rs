@@ -2,33 +2,43 @@
 
 use panda_planner_core::scene::{BUILTIN_MAPS, BuiltinMap};
 use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
 
 /// Which obstacles to plan among: a built-in map's name, inline boxes, or course map text.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, ToSchema)]
 #[serde(
     untagged,
     expecting = "a built-in map name, {\"boxes\": [...]} or {\"text\": \"...\"}"
 )]
 pub enum MapSpec {
+    /// A built-in map name, e.g. `map3`. Unknown names are refused with 422.
+    #[schema(examples("map3"))]
     Name(String),
-    Boxes(InlineBoxes),
-    Text(InlineText),
+    Boxes(#[schema(inline)] InlineBoxes),
+    Text(#[schema(inline)] InlineText),
 }
 
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct InlineBoxes {
+    /// Axis-aligned boxes `[x_min, y_min, z_min, x_max, y_max, z_max]` in metres in the
+    /// robot base frame; min ≤ max on every axis; at most the server's box limit (1000 by
+    /// default). Errors name the box as `map.boxes[i]`.
+    #[schema(value_type = Vec<crate::schema::BoxBounds>, inline)]
     pub boxes: Vec<Vec<f64>>,
 }
 
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct InlineText {
+    /// Course map text: `block x_min y_min z_min x_max y_max z_max` lines; `#` comments,
+    /// blank lines and `boundary` lines are skipped; anything else is refused naming the
+    /// line.
     pub text: String,
 }
 
 /// One entry of `GET /v1/maps`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct MapSummary {
     pub name: &'static str,
     pub description: &'static str,
@@ -36,17 +46,20 @@ pub struct MapSummary {
 }
 
 /// `GET /v1/maps/{name}`: the boxes and the original text.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct MapDocument {
     pub name: &'static str,
     pub description: &'static str,
+    #[schema(value_type = Vec<crate::schema::BoxBounds>, inline)]
     pub boxes: Vec<[f64; 6]>,
+    /// The map in the course's text format.
     pub text: &'static str,
 }
 
 /// `GET /v1/maps`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct MapList {
+    #[schema(inline)]
     pub maps: Vec<MapSummary>,
 }
 

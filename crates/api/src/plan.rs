@@ -3,53 +3,122 @@
 
 use super::map::MapSpec;
 use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
 
 /// A plan request as it arrives.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
+#[schema(examples(json!({
+    "map": "map3",
+    "start": [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707],
+    "goal": [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707]
+})))]
 pub struct PlanRequest {
+    /// The obstacles: a built-in map name (`GET /v1/maps`), inline boxes, or the text of a
+    /// course map file.
     pub map: MapSpec,
+    /// Start configuration. Seven joint angles in radians, joint 1 first; each must lie
+    /// inside the joint limits of `GET /v1/robot`.
+    #[schema(value_type = crate::schema::JointConfiguration)]
     pub start: Vec<f64>,
+    /// Goal configuration. Seven joint angles in radians, joint 1 first; each must lie
+    /// inside the joint limits of `GET /v1/robot`.
+    #[schema(value_type = crate::schema::JointConfiguration)]
     pub goal: Vec<f64>,
+    /// Potential-field parameters (the lab report's symbols in brackets). Every one is
+    /// optional; the defaults are listed and echoed in `diagnostics.params`.
     #[serde(default)]
     pub params: ParamsRequest,
+    /// Seed of the random walks and of the sampling planner; the same seed and input give
+    /// the same path. Default 0. `null` is the same as leaving it out.
+    #[schema(maximum = 18446744073709551615_u64)]
     pub seed: Option<u64>,
+    /// Deadline of the plan in milliseconds, counted from admission; at most the server's
+    /// maximum (60000 by default). Default: the server's default (5000). `null` is the same
+    /// as leaving it out.
+    #[schema(minimum = 1, maximum = 60000)]
     pub timeout_ms: Option<u64>,
-    /// `apf`, `rrt_connect` or `auto` (the default).
+    /// The planner. `apf`: the lab report's artificial potential field, unchanged.
+    /// `rrt_connect`: RRT-Connect in joint space (seeded by `seed`), then random
+    /// shortcutting. `auto`: the potential field first, handing over at its first local
+    /// minimum instead of taking random walks; when it ends in `collision` or
+    /// `local_minimum`, RRT-Connect from the start under the same deadline, then
+    /// shortcutting. Unknown names: 422, detail `planner: unknown planner "rrt" (expected
+    /// one of apf, rrt_connect, auto)`. `null` is the same as leaving it out.
+    #[schema(value_type = Option<crate::schema::PlannerName>, inline, default = "auto")]
     pub planner: Option<String>,
-    /// `segments` (the course's, default for `apf`) or `capsules` (the real arm's, default
-    /// otherwise).
+    /// The arm's collision volumes. `segments`: the course's zero-thickness link segments
+    /// (the default for `apf`). `capsules`: capsules around the segments sized from
+    /// Franka's collision capsules in franka_description: 0.06 m on links 1 to 5, 0.05 m at
+    /// the wrist, 0.04 m at the flange and across the hand (the default for `rrt_connect`
+    /// and `auto`). Collision checks and every clearance in `diagnostics` use it. Unknown
+    /// names: 422, detail `link_model: unknown link model "capsule" (expected one of
+    /// segments, capsules)`. `null` is the same as leaving it out.
+    #[schema(value_type = Option<crate::schema::LinkModelName>, inline)]
     pub link_model: Option<String>,
-    /// Metres added to the radius of every link of the link model; 0 by default.
+    /// Metres added to the radius of every link of `link_model` (a safety margin, like
+    /// franka_description's `safety_distance`); with `segments` it is the capsule radius of
+    /// every link. Default 0. Out of range: 422, detail `link_radius = 0.6: must be >= 0
+    /// and <= 0.5`. `null` is the same as leaving it out.
+    #[schema(minimum = 0, maximum = 0.5)]
     pub link_radius: Option<f64>,
-    /// Fraction of the velocity limits the trajectory uses, in (0, 1]; default 1.
+    /// Fraction of every joint's velocity limit the trajectory may use (MoveIt's
+    /// max_velocity_scaling_factor). Out of range: 422, detail
+    /// `max_velocity_scaling_factor = 0: must be > 0 and <= 1`. `null` is the same as
+    /// leaving it out.
+    #[schema(exclusive_minimum = 0, maximum = 1, default = 1)]
     pub max_velocity_scaling_factor: Option<f64>,
-    /// Fraction of the acceleration and jerk limits the trajectory uses, in (0, 1]; default 1.
+    /// Fraction of every joint's acceleration and jerk limits the trajectory may use
+    /// (MoveIt's max_acceleration_scaling_factor). Out of range: 422. `null` is the same as
+    /// leaving it out.
+    #[schema(exclusive_minimum = 0, maximum = 1, default = 1)]
     pub max_acceleration_scaling_factor: Option<f64>,
-    /// Seconds between trajectory samples; default 0.001.
+    /// Seconds between trajectory samples. Out of range: 422, detail `sample_period = 0:
+    /// must be between 0.0001 and 1 (seconds)`. `null` is the same as leaving it out.
+    #[schema(minimum = 0.0001, maximum = 1, default = 0.001)]
     pub sample_period: Option<f64>,
-    /// The robot profile: `panda` (the default) or `fr3`.
+    /// The robot profile to plan for: its joint ranges validate `start` and `goal` and bound
+    /// the planners, and its velocity, acceleration and jerk limits time the trajectory and
+    /// the final check. `panda`: Franka's FCI table for the Panda (joint 6 in [-0.0175,
+    /// 3.7525]). `fr3`: Franka Research 3 with Franka's position-independent, conservative
+    /// table (joint 6 in [0.8521, 4.2094], velocities 2, 1, 1.5, 1.25, 3, 1.5, 3 rad/s,
+    /// acceleration 10 and jerk 5000 on every joint). Both share the Panda's kinematics.
+    /// Unknown names: 422, detail `robot: unknown robot profile "ur5" (expected one of
+    /// panda, fr3)`. `null` is the same as leaving it out.
+    #[schema(value_type = Option<crate::schema::ProfileName>, inline, default = "panda")]
     pub robot: Option<String>,
-    /// The floor: `true` (at 0.05 m), `false` (none), or `{"height": metres}`; the server's
-    /// setting when absent.
+    /// A ground plane below which no link may reach (no control point, and with `capsules`
+    /// no capsule surface): `true` for the course's 0.05 m, `{"height": h}` for another
+    /// height in [0, 0.14] m (up to just below the base column's fixed control point at
+    /// 0.141 m), `false` for none. Absent or `null`: the server's setting
+    /// (`PANDA_PLANNER_FLOOR`, no floor unless set). A start or goal that reaches it is
+    /// refused (422, e.g. `start is below the floor: link joint7-end_effector reaches
+    /// 0.0345 m below the floor at z = 0.05 m`), and planning avoids it like an obstacle.
+    /// Out of range: 422, detail `floor.height: floor height -0.1 m: must be a finite
+    /// number >= 0 and <= 0.14`.
+    #[schema(inline)]
     pub floor: Option<FloorSpec>,
 }
 
 /// The `floor` of a request.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, ToSchema)]
+#[schema(examples(json!(true), json!({"height": 0.1})))]
 #[serde(untagged, expecting = "true, false or an object {\"height\": metres}")]
 pub enum FloorSpec {
     Enabled(bool),
-    At(FloorHeight),
+    At(#[schema(inline)] FloorHeight),
 }
 
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FloorHeight {
+    /// Metres above the robot's base.
+    #[schema(minimum = 0, maximum = 0.14)]
     pub height: f64,
 }
 
-/// A field strength on the wire: one number, or one per control point.
+/// A field strength on the wire: one number, or one per control point (its schema is in
+/// [`crate::schema`]).
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(
     untagged,
@@ -61,17 +130,50 @@ pub enum GainValue {
 }
 
 /// The planner parameters a request may override; every one has a default.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ParamsRequest {
+    /// α: joint-space length of one normalised gradient step, rad. Default 0.03. `null` is
+    /// the same as leaving it out.
+    #[schema(exclusive_minimum = 0, maximum = 1)]
     pub step_size: Option<f64>,
+    /// ζ: attractive field strength. Default 1. One number for every control point, or 10
+    /// numbers in the order of `GET /v1/robot` `control_points`. `null` is the same as
+    /// leaving it out.
+    #[schema(inline)]
     pub attractive_gain: Option<GainValue>,
+    /// η: repulsive field strength. Default 0.001. One number for every control point, or
+    /// 10 numbers in the order of `GET /v1/robot` `control_points`. `null` is the same as
+    /// leaving it out.
+    #[schema(inline)]
     pub repulsive_gain: Option<GainValue>,
+    /// ρ0: distance from a box within which it repels, m. Default 0.1. `null` is the same
+    /// as leaving it out.
+    #[schema(exclusive_minimum = 0, maximum = 10)]
     pub influence_distance: Option<f64>,
+    /// d: distance to a control point's goal position beyond which attraction is conic
+    /// rather than parabolic, m. Default 0.2. `null` is the same as leaving it out.
+    #[schema(exclusive_minimum = 0, maximum = 10)]
     pub conic_threshold: Option<f64>,
+    /// Joint-space distance to the goal that counts as reached, rad. Default 0.05. `null`
+    /// is the same as leaving it out.
+    #[schema(exclusive_minimum = 0, maximum = 10)]
     pub tolerance: Option<f64>,
+    /// Iteration cap. The deadline (`timeout_ms`), not the cap, bounds the work. Default
+    /// 5000. `null` is the same as leaving it out.
+    #[schema(minimum = 1, maximum = 1000000000)]
     pub max_iterations: Option<u64>,
+    /// ε of the local-minimum test: the last three steps all stayed within ε of the
+    /// configuration before them, rad. 0 disables the test. Default 0.005. `null` is the
+    /// same as leaving it out.
+    #[schema(minimum = 0, maximum = 10)]
     pub minimum_progress: Option<f64>,
+    /// Largest per-joint change of one random walk, rad. Default 1. `null` is the same as
+    /// leaving it out.
+    #[schema(exclusive_minimum = 0, maximum = 6.3)]
     pub walk_size: Option<f64>,
+    /// Random walks allowed before a local minimum ends the plan. Default 50. `null` is the
+    /// same as leaving it out.
+    #[schema(maximum = 4294967295_u64)]
     pub max_random_walks: Option<u32>,
 }

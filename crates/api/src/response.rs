@@ -12,19 +12,41 @@ use panda_planner_core::planner::{Outcome, Status, Termination, ValidityChecker}
 use panda_planner_core::robot::{JointVector, forward_kinematics};
 use panda_planner_core::trajectory::{SampledTrajectory, TimedPath, Trajectory, final_check};
 use serde::Serialize;
+use utoipa::ToSchema;
 
-/// The parameters a plan actually ran with.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// The parameters the plan ran with.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct EffectiveParams {
+    /// α: joint-space length of one normalised gradient step, rad.
+    #[schema(exclusive_minimum = 0, maximum = 1)]
     pub step_size: f64,
+    /// ζ: attractive field strength, one number or one per control point.
     pub attractive_gain: GainValue,
+    /// η: repulsive field strength, one number or one per control point.
     pub repulsive_gain: GainValue,
+    /// ρ0: distance from a box within which it repels, m.
+    #[schema(exclusive_minimum = 0, maximum = 10)]
     pub influence_distance: f64,
+    /// d: distance to a control point's goal position beyond which attraction is conic
+    /// rather than parabolic, m.
+    #[schema(exclusive_minimum = 0, maximum = 10)]
     pub conic_threshold: f64,
+    /// Joint-space distance to the goal that counts as reached, rad.
+    #[schema(exclusive_minimum = 0, maximum = 10)]
     pub tolerance: f64,
+    /// Iteration cap. The deadline (`timeout_ms`), not the cap, bounds the work.
+    #[schema(minimum = 1, maximum = 1000000000)]
     pub max_iterations: u64,
+    /// ε of the local-minimum test: the last three steps all stayed within ε of the
+    /// configuration before them, rad. 0 disables the test.
+    #[schema(minimum = 0, maximum = 10)]
     pub minimum_progress: f64,
+    /// Largest per-joint change of one random walk, rad.
+    #[schema(exclusive_minimum = 0, maximum = 6.3)]
     pub walk_size: f64,
+    /// Random walks allowed before a local minimum ends the plan.
+    #[schema(maximum = 4294967295_u64)]
     pub max_random_walks: u32,
 }
 
@@ -53,68 +75,130 @@ impl From<&ApfParams> for EffectiveParams {
 }
 
 /// How the path was shortened for the response.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct PathRows {
     /// Rows the planner produced.
+    #[schema(minimum = 1)]
     pub total: usize,
     /// Rows in `path`.
+    #[schema(minimum = 1)]
     pub returned: usize,
     /// Whether rows were dropped (the first and last are always kept).
     pub thinned: bool,
 }
 
 /// One stage of a plan and its share of the time.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct StageReport {
+    #[schema(value_type = crate::schema::StageName, inline)]
     pub stage: &'static str,
+    /// What ended the stage; for `shortcut`, `reached` when every attempt ran.
+    #[schema(value_type = crate::schema::StageStatus)]
     pub status: &'static str,
+    /// Potential-field steps, sampling rounds or shortcut attempts.
     pub iterations: u64,
+    #[schema(minimum = 0)]
     pub time_ms: f64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// How the plan ran: its planner and stages, and what it found.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct DiagnosticsReport {
-    /// The planner whose path this is (`apf` or `rrt_connect`).
+    /// The planner that produced the path (with `auto`, `apf` when the potential field
+    /// reached the goal or stopped for a reason sampling cannot fix, otherwise
+    /// `rrt_connect`). The fields from `iterations` to `contact` describe that planner's
+    /// run.
+    #[schema(value_type = crate::schema::MethodName)]
     pub planner: &'static str,
+    /// Every stage that ran, in order, and its share of the time; the times add up to at
+    /// most `planning_time_ms`.
+    #[schema(inline)]
     pub stages: Vec<StageReport>,
     pub iterations: u64,
     pub random_walks: u32,
+    /// Joint-space distance to the goal of the planner's last own configuration, rad.
+    #[schema(minimum = 0)]
     pub final_error: f64,
+    /// Smallest link–box clearance over the path's rows (`kind` is `box`), with the plan's
+    /// link model; null in a scene without boxes.
+    #[schema(required)]
     pub min_clearance: Option<ClearanceReport>,
+    /// For `collision`: the contact the refused step would have made: a box, the arm itself
+    /// or the floor.
+    #[schema(required)]
     pub contact: Option<ClearanceReport>,
+    /// Sum of joint-space distances between consecutive rows, rad.
+    #[schema(minimum = 0)]
     pub path_length: f64,
+    #[schema(minimum = 0)]
     pub planning_time_ms: f64,
     pub seed: u64,
+    /// The link model the plan was checked with.
+    #[schema(value_type = crate::schema::LinkModelName)]
     pub link_model: &'static str,
+    /// Metres added to every link's radius.
+    #[schema(minimum = 0)]
     pub link_radius: f64,
     /// The floor's height, metres, when the plan had one.
+    #[schema(required, minimum = 0)]
     pub floor: Option<f64>,
+    #[schema(inline)]
     pub params: EffectiveParams,
-    /// The dense check of the trajectory's 1 ms samples; `null` when there is no
-    /// trajectory to check.
+    /// The final dense check of the trajectory; null when there is no trajectory to check
+    /// (the plan did not reach, or the path could not be timed).
+    #[schema(required)]
     pub final_check: Option<FinalCheckReport>,
 }
 
 /// The answer to a plan request that ran.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 pub struct PlanResponse {
+    /// What ended the plan. `reached`: within the tolerance, the path ends exactly at the
+    /// goal, and its trajectory passed the final check. `collision`: the next step would
+    /// have touched a box, the arm itself or the floor, and the arm stopped before it.
+    /// `local_minimum`: stalled far from the goal with no random walk left or able to
+    /// escape. `max_iterations`, `timeout` (the deadline passed; the partial path is
+    /// returned), `cancelled`. `final_check_failed`: the planner reached the goal but a 1 ms
+    /// sample of the timed trajectory broke a rule (collision, self-collision, floor or a
+    /// limit of the profile); `trajectory` is null, `trajectory_error` and
+    /// `diagnostics.final_check.failure` say which sample, which check and by how much.
+    #[schema(value_type = crate::schema::PlanStatusName)]
     pub status: &'static str,
-    /// The robot profile the plan and its trajectory were made for.
+    /// The robot profile the plan and its trajectory were made for; `panda-stream` refuses
+    /// to stream it to a robot of another profile.
+    #[schema(value_type = crate::schema::ProfileName)]
     pub robot: &'static str,
-    /// The status in words, e.g. "stopped: local minimum after 2 random walks".
+    /// The status in words, e.g. `stopped: local minimum after 2 random walks`.
     pub message: String,
+    /// Configurations visited, start first, thinned to at most the server's row limit
+    /// (first and last always kept).
+    #[schema(value_type = Vec<crate::schema::JointValues>, inline, min_items = 1)]
     pub path: Vec<[f64; 7]>,
+    #[schema(inline)]
     pub path_rows: PathRows,
-    /// Per row of `path`: the joint-space distance to the goal, ‖q − goal‖ in rad (the
-    /// measure of `tolerance` and `final_error`).
+    /// One per row of `path`: the joint-space distance to the goal ‖q − goal‖ in rad, the
+    /// measure of `tolerance` and `final_error`.
+    #[schema(value_type = Vec<crate::schema::NonNegative>, inline, min_items = 1)]
     pub path_distance_to_goal: Vec<f64>,
-    /// Per row of `path`: the arm's clearance from the nearest box in metres with the plan's
-    /// link model; `null` in a scene without boxes.
+    /// One per row of `path`: the arm's clearance from the nearest box in metres with the
+    /// plan's link model (≤ 0 is contact); `null` in a scene without boxes.
+    #[schema(min_items = 1)]
     pub path_clearance: Vec<Option<f64>>,
-    /// The timed motion of a `reached` plan; `null` otherwise, with `trajectory_error` saying
-    /// why.
+    /// Present for every `reached` plan; null otherwise.
+    #[schema(required)]
     pub trajectory: Option<TrajectoryReport>,
+    /// Why `trajectory` is null, e.g. `no trajectory: the plan ended with status
+    /// local_minimum`, or for a reached plan whose trajectory would need more than 120000
+    /// samples: `no trajectory: sample_period = 0.001: the 150.200 s trajectory needs
+    /// 150201 samples, more than the limit of 120000; raise sample_period or the scaling
+    /// factors`. Null when there is a trajectory.
+    #[schema(required)]
     pub trajectory_error: Option<String>,
+    #[schema(inline)]
     pub diagnostics: DiagnosticsReport,
 }
 

@@ -10,60 +10,102 @@ use panda_planner_core::robot::{
     CONTROL_POINT_NAMES, JointVector, LINKS, RobotProfile, forward_kinematics,
 };
 use serde::Serialize;
+use utoipa::ToSchema;
 
-#[derive(Debug, Clone, Serialize)]
+/// One profile's joint limits, joint 1 first.
+#[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct JointLimitsReport {
+    /// rad
+    #[schema(min_items = 7, max_items = 7)]
     pub lower: [f64; 7],
+    /// rad
+    #[schema(min_items = 7, max_items = 7)]
     pub upper: [f64; 7],
+    /// rad/s
+    #[schema(min_items = 7, max_items = 7)]
     pub velocity: [f64; 7],
+    /// rad/s²
+    #[schema(min_items = 7, max_items = 7)]
     pub acceleration: [f64; 7],
+    /// rad/s³
+    #[schema(min_items = 7, max_items = 7)]
     pub jerk: [f64; 7],
 }
 
-#[derive(Debug, Clone, Serialize)]
+/// A point the potential field acts on.
+#[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct ControlPointReport {
     pub name: &'static str,
     /// Position at the configuration of `reference_configuration`, metres, base frame.
+    #[schema(min_items = 3, max_items = 3)]
     pub position: [f64; 3],
 }
 
 /// One robot profile's name and limits.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct ProfileReport {
+    #[schema(value_type = crate::schema::ProfileName, inline)]
     pub name: &'static str,
+    #[schema(inline)]
     pub joint_limits: JointLimitsReport,
 }
 
 /// One self-collision capsule: its Franka link, its axis in that link's frame and its radius
 /// before the margin.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct CapsuleReport {
+    /// Franka link: `link0` … `link7`, `hand`.
     pub link: &'static str,
+    /// Axis end in the link's frame, m.
+    #[schema(min_items = 3, max_items = 3)]
     pub a: [f64; 3],
+    /// The other axis end, m.
+    #[schema(min_items = 3, max_items = 3)]
     pub b: [f64; 3],
+    /// Radius before the margin, m.
+    #[schema(minimum = 0)]
     pub radius: f64,
 }
 
-/// Franka's self-collision capsules, the margin added to each radius, and the checked pairs.
-#[derive(Debug, Clone, Serialize)]
+/// Franka's self-collision model (franka_description's coarse capsules of the robot's
+/// internal self-collision, and the pairs Franka's MoveIt configuration checks plus link5
+/// against the hand).
+#[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct SelfCollisionReport {
+    /// Metres added to every capsule's radius (franka_description's `safety_distance`).
     pub margin: f64,
+    #[schema(inline)]
     pub capsules: Vec<CapsuleReport>,
+    /// The checked link pairs. Every other pair is adjacent, kept apart by the kinematics,
+    /// or link1 against link3, whose capsules both wrap the joint-2 housing.
+    #[schema(value_type = Vec<crate::schema::NamePair>, inline)]
     pub pairs: Vec<[&'static str; 2]>,
 }
 
-#[derive(Debug, Clone, Serialize)]
+/// The robot model: one profile's limits, every profile, the control points, the collision
+/// links and the self-collision model.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(as = Robot)]
 pub struct RobotReport {
-    /// The profile these `joint_limits` belong to (`?profile=`, `panda` by default).
+    /// The profile `joint_limits` belong to: `?profile=`, `panda` by default.
+    #[schema(value_type = crate::schema::ProfileName)]
     pub name: &'static str,
+    #[schema(inline)]
     pub joint_limits: JointLimitsReport,
-    /// Every profile a plan may ask for (`robot`), the default first.
+    /// Every robot profile a plan may ask for (`robot`), the default first, with its
+    /// limits.
+    #[schema(inline)]
     pub profiles: Vec<ProfileReport>,
+    #[schema(min_items = 7, max_items = 7)]
     pub reference_configuration: [f64; 7],
+    /// The 10 points the potential field acts on, at `reference_configuration`.
+    #[schema(inline)]
     pub control_points: Vec<ControlPointReport>,
-    /// Link segments checked for collision with boxes and the floor, as pairs of control
-    /// point names.
+    /// Link segments checked for collision with the boxes and the floor, as pairs of
+    /// control point names.
+    #[schema(value_type = Vec<crate::schema::NamePair>, inline)]
     pub links: Vec<[&'static str; 2]>,
+    #[schema(inline)]
     pub self_collision: SelfCollisionReport,
 }
 

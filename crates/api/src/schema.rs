@@ -1,0 +1,261 @@
+//! Schemas the derive cannot express, for fields of the wire types to name with
+//! `#[schema(value_type = ...)]`: the lengths of fixed-size arrays (utoipa drops `N` of
+//! `[T; N]`), the per-joint ranges of a configuration, and a gain that is one number or one
+//! per control point. Each is built from the core's constants, so the document follows the
+//! code; none of these types is ever constructed.
+
+use super::clearance::ClearanceReport;
+use super::final_check::SampleClearance;
+use super::plan::GainValue;
+use panda_planner_core::collision::LinkShape;
+use panda_planner_core::planner::PlannerChoice;
+use panda_planner_core::robot::{CONTROL_POINT_COUNT, DOF, RobotProfile};
+use panda_planner_core::trajectory::CONTROL_PERIOD;
+use utoipa::openapi::RefOr;
+use utoipa::openapi::schema::{
+    Array, ArrayBuilder, ArrayItems, Object, ObjectBuilder, OneOfBuilder, Schema, Type,
+};
+use utoipa::{PartialSchema, ToSchema};
+
+fn numbers(count: usize) -> ArrayBuilder {
+    ArrayBuilder::new()
+        .items(Object::with_type(Type::Number))
+        .min_items(Some(count))
+        .max_items(Some(count))
+}
+
+/// `[f64; 7]`: one value per joint, joint 1 first (`JointValues`).
+pub struct JointValues;
+
+impl PartialSchema for JointValues {
+    fn schema() -> RefOr<Schema> {
+        numbers(DOF)
+            .description(Some("One value per joint, joint 1 first."))
+            .into()
+    }
+}
+
+impl ToSchema for JointValues {}
+
+/// `[f64; 6]`: an axis-aligned box, `[x_min, y_min, z_min, x_max, y_max, z_max]`.
+pub struct BoxBounds;
+
+impl PartialSchema for BoxBounds {
+    fn schema() -> RefOr<Schema> {
+        numbers(6).into()
+    }
+}
+
+impl ToSchema for BoxBounds {}
+
+/// `[&str; 2]`: a pair of names (two control points, or two Franka links).
+pub struct NamePair;
+
+impl PartialSchema for NamePair {
+    fn schema() -> RefOr<Schema> {
+        ArrayBuilder::new()
+            .items(Object::with_type(Type::String))
+            .min_items(Some(2))
+            .max_items(Some(2))
+            .into()
+    }
+}
+
+impl ToSchema for NamePair {}
+
+/// A start or goal configuration: seven angles, each inside the default profile's (the
+/// Panda's) position limits, as `prefixItems` with `minimum`/`maximum` per joint.
+pub struct JointConfiguration;
+
+impl PartialSchema for JointConfiguration {
+    fn schema() -> RefOr<Schema> {
+        let limits = RobotProfile::panda().limits;
+        let joints = (0..DOF).map(|j| {
+            ObjectBuilder::new()
+                .schema_type(Type::Number)
+                .minimum(Some(limits.lower[j]))
+                .maximum(Some(limits.upper[j]))
+                .build()
+        });
+        ArrayBuilder::new()
+            .min_items(Some(DOF))
+            .max_items(Some(DOF))
+            .prefix_items(joints)
+            .items(ArrayItems::RefOrSchema(Box::new(
+                Object::with_type(Type::Number).into(),
+            )))
+            .into()
+    }
+}
+
+impl ToSchema for JointConfiguration {}
+
+/// A field strength ([`GainValue`]): one number ≥ 0 for every control point, or one per
+/// control point in the order of `GET /v1/robot` `control_points`.
+impl PartialSchema for GainValue {
+    fn schema() -> RefOr<Schema> {
+        let non_negative = || {
+            ObjectBuilder::new()
+                .schema_type(Type::Number)
+                .minimum(Some(0.0))
+                .build()
+        };
+        let per_point: Array = ArrayBuilder::new()
+            .items(non_negative())
+            .min_items(Some(CONTROL_POINT_COUNT))
+            .max_items(Some(CONTROL_POINT_COUNT))
+            .build();
+        OneOfBuilder::new()
+            .item(non_negative())
+            .item(per_point)
+            .into()
+    }
+}
+
+impl ToSchema for GainValue {}
+
+/// A string that is one of `values`.
+fn one_of_strings(values: impl IntoIterator<Item = &'static str>) -> RefOr<Schema> {
+    ObjectBuilder::new()
+        .schema_type(Type::String)
+        .enum_values(Some(values))
+        .into()
+}
+
+/// A marker type for a `&'static str` (or `String`) field that takes one of a fixed set of
+/// names.
+macro_rules! names {
+    ($(#[$doc:meta])* $name:ident = $values:expr) => {
+        $(#[$doc])*
+        pub struct $name;
+
+        impl PartialSchema for $name {
+            fn schema() -> RefOr<Schema> {
+                one_of_strings($values)
+            }
+        }
+
+        impl ToSchema for $name {}
+    };
+}
+
+names!(
+    /// `planner` of a request.
+    PlannerName = PlannerChoice::ALL.map(PlannerChoice::as_str)
+);
+names!(
+    /// A link model: `segments` or `capsules`.
+    LinkModelName = LinkShape::ALL.map(LinkShape::as_str)
+);
+names!(
+    /// A robot profile: `panda` or `fr3`.
+    ProfileName = RobotProfile::all().map(|profile| profile.name)
+);
+names!(
+    /// The planner whose path a response carries.
+    MethodName = ["apf", "rrt_connect"]
+);
+names!(
+    /// A stage of a plan.
+    StageName = ["apf", "rrt_connect", "shortcut"]
+);
+names!(
+    /// What ended a stage: every planner status but `final_check_failed`, which only a
+    /// whole plan can have.
+    StageStatus = [
+        "reached",
+        "collision",
+        "local_minimum",
+        "max_iterations",
+        "timeout",
+        "cancelled"
+    ]
+);
+names!(
+    /// What ended a plan.
+    PlanStatusName = [
+        "reached",
+        "collision",
+        "local_minimum",
+        "max_iterations",
+        "timeout",
+        "cancelled",
+        "final_check_failed"
+    ]
+);
+names!(
+    /// What a clearance is measured to.
+    ClearanceKind = ["box", "self", "floor"]
+);
+names!(
+    /// The rule a trajectory sample broke.
+    CheckName = [
+        "collision",
+        "self_collision",
+        "floor",
+        "position",
+        "velocity",
+        "acceleration",
+        "jerk"
+    ]
+);
+
+/// A number that is always `value` (`enum: [value]`, the same as JSON Schema's `const`).
+pub fn constant(value: f64) -> Object {
+    ObjectBuilder::new()
+        .schema_type(Type::Number)
+        .enum_values(Some([value]))
+        .build()
+}
+
+/// `f64` that is never negative (a distance), for the items of a `Vec<f64>`.
+pub struct NonNegative;
+
+impl PartialSchema for NonNegative {
+    fn schema() -> RefOr<Schema> {
+        ObjectBuilder::new()
+            .schema_type(Type::Number)
+            .minimum(Some(0.0))
+            .into()
+    }
+}
+
+impl ToSchema for NonNegative {}
+
+/// `diagnostics.final_check.sample_period`: always the robot's control period.
+pub fn control_period() -> Object {
+    constant(CONTROL_PERIOD)
+}
+
+/// [`SampleClearance`] flattens a [`ClearanceReport`] that never has a `path_index`. The
+/// derive would compose it as `allOf` with `Clearance`, which together with both sides'
+/// `additionalProperties: false` would accept nothing; so this is `Clearance`'s object
+/// without `path_index`, plus the sample.
+impl PartialSchema for SampleClearance {
+    fn schema() -> RefOr<Schema> {
+        let RefOr::T(Schema::Object(mut object)) = ClearanceReport::schema() else {
+            unreachable!("Clearance is an object schema")
+        };
+        object.properties.shift_remove("path_index");
+        object.required.retain(|name| name != "path_index");
+        let at = |schema_type, description| {
+            ObjectBuilder::new()
+                .schema_type(schema_type)
+                .minimum(Some(0))
+                .description(Some(description))
+                .build()
+        };
+        object.properties.insert(
+            "sample".into(),
+            at(Type::Integer, "Index of the 1 ms sample.").into(),
+        );
+        object
+            .properties
+            .insert("t".into(), at(Type::Number, "The sample's time, s.").into());
+        object.required.extend(["sample".into(), "t".into()]);
+        object.description = Some("A clearance and the 1 ms sample where it was smallest.".into());
+        Schema::Object(object).into()
+    }
+}
+
+impl ToSchema for SampleClearance {}
