@@ -33,6 +33,8 @@ enum Command {
     Maps,
     /// Exit 0 if a running service answers `/healthz` (a container's health check).
     Health(health::HealthArgs),
+    /// Print the OpenAPI document generated from the code (`openapi/openapi.json`).
+    Openapi,
 }
 
 pub fn run(cli: Cli) -> ExitCode {
@@ -43,6 +45,10 @@ pub fn run(cli: Cli) -> ExitCode {
         Some(Command::Fk(args)) => fk::run(args),
         Some(Command::Maps) => maps::run(),
         Some(Command::Health(args)) => health::run(args),
+        Some(Command::Openapi) => {
+            print!("{}", panda_planner::http::routes::openapi::document_json());
+            ExitCode::SUCCESS
+        }
     }
 }
 

@@ -128,11 +128,11 @@ async fn health_readiness_and_openapi() {
     let ready: Value = server.get("/readyz").await.json().await.unwrap();
     assert_eq!(ready["status"], "ready");
     assert_eq!(ready["busy"], 0);
-    let served: Value = server.get("/openapi.json").await.json().await.unwrap();
-    let file: Value = serde_json::from_str(include_str!("../../openapi/openapi.json")).unwrap();
+    let served = server.get("/openapi.json").await.text().await.unwrap();
     assert_eq!(
-        served, file,
-        "GET /openapi.json must serve openapi/openapi.json"
+        served,
+        include_str!("../../openapi/openapi.json"),
+        "GET /openapi.json must serve openapi/openapi.json byte for byte"
     );
     server.stop().await;
 }

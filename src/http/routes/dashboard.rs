@@ -9,6 +9,7 @@
 //! directory has no `index.html`, `/` answers a short page naming the install command; the
 //! API does not depend on any of this.
 
+use crate::api::error::Problem as ProblemDocument;
 use crate::api::{ApiError, ErrorKind};
 use crate::http::AppState;
 use crate::http::error::Problem;
@@ -59,7 +60,27 @@ const ASSET_DIRS: [AssetDir; 3] = [
     },
 ];
 
-/// The asset routes, one per [`ASSET_DIRS`] entry.
+/// The asset routes, one per [`ASSET_DIRS`] entry; the contract documents them as one path.
+#[utoipa::path(
+    get,
+    path = "/assets/{path}",
+    operation_id = "dashboardAsset",
+    summary = "A file of the dashboard",
+    description = "`path` is one of `app/...` (the page's own modules, `Cache-Control: no-cache`), \
+        `vendor/<package>@<version>/...` (three, urdf-loader, uplot) and \
+        `robot/example-robot-data@<version>/...` (the Panda URDF and meshes), both \
+        `Cache-Control: public, max-age=31536000, immutable`; it may contain `/`. Served as its \
+        precompressed `.br` or `.gz` twin when the client accepts that encoding \
+        (`Content-Encoding`, `Vary: accept-encoding`), with an `ETag`. Paths never leave the \
+        asset directory.",
+    params(("path" = String, Path, example = "app/main.js")),
+    responses(
+        (status = 200, description = "The file.", body = String, content_type = "*/*"),
+        (status = 304, description = "Not modified (`If-None-Match` matched the file's `ETag`)."),
+        (status = 404, description = "No such file in the asset directory.",
+            body = ProblemDocument, content_type = "application/problem+json"),
+    )
+)]
 pub fn asset_routes(dir: &Path) -> Router<AppState> {
     ASSET_DIRS.iter().fold(Router::new(), |router, asset| {
         router.nest_service(
@@ -81,7 +102,22 @@ pub fn asset_route(path: &str) -> Option<&'static str> {
         .map(|asset| asset.route)
 }
 
-/// `GET /`: the page, or instructions when it is not installed.
+/// The lab dashboard: the scene, the plan form and the result
+///
+/// The page of the asset directory (`--assets-dir`, `PANDA_PLANNER_ASSETS_DIR`), in the
+/// encoding the client accepts (`br`, `gzip` or none) with `Cache-Control: no-cache` and an
+/// `ETag`. When the assets are not installed, a short page naming the command that installs
+/// them (`bash scripts/dashboard-assets.sh`).
+#[utoipa::path(
+    get,
+    path = "/",
+    operation_id = "dashboard",
+    responses(
+        (status = 200, description = "The dashboard page, or the page saying how to install it.",
+            body = String, content_type = "text/html"),
+        (status = 304, description = "Not modified (`If-None-Match` matched the page's `ETag`)."),
+    )
+)]
 pub async fn index(State(state): State<AppState>, request: Request) -> Response {
     let index = state.assets_dir.join(INDEX_FILE);
     let installed = tokio::fs::metadata(&index)

@@ -1,7 +1,10 @@
 //! `POST /v1/plan`: validate on the async side (cheap), plan on the pool under the
 //! request's deadline, and cancel the plan if the client hangs up.
 
-use crate::api::{ApiError, ErrorKind, PlanJob, parse_plan_request, run_plan};
+use crate::api::error::Problem as ProblemDocument;
+use crate::api::{
+    ApiError, ErrorKind, PlanJob, PlanRequest, PlanResponse, parse_plan_request, run_plan,
+};
 use crate::core::planner::Termination;
 use crate::http::error::Problem;
 use crate::http::state::AppState;
@@ -52,6 +55,74 @@ fn body_error(rejection: BytesRejection) -> ApiError {
     }
 }
 
+/// Plan a path from start to goal
+///
+/// Runs the plan on the bounded planning pool under its deadline. Answers 200 whenever the
+/// planner ran, whatever its status. A client that disconnects cancels its plan.
+#[utoipa::path(
+    post,
+    path = "/v1/plan",
+    operation_id = "plan",
+    request_body(content = PlanRequest, content_type = "application/json", examples(
+        ("builtin" = (summary = "The map3 course pair", value = json!({
+            "map": "map3",
+            "start": [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707],
+            "goal": [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707]
+        }))),
+        ("boxes" = (summary = "Inline boxes, with parameters and a seed", value = json!({
+            "map": {"boxes": [[0.2, -0.1, 0.05, 0.6, 0.1, 0.45]]},
+            "start": [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707],
+            "goal": [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707],
+            "params": {"step_size": 0.02, "repulsive_gain": 0.001},
+            "seed": 7,
+            "timeout_ms": 2000
+        }))),
+        ("text" = (summary = "A course map file posted as text", value = json!({
+            "map": {"text": "# map3\nblock 0.2 -0.1 0.05 0.6 0.1 0.45\n"},
+            "start": [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707],
+            "goal": [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707]
+        }))),
+        ("fr3_floor" = (summary = "The map3 course pair for the FR3, above the course's floor", value = json!({
+            "map": "map3",
+            "start": [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707],
+            "goal": [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707],
+            "robot": "fr3",
+            "floor": true
+        }))),
+    )),
+    responses(
+        (status = 200, description = "The planner ran; `status` says how it ended.", body = PlanResponse,
+            headers(("x-request-id" = String, description = "The request id: the caller's `x-request-id` if it sent one, a new UUID otherwise."))),
+        (status = 400, description = "Malformed body: not JSON, wrong types, unknown or missing fields.",
+            body = ProblemDocument, content_type = "application/problem+json", example = json!({
+                "type": "/problems/malformed-body",
+                "title": "Malformed request body",
+                "status": 400,
+                "detail": "start[6]: invalid type: string \"x\", expected f64 at line 1 column 52"
+            })),
+        (status = 413, description = "The body is larger than the server's limit (1 MiB by default).",
+            body = ProblemDocument, content_type = "application/problem+json"),
+        (status = 415, description = "The body is not `application/json`.",
+            body = ProblemDocument, content_type = "application/problem+json", example = json!({
+                "type": "/problems/unsupported-media-type",
+                "title": "Unsupported media type",
+                "status": 415,
+                "detail": "content-type: expected application/json"
+            })),
+        (status = 422, description = "A value breaks a rule: joint count, joint limits of the robot profile, start or goal in collision with a box, in self-collision or below the floor, unknown map, malformed map text, box bounds, box count, parameter ranges, timeout, unknown robot profile, floor height. E.g. `goal is in self-collision: Franka's capsules of link1 and hand overlap by 0.1236 m (with the 0.03 m margin)`.",
+            body = ProblemDocument, content_type = "application/problem+json", example = json!({
+                "type": "/problems/invalid-value",
+                "title": "Invalid request value",
+                "status": 422,
+                "detail": "goal[5] = -1.57 is below joint 6's lower limit -0.0175"
+            })),
+        (status = 503, description = "Every worker is busy and the admission queue is full, or the service is shutting down.",
+            body = ProblemDocument, content_type = "application/problem+json",
+            headers(("Retry-After" = u32, description = "Seconds to wait before retrying."))),
+        (status = 500, description = "A plan failed inside the service: a bug, never an answer to bad input. The planning worker survives it.",
+            body = ProblemDocument, content_type = "application/problem+json"),
+    )
+)]
 pub async fn plan(
     State(state): State<AppState>,
     headers: HeaderMap,
