@@ -14,6 +14,7 @@ pub mod map;
 pub mod plan;
 pub mod response;
 pub mod robot;
+pub mod schema;
 pub mod status;
 pub mod trajectory;
 
