@@ -2,9 +2,11 @@
 
 use crate::api::RequestLimits;
 use crate::core::scene::Floor;
+use axum::http::HeaderValue;
 use clap::{Args, Parser, ValueEnum};
 use std::net::SocketAddr;
 use std::path::PathBuf;
+use std::str::FromStr;
 use std::time::Duration;
 
 /// Where `scripts/dashboard-assets.sh` installs the dashboard: `web/dist` of this crate, so
@@ -53,9 +55,11 @@ pub struct ServeConfig {
     #[arg(long, env = "PANDA_PLANNER_MAX_PATH_ROWS", default_value_t = 1000,
           value_parser = clap::value_parser!(u64).range(2..))]
     pub max_path_rows: u64,
-    /// Origins allowed by CORS, comma-separated; `*` allows any. Empty: no CORS headers.
-    #[arg(long, env = "PANDA_PLANNER_CORS_ORIGINS", value_delimiter = ',')]
-    pub cors_origins: Vec<String>,
+    /// Origins allowed by CORS, comma-separated, each `scheme://host[:port]` as a browser
+    /// sends it; `*` allows any. Empty: no CORS headers.
+    #[arg(long, env = "PANDA_PLANNER_CORS_ORIGINS", default_value = "", hide_default_value = true,
+          value_parser = CorsOrigins::from_str)]
+    pub cors_origins: CorsOrigins,
     /// Log line format.
     #[arg(long, env = "PANDA_PLANNER_LOG_FORMAT", value_enum, default_value_t = LogFormat::Text)]
     pub log_format: LogFormat,
@@ -84,6 +88,98 @@ fn floor_height(text: &str) -> Result<Floor, String> {
         .parse()
         .map_err(|e| format!("{text:?} is not a number of metres ({e})"))?;
     Floor::new(height).map_err(|e| e.to_string())
+}
+
+/// The `--cors-origins` list: comma-separated entries, blank ones (an empty variable, a
+/// trailing comma) naming nothing.
+///
+/// CORS compares origins byte for byte, so an entry no browser could send (a trailing slash,
+/// a path, upper case, a missing scheme) would silently allow nothing: it is refused at
+/// start instead, naming the entry and the rule.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct CorsOrigins(pub Vec<CorsOrigin>);
+
+impl FromStr for CorsOrigins {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        text.split(',')
+            .filter(|entry| !entry.trim().is_empty())
+            .map(CorsOrigin::from_str)
+            .collect::<Result<_, _>>()
+            .map(CorsOrigins)
+    }
+}
+
+/// One `--cors-origins` entry: any origin, or one origin exactly as a browser writes it in
+/// its `Origin` header.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum CorsOrigin {
+    /// `*`
+    Any,
+    /// `scheme://host[:port]`
+    Exact(HeaderValue),
+}
+
+impl FromStr for CorsOrigin {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        let origin = text.trim();
+        if origin == "*" {
+            return Ok(CorsOrigin::Any);
+        }
+        let refuse = |why: &str| {
+            format!(
+                "{origin:?} is not an origin ({why}): --cors-origins and PANDA_PLANNER_CORS_ORIGINS take scheme://host[:port] as a browser sends it, e.g. https://lab.example:8443, or * for any"
+            )
+        };
+        let (scheme, authority) = origin
+            .split_once("://")
+            .ok_or_else(|| refuse("no scheme://"))?;
+        let scheme_ok = scheme.starts_with(|c: char| c.is_ascii_lowercase())
+            && scheme
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || "+-.".contains(c));
+        if !scheme_ok {
+            return Err(refuse(
+                "the scheme must be lower-case letters, digits, +, - or .",
+            ));
+        }
+        if authority.contains(['/', '?', '#']) {
+            return Err(refuse(
+                "a path, query or fragment, which browsers never send",
+            ));
+        }
+        // An IPv6 host is bracketed; otherwise a port follows the last colon.
+        let (host, port) = match authority.strip_prefix('[') {
+            Some(bracketed) => match bracketed.split_once(']') {
+                Some((host, "")) => (host, None),
+                Some((host, rest)) => (host, Some(rest.strip_prefix(':').unwrap_or(rest))),
+                None => return Err(refuse("an unclosed [")),
+            },
+            None => match authority.rsplit_once(':') {
+                Some((host, port)) => (host, Some(port)),
+                None => (authority, None),
+            },
+        };
+        let host_ok = !host.is_empty()
+            && host
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || "-.:".contains(c));
+        if !host_ok {
+            return Err(refuse(
+                "the host must be lower-case letters, digits, - and . (an IPv6 address in [])",
+            ));
+        }
+        if port.is_some_and(|p| !p.bytes().all(|b| b.is_ascii_digit()) || p.parse::<u16>().is_err())
+        {
+            return Err(refuse("the port must be a number from 0 to 65535"));
+        }
+        HeaderValue::from_str(origin)
+            .map(CorsOrigin::Exact)
+            .map_err(|e| refuse(&e.to_string()))
+    }
 }
 
 #[derive(Parser)]
@@ -139,5 +235,52 @@ impl ServeConfig {
         config.addr = SocketAddr::from(([127, 0, 0, 1], 0));
         config.log = "warn".into();
         config
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn origins_as_browsers_send_them_are_kept_and_blank_entries_name_none() {
+        let parsed: CorsOrigins = " https://lab.example, http://[::1]:8080,,http://10.0.0.2:3000,"
+            .parse()
+            .unwrap();
+        let exact = |o: &'static str| CorsOrigin::Exact(HeaderValue::from_static(o));
+        assert_eq!(
+            parsed.0,
+            [
+                exact("https://lab.example"),
+                exact("http://[::1]:8080"),
+                exact("http://10.0.0.2:3000")
+            ]
+        );
+        assert_eq!("*".parse::<CorsOrigins>().unwrap().0, [CorsOrigin::Any]);
+        assert!("".parse::<CorsOrigins>().unwrap().0.is_empty());
+    }
+
+    #[test]
+    fn an_entry_no_browser_sends_is_refused_naming_it_and_the_rule() {
+        for (entry, rule) in [
+            ("lab.example", "no scheme://"),
+            ("https://lab.example/", "a path, query or fragment"),
+            ("https://Lab.example", "the host must be lower-case"),
+            ("HTTPS://lab.example", "the scheme must be lower-case"),
+            ("https://:8080", "the host must be"),
+            ("https://lab.example:99999", "the port must be a number"),
+            ("https://lab.example:80x", "the port must be a number"),
+            ("http://[::1", "an unclosed ["),
+            ("null", "no scheme://"),
+        ] {
+            let error = format!("https://ok.example,{entry}")
+                .parse::<CorsOrigins>()
+                .unwrap_err();
+            assert!(
+                error.starts_with(&format!("{entry:?} is not an origin ({rule}")),
+                "{entry}: {error}"
+            );
+            assert!(error.contains("PANDA_PLANNER_CORS_ORIGINS"), "{error}");
+        }
     }
 }

@@ -9,11 +9,12 @@
 use super::routes::{course_pairs, dashboard, health, maps, metrics, openapi, plan, robot};
 use super::state::AppState;
 use crate::api::{ApiError, ErrorKind};
+use crate::config::CorsOrigin;
 use crate::http::error::Problem;
 use crate::http::metrics::RequestLabels;
 use axum::Router;
 use axum::extract::{DefaultBodyLimit, MatchedPath, Request, State};
-use axum::http::{HeaderName, HeaderValue, Method};
+use axum::http::{HeaderName, Method};
 use axum::middleware::{self, Next};
 use axum::response::Response;
 use axum::routing::{get, post};
@@ -47,7 +48,7 @@ pub fn router(state: AppState) -> Router {
             state.clone(),
             record_request,
         ));
-    let cors = cors_layer(&state.cors_origins);
+    let cors = cors_layer(&state.cors_origins.0);
     routes.with_state(state).layer(
         ServiceBuilder::new()
             .layer(SetRequestIdLayer::new(REQUEST_ID, MakeRequestUuid))
@@ -70,14 +71,17 @@ fn request_span(request: &Request) -> tracing::Span {
     tracing::info_span!("request", method = %request.method(), uri = %request.uri(), request_id = %id)
 }
 
-fn cors_layer(origins: &[String]) -> Option<CorsLayer> {
+fn cors_layer(origins: &[CorsOrigin]) -> Option<CorsLayer> {
     if origins.is_empty() {
         return None;
     }
-    let allow = if origins.iter().any(|o| o == "*") {
+    let allow = if origins.contains(&CorsOrigin::Any) {
         AllowOrigin::from(Any)
     } else {
-        AllowOrigin::list(origins.iter().filter_map(|o| HeaderValue::from_str(o).ok()))
+        AllowOrigin::list(origins.iter().filter_map(|o| match o {
+            CorsOrigin::Exact(origin) => Some(origin.clone()),
+            CorsOrigin::Any => None,
+        }))
     };
     Some(
         CorsLayer::new()

@@ -4,7 +4,7 @@
 use super::metrics::Metrics;
 use super::pool::PlanPool;
 use crate::api::RequestLimits;
-use crate::config::ServeConfig;
+use crate::config::{CorsOrigins, ServeConfig};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -14,7 +14,7 @@ pub struct Shared {
     pub limits: RequestLimits,
     pub max_path_rows: usize,
     pub max_body_bytes: usize,
-    pub cors_origins: Vec<String>,
+    pub cors_origins: CorsOrigins,
     /// The dashboard's installed files.
     pub assets_dir: PathBuf,
     pub pool: PlanPool,

@@ -190,7 +190,7 @@ async fn request_ids_are_echoed_or_generated() {
 #[tokio::test(flavor = "multi_thread")]
 async fn cors_allows_configured_origins_only() {
     let mut config = panda_planner::config::ServeConfig::for_tests();
-    config.cors_origins = vec!["http://dashboard.lab".into()];
+    config.cors_origins = "http://dashboard.lab".parse().unwrap();
     let server = TestServer::with_config(config).await;
     let preflight = server
         .client
@@ -214,6 +214,42 @@ async fn cors_allows_configured_origins_only() {
         .unwrap();
     assert!(other.headers().get("access-control-allow-origin").is_none());
     server.stop().await;
+}
+
+#[test]
+fn an_origin_no_browser_sends_stops_the_start_naming_the_flag_and_the_value() {
+    let serve = || {
+        let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_panda-planner"));
+        command
+            .args(["serve", "--addr", "127.0.0.1:0"])
+            .env_remove("PANDA_PLANNER_CORS_ORIGINS");
+        command
+    };
+    let by_flag = serve()
+        .args([
+            "--cors-origins",
+            "http://dashboard.lab,https://lab.example/",
+        ])
+        .output()
+        .unwrap();
+    let by_variable = serve()
+        .env(
+            "PANDA_PLANNER_CORS_ORIGINS",
+            "http://dashboard.lab,https://lab.example/",
+        )
+        .output()
+        .unwrap();
+    for output in [by_flag, by_variable] {
+        assert!(!output.status.success(), "{output:?}");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        for named in [
+            "--cors-origins",
+            "PANDA_PLANNER_CORS_ORIGINS",
+            "\"https://lab.example/\" is not an origin",
+        ] {
+            assert!(stderr.contains(named), "{named}: {stderr}");
+        }
+    }
 }
 
 #[tokio::test(flavor = "multi_thread")]
