@@ -17,6 +17,7 @@ use crate::config::ServeConfig;
 use axum::serve::ListenerExt;
 use std::future::Future;
 use tokio::net::TcpListener;
+use tokio::signal::unix::{Signal, SignalKind, signal};
 
 /// Serves until `shutdown` resolves: then readiness turns 503 and plans are refused, the
 /// listener closes, in-flight requests finish, and the pool's threads are joined.
@@ -50,25 +51,39 @@ pub async fn serve(
     Ok(())
 }
 
-/// Resolves on SIGTERM or Ctrl-C.
-pub async fn shutdown_signal() {
-    let ctrl_c = async {
-        let _ = tokio::signal::ctrl_c().await;
-    };
-    #[cfg(unix)]
-    let terminate = async {
-        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
-            Ok(mut signal) => {
-                signal.recv().await;
-            }
-            Err(_) => std::future::pending::<()>().await,
-        }
-    };
-    #[cfg(not(unix))]
-    let terminate = std::future::pending::<()>();
-    tokio::select! {
-        () = ctrl_c => {},
-        () = terminate => {},
+/// The handlers of the signals that stop the service: SIGTERM (an orchestrator's or
+/// systemd's stop) and SIGINT (Ctrl-C).
+///
+/// They are installed before the service listens, and a failure to install one fails the
+/// start: a service that cannot see SIGTERM is killed outright at its grace period's end on
+/// every stop or rollout, dropping the plans in flight without an answer, and an operator
+/// would rather read that at start, when they are watching, than find it at the next
+/// deploy. Installing them first also means a signal sent once the address is logged is
+/// never met by the default action, which would kill the process instead.
+pub struct ShutdownSignals {
+    terminate: Signal,
+    interrupt: Signal,
+}
+
+impl ShutdownSignals {
+    /// Installs both handlers; must run inside the Tokio runtime.
+    pub fn install() -> Result<Self, String> {
+        let install = |kind: SignalKind, name: &str| {
+            signal(kind).map_err(|e| format!("cannot install the {name} handler: {e}"))
+        };
+        Ok(ShutdownSignals {
+            terminate: install(SignalKind::terminate(), "SIGTERM")?,
+            interrupt: install(SignalKind::interrupt(), "SIGINT (Ctrl-C)")?,
+        })
+    }
+
+    /// Resolves when either signal arrives, logging which.
+    pub async fn received(mut self) {
+        let name = tokio::select! {
+            _ = self.terminate.recv() => "SIGTERM",
+            _ = self.interrupt.recv() => "SIGINT",
+        };
+        tracing::info!(signal = name, "{name} received");
     }
 }
 
@@ -82,6 +97,7 @@ pub fn serve_blocking(config: ServeConfig) -> Result<(), String> {
         .build()
         .map_err(|e| format!("cannot start the async runtime: {e}"))?;
     runtime.block_on(async {
+        let signals = ShutdownSignals::install()?;
         let listener = TcpListener::bind(config.addr)
             .await
             .map_err(|e| format!("cannot listen on {}: {e}", config.addr))?;
@@ -93,7 +109,7 @@ pub fn serve_blocking(config: ServeConfig) -> Result<(), String> {
             async_threads,
             "listening on {addr}"
         );
-        serve(listener, state, shutdown_signal())
+        serve(listener, state, signals.received())
             .await
             .map_err(|e| e.to_string())
     })

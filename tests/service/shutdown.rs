@@ -1,12 +1,24 @@
-//! The real binary: SIGTERM finishes the plan in flight, refuses new work, exits 0.
+//! The real binary: SIGTERM (a service stop) and SIGINT (Ctrl-C) each finish the plan in
+//! flight, refuse new work and exit 0.
 
 use crate::process::ServeProcess;
-use crate::util::endless_request;
+use crate::util::{endless_request, readyz_until, until_busy};
 use std::process::Command;
 use std::time::Duration;
 
 #[tokio::test(flavor = "multi_thread")]
 async fn sigterm_finishes_plans_in_flight_and_exits_cleanly() {
+    stop_mid_plan("TERM").await;
+}
+
+#[tokio::test(flavor = "multi_thread")]
+async fn ctrl_c_finishes_plans_in_flight_and_exits_cleanly() {
+    stop_mid_plan("INT").await;
+}
+
+/// Sends `signal` while a plan runs, then checks that new work is refused, the plan is
+/// answered, and the process exits 0 saying so.
+async fn stop_mid_plan(signal: &str) {
     let server = ServeProcess::start(&[]);
     let addr = server.addr.clone();
     let client = reqwest::Client::new();
@@ -16,13 +28,19 @@ async fn sigterm_finishes_plans_in_flight_and_exits_cleanly() {
         let url = url.clone();
         async move { client.post(url).json(&endless_request(1500)).send().await }
     });
-    tokio::time::sleep(Duration::from_millis(300)).await;
+    until_busy(&addr, 1).await;
     let killed = Command::new("kill")
-        .args(["-TERM", &server.child.id().to_string()])
+        .args([&format!("-{signal}"), &server.child.id().to_string()])
         .status()
         .unwrap();
     assert!(killed.success());
-    tokio::time::sleep(Duration::from_millis(200)).await;
+    // Shutdown has begun once readiness is withdrawn or the listener is closed.
+    let refusing = readyz_until(&addr, Duration::from_secs(2), |status, _| {
+        status != Some(200)
+    });
+    if let Err((status, body)) = refusing.await {
+        panic!("{signal}: still ready 2 s after the signal: {status:?} {body}");
+    }
     let late = reqwest::Client::new()
         .post(&url)
         .json(&endless_request(100))
@@ -42,4 +60,5 @@ async fn sigterm_finishes_plans_in_flight_and_exits_cleanly() {
     let (status, logs) = server.wait();
     assert!(status.success(), "exit status {status}");
     assert!(logs.contains("shutting down"), "{logs}");
+    assert!(logs.contains(&format!("SIG{signal} received")), "{logs}");
 }

@@ -4,6 +4,7 @@ use panda_planner::config::ServeConfig;
 use panda_planner::http::{AppState, serve};
 use serde_json::{Value, json};
 use std::net::SocketAddr;
+use std::time::{Duration, Instant};
 use tokio::net::TcpListener;
 use tokio::sync::oneshot;
 use tokio::task::JoinHandle;
@@ -82,6 +83,46 @@ impl TestServer {
                 .expect("server task")
                 .expect("server stopped cleanly");
         }
+    }
+}
+
+/// Polls `GET /readyz` of the service at `addr` every 5 ms until `done` holds of its status
+/// and body (`None` and a null body once the service no longer answers), for at most
+/// `limit`: the body that satisfied `done`, or the last status and body seen.
+pub async fn readyz_until(
+    addr: &str,
+    limit: Duration,
+    done: impl Fn(Option<u16>, &Value) -> bool,
+) -> Result<Value, (Option<u16>, Value)> {
+    let client = reqwest::Client::new();
+    let started = Instant::now();
+    loop {
+        let (status, body) = match client.get(format!("http://{addr}/readyz")).send().await {
+            Ok(response) => (
+                Some(response.status().as_u16()),
+                response.json().await.unwrap_or(Value::Null),
+            ),
+            Err(_) => (None, Value::Null),
+        };
+        if done(status, &body) {
+            return Ok(body);
+        }
+        if started.elapsed() > limit {
+            return Err((status, body));
+        }
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    }
+}
+
+/// Waits until the pool of the service at `addr` runs `busy` plans, failing the test after
+/// 2 s.
+pub async fn until_busy(addr: &str, busy: u64) {
+    if let Err((status, body)) = readyz_until(addr, Duration::from_secs(2), |_, ready| {
+        ready["busy"] == busy
+    })
+    .await
+    {
+        panic!("the pool never ran {busy} plans: /readyz {status:?} {body}");
     }
 }
 
