@@ -258,14 +258,42 @@ fn a_deadline_stops_the_planner_with_its_partial_path() {
     assert_eq!(outcome.path[0], problem.start);
 }
 
+/// How long the thread whose `/proc` directory is `thread` has run on a CPU (the first
+/// field of Linux's schedstat).
+fn cpu_time(thread: &std::path::Path) -> Duration {
+    let schedstat =
+        std::fs::read_to_string(thread.join("schedstat")).expect("the thread's schedstat");
+    Duration::from_nanos(
+        schedstat
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap(),
+    )
+}
+
 #[test]
 fn a_cancel_flag_stops_the_planner_from_another_thread() {
     let (problem, planner) = endless();
     let flag = Arc::new(AtomicBool::new(false));
+    // The flag goes up once this thread, which plans, has run 20 ms on a CPU since here:
+    // setting up the run takes microseconds, so by then the planner is iterating, however
+    // the host schedules it.
+    let planning =
+        std::path::Path::new("/proc").join(std::fs::read_link("/proc/thread-self").unwrap());
+    let before = cpu_time(&planning);
     let raiser = {
         let flag = Arc::clone(&flag);
         std::thread::spawn(move || {
-            std::thread::sleep(Duration::from_millis(50));
+            let deadline = Instant::now() + Duration::from_secs(10);
+            while cpu_time(&planning) - before < Duration::from_millis(20) {
+                assert!(
+                    Instant::now() < deadline,
+                    "the planner did not run for 10 s"
+                );
+                std::thread::sleep(Duration::from_millis(1));
+            }
             flag.store(true, Ordering::Relaxed);
         })
     };

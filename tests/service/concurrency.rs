@@ -1,6 +1,6 @@
 //! Deadlines, overload, disconnects and concurrency beyond the pool, over real sockets.
 
-use crate::util::{TestServer, endless_request, map3_request};
+use crate::util::{TestServer, endless_request, map3_request, readyz_until};
 use panda_planner::config::ServeConfig;
 use serde_json::Value;
 use std::time::{Duration, Instant};
@@ -14,15 +14,11 @@ fn config(workers: u16, queue_per_worker: u16) -> ServeConfig {
 
 /// Waits until the pool has nothing running or queued, or gives up after `limit`.
 async fn pool_drains(server: &TestServer, limit: Duration) -> bool {
-    let started = Instant::now();
-    while started.elapsed() < limit {
-        let ready: Value = server.get("/readyz").await.json().await.unwrap();
-        if ready["busy"] == 0 && ready["queued"] == 0 {
-            return true;
-        }
-        tokio::time::sleep(Duration::from_millis(10)).await;
-    }
-    false
+    readyz_until(&server.addr.to_string(), limit, |_, ready| {
+        ready["busy"] == 0 && ready["queued"] == 0
+    })
+    .await
+    .is_ok()
 }
 
 #[tokio::test(flavor = "multi_thread")]
@@ -64,17 +60,14 @@ async fn beyond_the_queue_the_answer_is_an_immediate_503_with_retry_after() {
                 .unwrap()
         }));
     }
-    let started = Instant::now();
-    loop {
-        let ready: Value = server.get("/readyz").await.json().await.unwrap();
-        if ready["busy"] == 1 && ready["queued"] == 1 {
-            break;
-        }
-        assert!(
-            started.elapsed() < Duration::from_secs(2),
-            "the two plans were not admitted: {ready}"
-        );
-        tokio::time::sleep(Duration::from_millis(5)).await;
+    let admitted = readyz_until(
+        &server.addr.to_string(),
+        Duration::from_secs(2),
+        |_, ready| ready["busy"] == 1 && ready["queued"] == 1,
+    )
+    .await;
+    if let Err((_, ready)) = admitted {
+        panic!("the two plans were not admitted: {ready}");
     }
     let asked = Instant::now();
     let refused = server.post_plan(&map3_request()).await;

@@ -280,7 +280,7 @@ async fn bad_requests_do_not_disturb_a_plan_running_beside_them() {
                 .unwrap()
         })
     };
-    tokio::time::sleep(std::time::Duration::from_millis(100)).await;
+    crate::util::until_busy(&server.addr.to_string(), 1).await;
     for (request, status, _) in bad_requests() {
         assert_eq!(server.post_plan(&request).await.status(), status);
     }
