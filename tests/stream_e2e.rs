@@ -382,6 +382,9 @@ fn stop_mid_motion(signal: &str) {
     let mut line = String::new();
     stderr.read_line(&mut line).unwrap();
     assert!(line.starts_with("panda-stream: streaming"), "{line}");
+    // panda-stream reports no progress while it streams, and the simulator sends one command
+    // per millisecond of wall time: 0.8 s after streaming begins the arm is under way,
+    // which the checks below confirm from the commands it sent.
     std::thread::sleep(std::time::Duration::from_millis(800));
     // The shell's own `kill`, so the test needs no procps.
     let killed = Command::new("sh")
@@ -410,6 +413,10 @@ fn stop_mid_motion(signal: &str) {
     assert!(
         (last - JointVector::from(GOAL)).norm() > 0.1,
         "{signal}: the arm went on to the goal"
+    );
+    assert!(
+        (last - JointVector::from(START)).norm() > 0.05,
+        "{signal}: the signal came before the arm was under way"
     );
     assert!(
         sent.iter()
