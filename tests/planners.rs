@@ -20,7 +20,7 @@ use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
-/// The course pairs these tests plan (`MEAM520-LAB4-NOTES.md` §5): the two official demo
+/// The course pairs these tests plan (the MEAM 520 Lab 4 demo scripts): the two official demo
 /// pairs (map1, map2) and the Fall 2023 student pairs for map3 and map4 (orlando21lara
 /// `rrt_demo.py`), which are inside the joint limits and collision-free at both ends with
 /// both link models (checked by the first test).

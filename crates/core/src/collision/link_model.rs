@@ -7,7 +7,7 @@
 //! margin. A link's clearance from a box is the segment's distance minus that radius.
 //!
 //! - [`LinkShape::Segments`] is the MEAM 520 course checker: radius 0 everywhere, touching a
-//!   face, edge or corner counts as contact (`MEAM520-LAB4-NOTES.md` §4). The `apf` planner
+//!   face, edge or corner counts as contact (the course's `detectCollision`). The `apf` planner
 //!   reproduces the report with it (and no margin).
 //! - [`LinkShape::Capsules`] sizes each course segment from Franka's own collision capsules,
 //!   the `collision_capsule` elements of `franka_description` (frankaemika/franka_ros,

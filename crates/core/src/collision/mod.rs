@@ -1,4 +1,5 @@
-//! Collision and clearance queries between the arm and the boxes, built on parry3d.
+//! Collision and clearance queries of the arm against the boxes, itself and the floor, built
+//! on parry3d.
 //!
 //! Shapes (the parry form of each box, [`Obstacles`]; Franka's self-collision capsules,
 //! [`self_capsules`]) are kept apart from the queries, which live in pair-named files:

@@ -1,9 +1,9 @@
 //! The Panda's constants: the course's standard-DH table, joint-centre offsets, the two
 //! virtual hand points, the link segments checked for collision, and Franka's joint limits.
 //!
-//! Sources: `MEAM520-LAB4-NOTES.md` §2b (geometry), §2d (virtual hand points),
-//! `PANDA-LIMITS.md` (Franka FCI joint-space limits) and Franka's FR3 limits (see
-//! [`RobotProfile::fr3`]).
+//! Sources: the MEAM 520 Lab 4 course's standard-DH geometry and its expanded forward
+//! kinematics' virtual hand points, the joint-space limits of Franka's FCI documentation for
+//! the Panda, and Franka's FR3 limits (see [`RobotProfile::fr3`]).
 
 use nalgebra::{SVector, Vector3};
 
@@ -211,7 +211,7 @@ impl RobotProfile {
     /// The names of every profile, the default first.
     pub const NAMES: [&'static str; 2] = ["panda", "fr3"];
 
-    /// The Franka Emika Panda with the FCI joint-space limits (`PANDA-LIMITS.md`).
+    /// The Franka Emika Panda with the joint-space limits of Franka's FCI documentation.
     pub fn panda() -> Self {
         RobotProfile {
             name: "panda",
