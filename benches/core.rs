@@ -1,26 +1,38 @@
-//! `cargo bench --bench core`: the planning core's speed, printed as a table with ratios.
+//! `cargo bench --bench core`: the planning core's speed beside a numpy baseline measured in
+//! the same run, printed as a table with ratios.
 //!
 //! - one potential-field iteration (forward kinematics of 10 points, Jacobian-transpose
 //!   torques, attractive and repulsive forces, the motion's collision check) on map1 and on
-//!   a seeded 10-box scene, against the 2 µs target and the ~1000 µs a numpy version
-//!   of the same loop takes on this machine;
-//! - the whole map3 course-pair plan with the default parameters, against the 1.54 s the
-//!   lab report measured on map3 (target: at least 500× faster).
+//!   a seeded 10-box scene, against the 2 µs target;
+//! - the whole map3 course-pair plan with the default parameters.
+//!
+//! The baseline is `benches/apf_numpy.py`: the same iteration and plan in numpy, on the same
+//! problems and parameters (sent on its stdin), timed the same way; its module doc says where
+//! it does less work than the Rust core. It needs `python3` with numpy (`python3 -m pip
+//! install numpy`); without them the Rust figures print alone and the ratios are skipped,
+//! saying why. The lab report's own 1.54 s on map3 is quoted as the report's figure, not
+//! divided by: it planned another pair on another machine.
 //!
 //! Each figure is the median over 31 batches; a batch repeats the measured call enough
 //! times to last about 10 ms.
 
 use panda_planner::core::collision::LinkModel;
-use panda_planner::core::planner::apf::{ApfParams, ApfPlanner, gradient_step};
+use panda_planner::core::planner::apf::{ApfParams, ApfPlanner, Gain, gradient_step};
 use panda_planner::core::planner::{PlanningProblem, Termination, ValidityChecker};
-use panda_planner::core::robot::{JointVector, RobotProfile, forward_kinematics};
+use panda_planner::core::robot::{
+    CONTROL_POINT_COUNT, JointVector, RobotProfile, forward_kinematics,
+};
 use panda_planner::core::scene::{BoxObstacle, Scene, course_pair};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use serde_json::{Value, json};
 use std::hint::black_box;
+use std::io::Write;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 const BATCHES: usize = 31;
+const NUMPY_BASELINE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/apf_numpy.py");
 
 /// Median seconds per call of `f`.
 fn median_seconds(mut f: impl FnMut()) -> f64 {
@@ -112,6 +124,53 @@ fn iteration_seconds(problem: &PlanningProblem) -> f64 {
     })
 }
 
+/// A problem as the numpy baseline reads it.
+fn problem_json(name: &str, problem: &PlanningProblem) -> Value {
+    assert!(
+        problem.scene.floor.is_none(),
+        "the numpy baseline has no floor"
+    );
+    let boxes: Vec<[f64; 6]> = problem.scene.boxes.iter().map(|b| b.bounds()).collect();
+    json!({
+        "name": name,
+        "boxes": boxes,
+        "start": problem.start.as_slice(),
+        "goal": problem.goal.as_slice(),
+    })
+}
+
+/// Runs `benches/apf_numpy.py` on `job`: its JSON answer, or why there is none.
+fn numpy_baseline(job: &Value) -> Result<Value, String> {
+    let mut child = Command::new("python3")
+        .arg(NUMPY_BASELINE)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("cannot run python3 ({e})"))?;
+    child
+        .stdin
+        .take()
+        .expect("piped stdin")
+        .write_all(job.to_string().as_bytes())
+        .map_err(|e| format!("cannot send the problems to {NUMPY_BASELINE} ({e})"))?;
+    let output = child
+        .wait_with_output()
+        .map_err(|e| format!("{NUMPY_BASELINE} did not finish ({e})"))?;
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    if stderr.contains("No module named 'numpy'") {
+        return Err("numpy is not installed: `python3 -m pip install numpy`".into());
+    }
+    if !output.status.success() {
+        return Err(format!(
+            "{NUMPY_BASELINE} failed ({}): {stderr}",
+            output.status
+        ));
+    }
+    serde_json::from_slice(&output.stdout)
+        .map_err(|e| format!("{NUMPY_BASELINE} printed no JSON answer ({e})"))
+}
+
 fn main() {
     if !std::env::args().any(|a| a == "--bench") {
         println!(
@@ -123,7 +182,8 @@ fn main() {
     let map1 = course("map1-demo");
     let ten = ten_box_problem();
     let map3 = course("map3-demo");
-    let planner = ApfPlanner::new(ApfParams::default()).unwrap();
+    let params = ApfParams::default();
+    let planner = ApfPlanner::new(params).unwrap();
     let outcome = planner.solve(&map3, 0, &Termination::unbounded());
 
     let iteration_map1 = iteration_seconds(&map1);
@@ -132,24 +192,74 @@ fn main() {
         black_box(planner.solve(black_box(&map3), 0, &Termination::unbounded()));
     });
 
+    let limits = &map3.robot.limits;
+    let per_point =
+        |gain: &Gain| -> Vec<f64> { (0..CONTROL_POINT_COUNT).map(|i| gain.at(i)).collect() };
+    let job = json!({
+        "params": {
+            "step_size": params.step_size,
+            "attractive_gain": per_point(&params.attractive_gain),
+            "repulsive_gain": per_point(&params.repulsive_gain),
+            "influence_distance": params.influence_distance,
+            "conic_threshold": params.conic_threshold,
+            "tolerance": params.tolerance,
+            "max_iterations": params.max_iterations,
+            "minimum_progress": params.minimum_progress,
+            "walk_size": params.walk_size,
+            "max_random_walks": params.max_random_walks,
+        },
+        "limits": { "lower": limits.lower, "upper": limits.upper },
+        "iterations": [problem_json("map1", &map1), problem_json("ten", &ten)],
+        "plan": problem_json("map3", &map3),
+    });
+    let baseline = numpy_baseline(&job);
+
     let us = |s: f64| s * 1e6;
-    println!("| measurement | median | target | ratio |");
-    println!("|---|---|---|---|");
+    let ms = |s: f64| s * 1e3;
+    // The baseline's figure for one row, and Rust's speed-up over it.
+    let against = |numpy: Option<f64>, rust: f64, unit: fn(f64) -> f64, suffix: &str| match numpy {
+        Some(numpy) => format!("{:.3} {suffix} | {:.0}× faster", unit(numpy), numpy / rust),
+        None => "— | —".to_string(),
+    };
+    let numpy = baseline.as_ref().ok();
+    let numpy_iteration = |name: &str| numpy.and_then(|b| b["iterations"][name].as_f64());
+    println!("| measurement | median | numpy, same run | ratio | target |");
+    println!("|---|---|---|---|---|");
     println!(
-        "| one APF iteration, map1 (1 box) | {:.3} µs | ≤ 2 µs | {:.0}× faster than numpy's ~1000 µs |",
+        "| one APF iteration, map1 (1 box) | {:.3} µs | {} | ≤ 2 µs |",
         us(iteration_map1),
-        1000.0 / us(iteration_map1)
+        against(numpy_iteration("map1"), iteration_map1, us, "µs")
     );
     println!(
-        "| one APF iteration, 10 boxes | {:.3} µs | — | {:.2}× map1 |",
+        "| one APF iteration, 10 boxes ({:.2}× map1) | {:.3} µs | {} | — |",
+        iteration_ten / iteration_map1,
         us(iteration_ten),
-        iteration_ten / iteration_map1
+        against(numpy_iteration("ten"), iteration_ten, us, "µs")
     );
     println!(
-        "| whole map3 course plan, defaults ({}, {} iterations) | {:.3} ms | ≥ 500× faster than 1.54 s | {:.0}× faster |",
+        "| whole map3 course plan, defaults ({}, {} iterations, {} random walks) | {:.3} ms | {} | ≤ 3.08 ms (500× under the report's 1.54 s) |",
         outcome.status.as_str(),
         outcome.diagnostics.iterations,
-        plan_map3 * 1e3,
-        1.54 / plan_map3
+        outcome.diagnostics.random_walks,
+        ms(plan_map3),
+        against(
+            numpy.and_then(|b| b["plan"]["seconds"].as_f64()),
+            plan_map3,
+            ms,
+            "ms"
+        )
+    );
+    match &baseline {
+        Ok(b) => println!(
+            "\nnumpy {}: its map3 plan ended {} after {} iterations and {} random walks.",
+            b["numpy"].as_str().unwrap_or("?"),
+            b["plan"]["status"].as_str().unwrap_or("?"),
+            b["plan"]["iterations"],
+            b["plan"]["random_walks"]
+        ),
+        Err(why) => println!("\nnumpy baseline skipped: {why}"),
+    }
+    println!(
+        "The lab report says its map3 plan took 1.54 s (its own start and goal, its machine, its Python): quoted, not a measured ratio."
     );
 }
