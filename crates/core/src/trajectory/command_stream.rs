@@ -1,5 +1,5 @@
 //! The rules a 1 kHz joint position command stream must obey, as the robot checks them
-//! (`PANDA-LIMITS.md`): every command within the joint ranges, and the robot's own
+//! (Franka's FCI documentation of the joint-space limits): every command within the joint ranges, and the robot's own
 //! estimates of velocity, acceleration and jerk within their limits.
 //!
 //! # Behaviour
