@@ -14,8 +14,9 @@ cargo clippy --all-targets -- -D warnings
 # The real-robot backend of panda-stream is a feature: keep it building and lint-clean.
 cargo clippy --features franka --all-targets -- -D warnings
 cargo test --all-targets
-# The franka backend's own end-to-end test (a robot address that does not answer).
-cargo test --features franka --test stream_e2e franka
+# The franka backend's own end-to-end test (a robot address that does not answer), with
+# panda-stream built with the feature.
+cargo test -p panda-planner-client --features franka --test franka_backend
 bash scripts/contract-test.sh 100
 # The dashboard in a real browser against the release binary the contract test built.
 bash scripts/dashboard-test.sh
