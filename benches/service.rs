@@ -1,6 +1,6 @@
 //! `cargo bench --bench service`: the HTTP service against the same plan in-process.
 //!
-//! The map3 course pair is planned (path, trajectory and diagnostics: `run_plan`, then the
+//! The map3 course pair is planned (path, trajectory and diagnostics: the pipeline and its response, then the
 //! JSON body) in-process, and through the real `panda-planner serve` process on a loopback
 //! port, driven by `wrk` (installed by `scripts/setup.sh`) with 1, 2 and 16 connections,
 //! against one and against two planning workers. `wrk` is a separate process that takes a

@@ -6,7 +6,9 @@ use panda_planner_core::trajectory::CONTROL_PERIOD;
 use panda_planner_core::trajectory::final_check::{AtSample, FinalCheck, Violation};
 use serde::Serialize;
 use std::time::Duration;
-use utoipa::ToSchema;
+use utoipa::openapi::RefOr;
+use utoipa::openapi::schema::{ObjectBuilder, Schema, Type};
+use utoipa::{PartialSchema, ToSchema};
 
 /// A clearance and the 1 ms sample where it was smallest. Its schema is `Clearance`'s
 /// without `path_index`, plus `sample` and `t` ([`crate::schema`]).
@@ -147,3 +149,36 @@ impl FinalCheckReport {
         }
     }
 }
+
+/// [`SampleClearance`] flattens a [`ClearanceReport`] that never has a `path_index`. The
+/// derive would compose it as `allOf` with `Clearance`, which together with both sides'
+/// `additionalProperties: false` would accept nothing; so this is `Clearance`'s object
+/// without `path_index`, plus the sample.
+impl PartialSchema for SampleClearance {
+    fn schema() -> RefOr<Schema> {
+        let RefOr::T(Schema::Object(mut object)) = ClearanceReport::schema() else {
+            unreachable!("Clearance is an object schema")
+        };
+        object.properties.shift_remove("path_index");
+        object.required.retain(|name| name != "path_index");
+        let at = |schema_type, description| {
+            ObjectBuilder::new()
+                .schema_type(schema_type)
+                .minimum(Some(0))
+                .description(Some(description))
+                .build()
+        };
+        object.properties.insert(
+            "sample".into(),
+            at(Type::Integer, "Index of the 1 ms sample.").into(),
+        );
+        object
+            .properties
+            .insert("t".into(), at(Type::Number, "The sample's time, s.").into());
+        object.required.extend(["sample".into(), "t".into()]);
+        object.description = Some("A clearance and the 1 ms sample where it was smallest.".into());
+        Schema::Object(object).into()
+    }
+}
+
+impl ToSchema for SampleClearance {}

@@ -3,8 +3,11 @@
 //! to ask for a plan; an absent optional field stays absent.
 
 use super::map::MapSpec;
+use panda_planner_core::robot::CONTROL_POINT_COUNT;
 use serde::{Deserialize, Serialize};
-use utoipa::ToSchema;
+use utoipa::openapi::RefOr;
+use utoipa::openapi::schema::{Array, ArrayBuilder, ObjectBuilder, OneOfBuilder, Schema, Type};
+use utoipa::{PartialSchema, ToSchema};
 
 /// A plan request as it arrives.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize, ToSchema)]
@@ -198,6 +201,30 @@ pub struct ParamsRequest {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_random_walks: Option<u32>,
 }
+
+/// A field strength ([`GainValue`]): one number ≥ 0 for every control point, or one per
+/// control point in the order of `GET /v1/robot` `control_points`.
+impl PartialSchema for GainValue {
+    fn schema() -> RefOr<Schema> {
+        let non_negative = || {
+            ObjectBuilder::new()
+                .schema_type(Type::Number)
+                .minimum(Some(0.0))
+                .build()
+        };
+        let per_point: Array = ArrayBuilder::new()
+            .items(non_negative())
+            .min_items(Some(CONTROL_POINT_COUNT))
+            .max_items(Some(CONTROL_POINT_COUNT))
+            .build();
+        OneOfBuilder::new()
+            .item(non_negative())
+            .item(per_point)
+            .into()
+    }
+}
+
+impl ToSchema for GainValue {}
 
 #[cfg(test)]
 mod tests {

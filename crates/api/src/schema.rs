@@ -1,20 +1,16 @@
 //! Schemas the derive cannot express, for fields of the wire types to name with
 //! `#[schema(value_type = ...)]`: the lengths of fixed-size arrays (utoipa drops `N` of
-//! `[T; N]`), the per-joint ranges of a configuration, and a gain that is one number or one
-//! per control point. Each is built from the core's constants, so the document follows the
-//! code; none of these types is ever constructed.
+//! `[T; N]`), the per-joint ranges of a configuration, and the lists of names. Each is built
+//! from the core's constants, so the document follows the code; none of these types is
+//! ever constructed. The wire types whose whole schema is written by hand keep it beside
+//! them (`GainValue` in `plan`, `SampleClearance` in `final_check`).
 
-use super::clearance::ClearanceReport;
-use super::final_check::SampleClearance;
-use super::plan::GainValue;
 use panda_planner_core::collision::LinkShape;
 use panda_planner_core::planner::PlannerChoice;
-use panda_planner_core::robot::{CONTROL_POINT_COUNT, DOF, RobotProfile};
+use panda_planner_core::robot::{DOF, RobotProfile};
 use panda_planner_core::trajectory::CONTROL_PERIOD;
 use utoipa::openapi::RefOr;
-use utoipa::openapi::schema::{
-    Array, ArrayBuilder, ArrayItems, Object, ObjectBuilder, OneOfBuilder, Schema, Type,
-};
+use utoipa::openapi::schema::{ArrayBuilder, ArrayItems, Object, ObjectBuilder, Schema, Type};
 use utoipa::{PartialSchema, ToSchema};
 
 fn numbers(count: usize) -> ArrayBuilder {
@@ -89,30 +85,6 @@ impl PartialSchema for JointConfiguration {
 }
 
 impl ToSchema for JointConfiguration {}
-
-/// A field strength ([`GainValue`]): one number ≥ 0 for every control point, or one per
-/// control point in the order of `GET /v1/robot` `control_points`.
-impl PartialSchema for GainValue {
-    fn schema() -> RefOr<Schema> {
-        let non_negative = || {
-            ObjectBuilder::new()
-                .schema_type(Type::Number)
-                .minimum(Some(0.0))
-                .build()
-        };
-        let per_point: Array = ArrayBuilder::new()
-            .items(non_negative())
-            .min_items(Some(CONTROL_POINT_COUNT))
-            .max_items(Some(CONTROL_POINT_COUNT))
-            .build();
-        OneOfBuilder::new()
-            .item(non_negative())
-            .item(per_point)
-            .into()
-    }
-}
-
-impl ToSchema for GainValue {}
 
 /// A string that is one of `values`.
 fn one_of_strings(values: impl IntoIterator<Item = &'static str>) -> RefOr<Schema> {
@@ -214,36 +186,3 @@ impl ToSchema for NonNegative {}
 pub fn control_period() -> Object {
     constant(CONTROL_PERIOD)
 }
-
-/// [`SampleClearance`] flattens a [`ClearanceReport`] that never has a `path_index`. The
-/// derive would compose it as `allOf` with `Clearance`, which together with both sides'
-/// `additionalProperties: false` would accept nothing; so this is `Clearance`'s object
-/// without `path_index`, plus the sample.
-impl PartialSchema for SampleClearance {
-    fn schema() -> RefOr<Schema> {
-        let RefOr::T(Schema::Object(mut object)) = ClearanceReport::schema() else {
-            unreachable!("Clearance is an object schema")
-        };
-        object.properties.shift_remove("path_index");
-        object.required.retain(|name| name != "path_index");
-        let at = |schema_type, description| {
-            ObjectBuilder::new()
-                .schema_type(schema_type)
-                .minimum(Some(0))
-                .description(Some(description))
-                .build()
-        };
-        object.properties.insert(
-            "sample".into(),
-            at(Type::Integer, "Index of the 1 ms sample.").into(),
-        );
-        object
-            .properties
-            .insert("t".into(), at(Type::Number, "The sample's time, s.").into());
-        object.required.extend(["sample".into(), "t".into()]);
-        object.description = Some("A clearance and the 1 ms sample where it was smallest.".into());
-        Schema::Object(object).into()
-    }
-}
-
-impl ToSchema for SampleClearance {}
