@@ -156,9 +156,13 @@ def test_dashboard_panels_query_the_chosen_prometheus(dashboard):
 def test_dockerignore_keeps_what_the_build_copies():
     ignore = (ROOT / ".dockerignore").read_text().split()
     copied = re.findall(r"^COPY (?!--from)(.+) \S+$", (ROOT / "Dockerfile").read_text(), re.M)
+    kept = {i[1:].rstrip("/") for i in ignore if i.startswith("!")}
     for sources in copied:
         for source in sources.split():
-            assert f"!{source.rstrip('/')}" in [i.rstrip("/") for i in ignore], source
+            # kept when the path itself or a folder holding it is re-included
+            parts = source.rstrip("/").split("/")
+            prefixes = {"/".join(parts[: n + 1]) for n in range(len(parts))}
+            assert prefixes & kept, source
 
 
 def test_the_image_build_copies_every_file_the_crate_compiles_in():
