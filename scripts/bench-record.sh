@@ -24,7 +24,7 @@ set -e
 load_after="$(cut -d' ' -f1-3 /proc/loadavg)"
 commit="$(git rev-parse --short HEAD)"
 dirty=""
-git diff --quiet HEAD -- . ':!docs/benchmarks' || dirty=" (with uncommitted changes)"
+git diff --quiet HEAD -- . ':!docs' || dirty=" (with uncommitted changes outside docs/)"
 {
   echo "# Benchmark record: $topic"
   echo
@@ -34,7 +34,7 @@ git diff --quiet HEAD -- . ':!docs/benchmarks' || dirty=" (with uncommitted chan
   echo "- **Exit status**: $status"
   echo "- **Machine**: $(nproc) CPUs, $(sed -n 's/^model name[[:space:]]*: //p' /proc/cpuinfo | head -n 1)," \
     "$(awk '/MemTotal/ {printf "%.0f GiB", $2 / 1048576}' /proc/meminfo), $(uname -sr)," \
-    "$(rustc --version)"
+    "$(rustc --version); $(grep -q hypervisor /proc/cpuinfo && echo 'a virtual machine (the CPU reports a hypervisor)' || echo 'no hypervisor reported')"
   echo "- **Load average** (1, 5, 15 min) before: $load_before; after: $load_after"
   echo
   echo "## Raw output"
