@@ -18,6 +18,7 @@
 
 pub mod arm_arm;
 pub mod arm_boxes;
+pub mod arm_meshes;
 pub mod broad_phase;
 pub mod link_box;
 pub mod link_floor;
@@ -26,6 +27,7 @@ pub mod point_box;
 pub mod segment_box;
 pub mod segment_segment;
 pub mod self_capsules;
+pub mod stl;
 
 pub use arm_arm::{
     SelfClearance, SelfClearances, link_pair_clearance_in, self_clearance, self_clearance_in,
