@@ -1,14 +1,20 @@
 #!/usr/bin/env python3
-"""Fits capsules around the Panda's collision meshes, link by link, and prints them as the
-Rust table of `crates/core/src/collision/mesh_capsules.rs`.
+"""Fits capsules around the Panda's collision meshes, link by link, on given axis lines,
+and prints them in the form a Rust table of capsules in Franka's link frames would take.
 
 Reads the binary STL collision meshes of example-robot-data (installed by
 scripts/dashboard-assets.sh into web/dist/robot/) and the finger boxes of its URDF. Each
-link's triangles are split until no edge is longer than 15 mm, grouped into k clusters
-(k-means on the triangle centroids, seeded by farthest points, so the result is
-deterministic)... A capsule is convex, so it then contains those
-triangles whole: the union of a link's capsules contains its mesh surface exactly, before
-the printed values are rounded outward (radius up by 0.5 mm).
+link's triangles are split until no edge is longer than 20 mm; each triangle goes to the
+axis line (AXES: the link's joint axis and the next joint's axis) its farthest vertex is
+nearest, and every line gets the shortest capsule on it that contains all its triangles'
+vertices. A capsule is convex, so it then contains those triangles whole: the union of a
+link's capsules contains its mesh surface, before the printed radii are rounded outward
+(by 0.5 mm and up to the next 0.5 mm).
+
+Status (2026-12-16): these lines give radii of 0.07-0.10 m on links 1-7, fatter than
+today's 0.06 m capsules, because the meshes are convex hulls whose faces bridge a link's
+two housings far from both axes; a tight containing model needs bridge capsules or
+spheres (see docs/benchmarks/2026-12-16-arm-volume.md). Not used by the code yet.
 
     python3 scripts/fit-arm-capsules.py [web/dist/robot/example-robot-data@6.0.0]
 """
