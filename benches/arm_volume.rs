@@ -54,7 +54,7 @@ fn mesh_dir() -> Option<PathBuf> {
     dir.is_dir().then_some(dir)
 }
 
-fn load(dir: &PathBuf) -> [Vec<Triangle>; 9] {
+fn load(dir: &std::path::Path) -> [Vec<Triangle>; 9] {
     std::array::from_fn(|link| {
         let path = dir.join(format!("{}.stl", FRANKA_LINK_NAMES[link]));
         let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));

@@ -85,9 +85,7 @@ fn parse_ascii(bytes: &[u8]) -> Result<Vec<Triangle>, StlError> {
                 vertices.push(Vector3::new(xyz[0], xyz[1], xyz[2]));
             }
             Some("endfacet") => {
-                let [a, b, c]: [Vector3<f64>; 3] = vertices
-                    .drain(..)
-                    .collect::<Vec<_>>()
+                let [a, b, c]: [Vector3<f64>; 3] = std::mem::take(&mut vertices)
                     .try_into()
                     .map_err(|_| error("a facet needs three vertices"))?;
                 triangles.push([a, b, c]);
