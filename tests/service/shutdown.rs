@@ -46,8 +46,10 @@ async fn stop_mid_plan(signal: &str) {
         .json(&endless_request(100))
         .send()
         .await;
+    // Refused either way: a 503, a closed listener, or a connection the kernel had queued
+    // and the closing listener dropped before the request was read.
     match late {
-        Err(err) => assert!(err.is_connect(), "{err}"),
+        Err(err) => assert!(err.is_connect() || err.is_request(), "{err}"),
         Ok(response) => assert_eq!(response.status(), 503),
     }
     let response = in_flight
