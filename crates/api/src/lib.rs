@@ -10,9 +10,11 @@ pub mod course_pairs;
 pub mod error;
 pub mod final_check;
 pub mod map;
+pub mod objects;
 pub mod plan;
 pub mod response;
 pub mod robot;
+pub mod scene_objects;
 pub mod trajectory;
 
 pub use convert::{RequestLimits, parse_plan_request, plan_job, robot_profile};

@@ -1,18 +1,22 @@
 //! The `map` field of a plan request and the map documents of `GET /v1/maps`.
 
+use super::objects::{InlineCollisionObjects, InlineObjects};
 use panda_planner_core::scene::{BUILTIN_MAPS, BuiltinMap};
 use serde::{Deserialize, Serialize};
 
-/// Which obstacles to plan among: a built-in map's name, inline boxes, or course map text.
+/// Which obstacles to plan among: a built-in map's name, inline boxes, course map text, posed
+/// objects, or MoveIt collision objects.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(
     untagged,
-    expecting = "a built-in map name, {\"boxes\": [...]} or {\"text\": \"...\"}"
+    expecting = "a built-in map name, {\"boxes\": [...]}, {\"text\": \"...\"}, {\"objects\": [...]} or {\"collision_objects\": [...]}"
 )]
 pub enum MapSpec {
     Name(String),
     Boxes(InlineBoxes),
     Text(InlineText),
+    Objects(InlineObjects),
+    CollisionObjects(InlineCollisionObjects),
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -56,7 +60,7 @@ pub fn map_list() -> MapList {
         .map(|m| MapSummary {
             name: m.name,
             description: m.description,
-            box_count: m.scene().boxes.len(),
+            box_count: m.scene().obstacles.len(),
         })
         .collect();
     MapList { maps }
@@ -66,7 +70,7 @@ pub fn map_document(map: &BuiltinMap) -> MapDocument {
     MapDocument {
         name: map.name,
         description: map.description,
-        boxes: map.scene().boxes.iter().map(|b| b.bounds()).collect(),
+        boxes: map.scene().boxes().map(|b| b.bounds()).collect(),
         text: map.text,
     }
 }

@@ -1,0 +1,141 @@
+//! The two posed-primitive forms of `map`: `{"objects": [...]}` (this service's own) and
+//! `{"collision_objects": [...]}` (`moveit_msgs/CollisionObject` as rosbridge writes it), as
+//! they arrive. [`crate::scene_objects`] validates both into the same core scene.
+
+use serde::Deserialize;
+
+/// `{"objects": [...]}`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InlineObjects {
+    pub objects: Vec<ObjectSpec>,
+}
+
+/// One object: a `box` (`size`), a `cylinder` (`height`, `radius`, axis along the object's
+/// z) or a `sphere` (`radius`), centred at `position`, turned by `orientation` (x, y, z, w;
+/// identity when absent); metres, robot base frame.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSpec {
+    /// What messages and diagnostics call the object; its index when absent.
+    pub id: Option<String>,
+    #[serde(rename = "type")]
+    pub kind: String,
+    pub size: Option<Vec<f64>>,
+    pub height: Option<f64>,
+    pub radius: Option<f64>,
+    pub position: Vec<f64>,
+    pub orientation: Option<Vec<f64>>,
+}
+
+/// `{"collision_objects": [...]}`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InlineCollisionObjects {
+    pub collision_objects: Vec<CollisionObjectMsg>,
+}
+
+/// `moveit_msgs/CollisionObject`, field for field. Geometry comes from `pose`, `primitives`
+/// and `primitive_poses`; `meshes` and `planes` must be empty; `type` (the object-recognition
+/// key), `header.stamp` and the subframes do not change the geometry and are accepted as
+/// they are.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CollisionObjectMsg {
+    #[serde(default)]
+    pub header: Header,
+    pub pose: Option<PoseMsg>,
+    #[serde(default)]
+    pub id: String,
+    #[serde(rename = "type", default)]
+    pub object_type: Option<serde_json::Value>,
+    #[serde(default)]
+    pub primitives: Vec<SolidPrimitiveMsg>,
+    #[serde(default)]
+    pub primitive_poses: Vec<PoseMsg>,
+    #[serde(default)]
+    pub meshes: Vec<serde_json::Value>,
+    #[serde(default)]
+    pub mesh_poses: Vec<serde_json::Value>,
+    #[serde(default)]
+    pub planes: Vec<serde_json::Value>,
+    #[serde(default)]
+    pub plane_poses: Vec<serde_json::Value>,
+    #[serde(default)]
+    pub subframe_names: Vec<String>,
+    #[serde(default)]
+    pub subframe_poses: Vec<PoseMsg>,
+    /// `ADD` (0), the only operation a scene document can mean; absent is `ADD`.
+    pub operation: Option<i64>,
+}
+
+/// `std_msgs/Header`.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Header {
+    #[serde(default)]
+    pub frame_id: String,
+    pub stamp: Option<serde_json::Value>,
+    /// ROS 1's sequence number.
+    pub seq: Option<u64>,
+}
+
+/// `geometry_msgs/Pose`; a missing part is the origin or the identity.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoseMsg {
+    #[serde(default)]
+    pub position: PointMsg,
+    pub orientation: Option<QuaternionMsg>,
+}
+
+/// `geometry_msgs/Point`.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointMsg {
+    #[serde(default)]
+    pub x: f64,
+    #[serde(default)]
+    pub y: f64,
+    #[serde(default)]
+    pub z: f64,
+}
+
+/// `geometry_msgs/Quaternion`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuaternionMsg {
+    #[serde(default)]
+    pub x: f64,
+    #[serde(default)]
+    pub y: f64,
+    #[serde(default)]
+    pub z: f64,
+    #[serde(default)]
+    pub w: f64,
+}
+
+/// `shape_msgs/SolidPrimitive`: `type` as the constant's number (BOX = 1, SPHERE = 2,
+/// CYLINDER = 3, CONE = 4) or its name, `dimensions` in the message's order.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolidPrimitiveMsg {
+    #[serde(rename = "type")]
+    pub kind: PrimitiveType,
+    #[serde(default)]
+    pub dimensions: Vec<f64>,
+    /// ROS 2's polygon of a prism; must be empty (prisms are not supported).
+    #[serde(default)]
+    pub polygon: Option<serde_json::Value>,
+}
+
+/// A `SolidPrimitive.type`: the number or the constant's name.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(
+    untagged,
+    expecting = "a SolidPrimitive type: 1 to 5 or BOX, SPHERE, CYLINDER, CONE"
+)]
+pub enum PrimitiveType {
+    Number(i64),
+    Name(String),
+}
