@@ -4,6 +4,7 @@
 use panda_planner_core::collision::{Clearance, FloorClearance, SelfClearance};
 use panda_planner_core::planner::{ClearanceAt, Hazard};
 use panda_planner_core::robot::LINKS;
+use panda_planner_core::scene::Scene;
 use serde::Serialize;
 
 /// What a link is nearest to, or touches, and the distance: a box, another link of the arm
@@ -17,9 +18,12 @@ pub struct ClearanceReport {
     /// The link: a course link named by its two control points (`joint5-joint6`), or for
     /// `self` the base-side Franka link (`link1`).
     pub link: String,
-    /// For `box`: the box's index in the map.
+    /// For `box`: the obstacle's index in the map (its box, object or primitive).
     #[serde(rename = "box", skip_serializing_if = "Option::is_none")]
     pub obstacle: Option<usize>,
+    /// For `box`: the object's `id`, when the map gave it one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
     /// For `self`: the other Franka link (`hand`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub other_link: Option<&'static str>,
@@ -32,19 +36,21 @@ pub struct ClearanceReport {
 }
 
 impl ClearanceReport {
-    pub fn at(c: &ClearanceAt) -> Self {
+    pub fn at(c: &ClearanceAt, scene: &Scene) -> Self {
         ClearanceReport {
             path_index: Some(c.path_index),
-            ..Self::of_box(&c.clearance)
+            ..Self::of_box(&c.clearance, scene)
         }
     }
 
-    pub fn of_box(c: &Clearance) -> Self {
+    /// The clearance from an obstacle of `scene`, named by its index and id.
+    pub fn of_box(c: &Clearance, scene: &Scene) -> Self {
         ClearanceReport {
             kind: "box",
             distance: c.distance,
             link: LINKS[c.link].name(),
             obstacle: Some(c.obstacle),
+            id: scene.id(c.obstacle).map(str::to_string),
             other_link: None,
             floor_height: None,
             path_index: None,
@@ -58,6 +64,7 @@ impl ClearanceReport {
             distance: c.distance,
             link: first.to_string(),
             obstacle: None,
+            id: None,
             other_link: Some(second),
             floor_height: None,
             path_index: None,
@@ -70,15 +77,16 @@ impl ClearanceReport {
             distance: c.distance,
             link: LINKS[c.link].name(),
             obstacle: None,
+            id: None,
             other_link: None,
             floor_height: Some(c.floor_height),
             path_index: None,
         }
     }
 
-    pub fn contact(hazard: &Hazard) -> Self {
+    pub fn contact(hazard: &Hazard, scene: &Scene) -> Self {
         match hazard {
-            Hazard::Box(c) => Self::of_box(c),
+            Hazard::Box(c) => Self::of_box(c, scene),
             Hazard::SelfCollision(c) => Self::of_self(c),
             Hazard::Floor(c) => Self::of_floor(c),
         }

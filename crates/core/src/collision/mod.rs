@@ -173,6 +173,8 @@ pub const BROAD_PHASE_MIN_BOXES: usize = 50;
 #[derive(Debug, Clone)]
 pub struct Obstacles {
     pub shapes: Vec<ObstacleShape>,
+    /// How messages name each obstacle ([`Scene::label`]).
+    labels: Vec<String>,
     broad_phase: Option<BroadPhase>,
 }
 
@@ -187,10 +189,17 @@ impl Obstacles {
     pub fn with_broad_phase(scene: &Scene, broad_phase: bool) -> Self {
         let shapes: Vec<ObstacleShape> = scene.obstacles.iter().map(ObstacleShape::new).collect();
         let broad_phase = broad_phase.then(|| BroadPhase::new(&shapes));
+        let labels = (0..shapes.len()).map(|i| scene.label(i)).collect();
         Obstacles {
             shapes,
+            labels,
             broad_phase,
         }
+    }
+
+    /// Obstacle `index` as messages name it: `box 3`, `object "shelf"` or `object 3`.
+    pub fn label(&self, index: usize) -> &str {
+        &self.labels[index]
     }
 
     pub fn is_empty(&self) -> bool {
