@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// Which obstacles to plan among: a built-in map's name, inline boxes, course map text, posed
 /// objects, or MoveIt collision objects.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(
     untagged,
     expecting = "a built-in map name, {\"boxes\": [...]}, {\"text\": \"...\"}, {\"objects\": [...]} or {\"collision_objects\": [...]}"
@@ -19,13 +19,13 @@ pub enum MapSpec {
     CollisionObjects(InlineCollisionObjects),
 }
 
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct InlineBoxes {
     pub boxes: Vec<Vec<f64>>,
 }
 
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct InlineText {
     pub text: String,

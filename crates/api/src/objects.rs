@@ -2,10 +2,10 @@
 //! `{"collision_objects": [...]}` (`moveit_msgs/CollisionObject` as rosbridge writes it), as
 //! they arrive. [`crate::scene_objects`] validates both into the same core scene.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// `{"objects": [...]}`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct InlineObjects {
     pub objects: Vec<ObjectSpec>,
@@ -14,7 +14,7 @@ pub struct InlineObjects {
 /// One object: a `box` (`size`), a `cylinder` (`height`, `radius`, axis along the object's
 /// z) or a `sphere` (`radius`), centred at `position`, turned by `orientation` (x, y, z, w;
 /// identity when absent); metres, robot base frame.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObjectSpec {
     /// What messages and diagnostics call the object; its index when absent.
@@ -29,7 +29,7 @@ pub struct ObjectSpec {
 }
 
 /// `{"collision_objects": [...]}`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct InlineCollisionObjects {
     pub collision_objects: Vec<CollisionObjectMsg>,
@@ -39,7 +39,7 @@ pub struct InlineCollisionObjects {
 /// and `primitive_poses`; `meshes` and `planes` must be empty; `type` (the object-recognition
 /// key), `header.stamp` and the subframes do not change the geometry and are accepted as
 /// they are.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CollisionObjectMsg {
     #[serde(default)]
@@ -70,7 +70,7 @@ pub struct CollisionObjectMsg {
 }
 
 /// `std_msgs/Header`.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Header {
     #[serde(default)]
@@ -81,7 +81,7 @@ pub struct Header {
 }
 
 /// `geometry_msgs/Pose`; a missing part is the origin or the identity.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseMsg {
     #[serde(default)]
@@ -90,7 +90,7 @@ pub struct PoseMsg {
 }
 
 /// `geometry_msgs/Point`.
-#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct PointMsg {
     #[serde(default)]
@@ -102,7 +102,7 @@ pub struct PointMsg {
 }
 
 /// `geometry_msgs/Quaternion`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct QuaternionMsg {
     #[serde(default)]
@@ -117,7 +117,7 @@ pub struct QuaternionMsg {
 
 /// `shape_msgs/SolidPrimitive`: `type` as the constant's number (BOX = 1, SPHERE = 2,
 /// CYLINDER = 3, CONE = 4) or its name, `dimensions` in the message's order.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolidPrimitiveMsg {
     #[serde(rename = "type")]
@@ -130,7 +130,7 @@ pub struct SolidPrimitiveMsg {
 }
 
 /// A `SolidPrimitive.type`: the number or the constant's name.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(
     untagged,
     expecting = "a SolidPrimitive type: 1 to 5 or BOX, SPHERE, CYLINDER, CONE"
