@@ -2,34 +2,68 @@
 //!
 //! # Behaviour
 //! The segment is carried into parry's frame of the cylinder (axis along y, centred at the
-//! origin) and measured there by GJK between the segment and the cylinder's support map:
-//! exact to GJK's relative tolerance (about 5e-8, as for the boxes), 0 when they meet, so
-//! touching counts as contact. No closed form is kept: the same GJK value serves as the
-//! cheap bound of the arm queries, so a cylinder pair always costs one GJK run.
+//! origin). There the distance of a point from the solid cylinder has a closed form (the
+//! radial and axial excess, `√(max(ρ − r, 0)² + max(|y| − h, 0)²)`), and along the segment it
+//! is a convex function of the segment parameter (the distance to a convex set, composed with
+//! an affine map), so a golden-section search of [`SEARCH_STEPS`] steps finds its minimum to
+//! a parameter width below 1e-13, i.e. within 1e-13 × the segment's length of the exact
+//! distance. (GJK on the cylinder's support map, as parry measures it, was tried first: on
+//! random segments it over-reported the distance by up to 1.3e-6 relative, more than the
+//! boxes' 5e-8, so it is not used for cylinders.) The value is 0 when they meet, so touching
+//! counts as contact up to that width.
 //!
 //! # Cost
-//! Two point transforms and one GJK run: about 0.3–0.6 µs per pair (`cargo bench --bench
-//! core -- primitive`).
+//! Two point transforms and about 2 × [`SEARCH_STEPS`] closed-form point distances (a square
+//! root each): about 0.4 µs per pair (`cargo bench --bench core -- primitive`).
 
-use super::to_parry;
 use nalgebra::{Isometry3, Point3, Vector3};
-use parry3d_f64::math::Pose;
-use parry3d_f64::query::details::distance_support_map_support_map;
-use parry3d_f64::shape::{Cylinder, Segment};
+use parry3d_f64::shape::Cylinder;
+
+/// Golden-section steps: each keeps 0.618 of the bracket, so 64 leave 4e-14 of it.
+pub const SEARCH_STEPS: usize = 64;
+
+/// The distance of the point `p` (parry's frame) from the solid cylinder.
+#[inline]
+fn point_distance(p: &Vector3<f64>, cylinder: &Cylinder) -> f64 {
+    let radial = (p.x.hypot(p.z) - cylinder.radius).max(0.0);
+    let axial = (p.y.abs() - cylinder.half_height).max(0.0);
+    radial.hypot(axial)
+}
 
 /// The distance between the segment `a`–`b` and `cylinder` placed by `frame` (0 when they
 /// meet).
-#[inline]
 pub fn segment_cylinder_distance(
     a: &Vector3<f64>,
     b: &Vector3<f64>,
     cylinder: &Cylinder,
     frame: &Isometry3<f64>,
 ) -> f64 {
-    let local =
-        |p: &Vector3<f64>| to_parry(&frame.inverse_transform_point(&Point3::from(*p)).coords);
-    let segment = Segment::new(local(a), local(b));
-    distance_support_map_support_map(&Pose::IDENTITY, &segment, cylinder)
+    let local = |p: &Vector3<f64>| frame.inverse_transform_point(&Point3::from(*p)).coords;
+    let (a, b) = (local(a), local(b));
+    let direction = b - a;
+    let at = |t: f64| point_distance(&(a + direction * t), cylinder);
+    const INVERSE_PHI: f64 = 0.618_033_988_749_894_8;
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let mut x1 = hi - INVERSE_PHI * (hi - lo);
+    let mut x2 = lo + INVERSE_PHI * (hi - lo);
+    let (mut f1, mut f2) = (at(x1), at(x2));
+    for _ in 0..SEARCH_STEPS {
+        if f1 == 0.0 || f2 == 0.0 {
+            return 0.0;
+        }
+        if f1 <= f2 {
+            hi = x2;
+            (x2, f2) = (x1, f1);
+            x1 = hi - INVERSE_PHI * (hi - lo);
+            f1 = at(x1);
+        } else {
+            lo = x1;
+            (x1, f1) = (x2, f2);
+            x2 = lo + INVERSE_PHI * (hi - lo);
+            f2 = at(x2);
+        }
+    }
+    f1.min(f2).min(at(0.0)).min(at(1.0))
 }
 
 #[cfg(test)]
@@ -55,14 +89,14 @@ mod tests {
         let (cylinder, frame) = can();
         let side =
             segment_cylinder_distance(&v(0.6, -1.0, 0.1), &v(0.6, 1.0, 0.1), &cylinder, &frame);
-        assert!((side - 0.05).abs() < 1e-7, "{side}");
+        assert!((side - 0.05).abs() < 1e-12, "{side}");
         let cap =
             segment_cylinder_distance(&v(0.5, 0.0, 0.3), &v(0.5, 0.0, 0.5), &cylinder, &frame);
-        assert!((cap - 0.1).abs() < 1e-7, "{cap}");
+        assert!((cap - 0.1).abs() < 1e-12, "{cap}");
         let rim =
             segment_cylinder_distance(&v(0.65, 0.0, 0.3), &v(0.65, 0.0, 0.3), &cylinder, &frame);
         assert!(
-            (rim - (0.1f64 * 0.1 + 0.1 * 0.1).sqrt()).abs() < 1e-7,
+            (rim - (0.1f64 * 0.1 + 0.1 * 0.1).sqrt()).abs() < 1e-12,
             "{rim}"
         );
     }
@@ -73,6 +107,9 @@ mod tests {
         let through =
             segment_cylinder_distance(&v(0.3, 0.0, 0.1), &v(0.7, 0.0, 0.1), &cylinder, &frame);
         assert_eq!(through, 0.0);
+        let grazing =
+            segment_cylinder_distance(&v(0.55, -1.0, 0.1), &v(0.55, 1.0, 0.1), &cylinder, &frame);
+        assert!(grazing < 1e-12, "{grazing}");
         let inside =
             segment_cylinder_distance(&v(0.5, 0.0, 0.1), &v(0.51, 0.0, 0.1), &cylinder, &frame);
         assert_eq!(inside, 0.0);
