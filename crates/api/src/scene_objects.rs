@@ -8,9 +8,11 @@
 //! MoveIt's form is composed as MoveIt's planning scene composes it: each primitive's pose in
 //! the base frame is the object's `pose` ∘ the primitive's pose (an absent pose is the
 //! identity; an all-zero quaternion is the identity, as MoveIt reads it; otherwise the
-//! quaternion must be within 1e-3 of unit length). The composed pose is then built by the
-//! same constructor as an `objects` entry, so the two forms of one scene are the same scene
-//! bit for bit.
+//! quaternion must be within 1e-3 of unit length, and is normalised by the same constructor
+//! as an `objects` entry's). Composing with an object pose that only translates leaves the
+//! primitive's rotation untouched and adds the translations, so a MoveIt document and the
+//! `objects` document that lists the composed positions and the same quaternions are the same
+//! scene bit for bit.
 
 use super::error::ApiError;
 use super::objects::{CollisionObjectMsg, ObjectSpec, PoseMsg, PrimitiveType, SolidPrimitiveMsg};
@@ -236,15 +238,10 @@ fn solid_primitive(primitive: &SolidPrimitiveMsg, at: &Pose) -> Result<Obstacle,
             d.len()
         ));
     }
-    // Rebuild the composed pose through the `objects` constructor, so both forms agree bit
-    // for bit.
-    let position: [f64; 3] = at.translation.vector.into();
-    let q = at.rotation.into_inner();
-    let at = pose(position, [q.i, q.j, q.k, q.w]).map_err(|e| e.to_string())?;
     let obstacle = match kind {
-        1 => Obstacle::posed_box([d[0], d[1], d[2]], at),
-        2 => Sphere::new(d[0], position).map(Obstacle::Sphere),
-        _ => Cylinder::new(d[0], d[1], at).map(Obstacle::Cylinder),
+        1 => Obstacle::posed_box([d[0], d[1], d[2]], *at),
+        2 => Sphere::new(d[0], at.translation.vector.into()).map(Obstacle::Sphere),
+        _ => Cylinder::new(d[0], d[1], *at).map(Obstacle::Cylinder),
     };
     obstacle.map_err(|e| format!("dimensions: {e}"))
 }
