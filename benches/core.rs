@@ -5,16 +5,25 @@
 //!   a seeded 10-box scene, against the 2 µs target and the ~1000 µs a numpy version
 //!   of the same loop takes on this machine;
 //! - the whole map3 course-pair plan with the default parameters, against the 1.54 s the
-//!   lab report measured on map3 (target: at least 500× faster).
+//!   lab report measured on map3 (target: at least 500× faster);
+//! - one link–obstacle query per obstacle kind (`primitive` rows): the reported distance,
+//!   the cheap bound the arm queries rank pairs by, and the field's closest point, on 256
+//!   seeded segments near a course box, an oriented box, a cylinder and a sphere of the same
+//!   size.
 //!
 //! Each figure is the median over 31 batches; a batch repeats the measured call enough
 //! times to last about 10 ms.
 
-use panda_planner::core::collision::LinkModel;
+use nalgebra::Vector3;
+use panda_planner::core::collision::point_obstacle::closest_point;
+use panda_planner::core::collision::segment_obstacle::{segment_distance, segment_distance_bound};
+use panda_planner::core::collision::{LinkModel, ObstacleShape};
 use panda_planner::core::planner::apf::{ApfParams, ApfPlanner, gradient_step};
 use panda_planner::core::planner::{PlanningProblem, Termination};
 use panda_planner::core::robot::{JointVector, RobotProfile, forward_kinematics};
-use panda_planner::core::scene::{BoxObstacle, Scene, course_pair};
+use panda_planner::core::scene::{
+    BoxObstacle, Cylinder, Obstacle, OrientedBox, Scene, Sphere, course_pair, pose,
+};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
@@ -112,6 +121,62 @@ fn iteration_seconds(problem: &PlanningProblem) -> f64 {
     })
 }
 
+/// One obstacle of each kind, about 0.2 m across, at (0.5, 0, 0.4); the turned ones 30°
+/// about z and 20° about x.
+fn primitives() -> [(&'static str, Obstacle); 4] {
+    let turned = pose([0.5, 0.0, 0.4], [0.17, -0.04, 0.25, 0.95]).unwrap();
+    [
+        (
+            "course box",
+            Obstacle::Box(BoxObstacle::from_bounds([0.4, -0.1, 0.3, 0.6, 0.1, 0.5]).unwrap()),
+        ),
+        (
+            "oriented box",
+            Obstacle::OrientedBox(OrientedBox::new([0.2, 0.2, 0.2], turned).unwrap()),
+        ),
+        (
+            "cylinder",
+            Obstacle::Cylinder(Cylinder::new(0.2, 0.1, turned).unwrap()),
+        ),
+        (
+            "sphere",
+            Obstacle::Sphere(Sphere::new(0.1, [0.5, 0.0, 0.4]).unwrap()),
+        ),
+    ]
+}
+
+/// Median seconds per query over 256 seeded segments (about link-sized, within 0.4 m).
+fn primitive_query_seconds(shape: &ObstacleShape) -> [f64; 3] {
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let mut point = || {
+        Vector3::new(
+            rng.random_range(0.1..0.9),
+            rng.random_range(-0.4..0.4),
+            rng.random_range(0.0..0.8),
+        )
+    };
+    let segments: Vec<(Vector3<f64>, Vector3<f64>)> =
+        (0..256).map(|_| (point(), point())).collect();
+    let per = |total: f64| total / segments.len() as f64;
+    [
+        per(median_seconds(|| {
+            for (a, b) in &segments {
+                black_box(segment_distance(black_box(a), b, shape));
+            }
+        })),
+        per(median_seconds(|| {
+            for (a, b) in &segments {
+                black_box(segment_distance_bound(black_box(a), b, shape));
+            }
+        })),
+        per(median_seconds(|| {
+            for (a, _) in &segments {
+                black_box(closest_point(black_box(a), shape));
+            }
+        })),
+    ]
+}
+
 fn main() {
     if !std::env::args().any(|a| a == "--bench") {
         println!(
@@ -152,4 +217,16 @@ fn main() {
         plan_map3 * 1e3,
         1.54 / plan_map3
     );
+    println!();
+    println!("| primitive query (per call) | reported distance | cheap bound | closest point |");
+    println!("|---|---|---|---|");
+    for (name, obstacle) in primitives() {
+        let [distance, bound, closest] = primitive_query_seconds(&ObstacleShape::new(&obstacle));
+        println!(
+            "| {name} | {:.0} ns | {:.0} ns | {:.0} ns |",
+            distance * 1e9,
+            bound * 1e9,
+            closest * 1e9
+        );
+    }
 }

@@ -345,3 +345,29 @@ fn deadlines_and_cancellation_stop_plans_among_primitives() {
     let result = pipeline::run(&job, &Termination::with_timeout(Duration::ZERO), 100);
     assert_eq!(result.status, Status::Timeout, "{}", result.message);
 }
+
+/// The bounding box the broad phase and the cheap bounds prune by holds every point of the
+/// primitive (points found by projecting far points onto it).
+#[test]
+fn bounding_boxes_hold_their_primitives() {
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    for trial in 0..300 {
+        let shape = ObstacleShape::new(&random_primitive(&mut rng, trial));
+        for _ in 0..200 {
+            let direction = Vector3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            );
+            let (surface, _) = closest_point(&(direction * 10.0), &shape);
+            for axis in 0..3 {
+                assert!(
+                    surface[axis] >= shape.min[axis] - 1e-12 && surface[axis] <= shape.max[axis] + 1e-12,
+                    "trial {trial}: {surface} outside {} – {}",
+                    shape.min,
+                    shape.max
+                );
+            }
+        }
+    }
+}

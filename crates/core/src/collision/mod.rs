@@ -1,20 +1,24 @@
-//! Collision and clearance queries between the arm and the boxes, built on parry3d.
+//! Collision and clearance queries between the arm and the obstacles (the course's boxes and
+//! posed primitives: oriented boxes, cylinders, spheres), built on parry3d.
 //!
-//! Shapes (the parry form of each box, [`Obstacles`]; Franka's self-collision capsules,
-//! [`self_capsules`]) are kept apart from the queries, which live in pair-named files:
-//! [`point_box`] for the repulsive field, [`segment_box`] for one link against one box,
-//! [`arm_boxes`] for the whole arm against every box, [`arm_arm`] for the arm against itself
-//! (through [`segment_segment`]) and [`link_floor`] for the links against the floor. Scenes of
-//! [`BROAD_PHASE_MIN_BOXES`] boxes or more also get a [`broad_phase`] (parry's BVH), which the
-//! arm queries and the repulsive field use instead of visiting every box, with identical
-//! results.
+//! Shapes (each obstacle's [`Geometry`] and bounding box, [`ObstacleShape`] in
+//! [`Obstacles`]; Franka's self-collision capsules, [`self_capsules`]) are kept apart from the
+//! queries, which live in pair-named files: [`segment_box`], [`segment_obb`],
+//! [`segment_cylinder`] and [`segment_sphere`] for one link segment against one obstacle of a
+//! kind, dispatched by [`segment_obstacle`] (which also gives a capsule's clearance, so any
+//! capsule arm model can use them); [`point_box`] and [`point_obstacle`] for the repulsive
+//! field; [`arm_boxes`] for the whole arm against every obstacle, [`arm_arm`] for the arm
+//! against itself (through [`segment_segment`]) and [`link_floor`] for the links against the
+//! floor. Scenes of [`BROAD_PHASE_MIN_BOXES`] obstacles or more also get a [`broad_phase`]
+//! (parry's BVH over the obstacles' bounding boxes), which the arm queries and the repulsive
+//! field use instead of visiting every obstacle, with identical results.
 //!
 //! The arm's links are the segments of [`crate::robot::LINKS`], widened into capsules
 //! by the [`LinkModel`]. The course's segment model (radius zero) reproduces the course
 //! checker: zero-thickness segments, and touching a face, edge or corner counts as contact.
 //!
-//! nalgebra is the core's vector type; the conversion to parry's glam vectors happens only
-//! in [`to_parry`].
+//! nalgebra is the core's vector and pose type; the conversion to parry's glam types happens
+//! only in [`to_parry`], [`from_parry`] and [`to_parry_pose`].
 
 pub mod arm_arm;
 pub mod arm_boxes;
@@ -169,7 +173,7 @@ pub fn to_parry_pose(pose: &Isometry3<f64>) -> Pose {
 /// --bench planners`, wall clock; callgrind instruction counts cross at about 15 boxes).
 pub const BROAD_PHASE_MIN_BOXES: usize = 50;
 
-/// The scene's boxes prepared once per plan for the queries.
+/// The scene's obstacles prepared once per plan for the queries, with their names.
 #[derive(Debug, Clone)]
 pub struct Obstacles {
     pub shapes: Vec<ObstacleShape>,
