@@ -122,9 +122,13 @@ fn iteration_seconds(problem: &PlanningProblem) -> f64 {
 }
 
 /// One obstacle of each kind, about 0.2 m across, at (0.5, 0, 0.4); the turned ones 30°
-/// about z and 20° about x.
+/// about z.
 fn primitives() -> [(&'static str, Obstacle); 4] {
-    let turned = pose([0.5, 0.0, 0.4], [0.17, -0.04, 0.25, 0.95]).unwrap();
+    let turned = pose(
+        [0.5, 0.0, 0.4],
+        [0.0, 0.0, 0.258_819_045_102_520_8, 0.965_925_826_289_068_3],
+    )
+    .unwrap();
     [
         (
             "course box",
