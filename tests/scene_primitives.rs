@@ -362,7 +362,8 @@ fn bounding_boxes_hold_their_primitives() {
             let (surface, _) = closest_point(&(direction * 10.0), &shape);
             for axis in 0..3 {
                 assert!(
-                    surface[axis] >= shape.min[axis] - 1e-12 && surface[axis] <= shape.max[axis] + 1e-12,
+                    surface[axis] >= shape.min[axis] - 1e-12
+                        && surface[axis] <= shape.max[axis] + 1e-12,
                     "trial {trial}: {surface} outside {} – {}",
                     shape.min,
                     shape.max

@@ -8,8 +8,8 @@
 //! is the closed form. All are exact up to rounding.
 //!
 //! # Cost
-//! A box projection is a clamp per axis; oriented boxes and cylinders add two point
-//! transforms; tens of nanoseconds each.
+//! `cargo bench --bench core` (`primitive` table): 15 ns for a course box, 36 ns for an
+//! oriented box (two point transforms more), 27 ns for a cylinder, 5 ns for a sphere.
 
 use super::point_box::closest_point as closest_box_point;
 use super::{Geometry, ObstacleShape, from_parry, to_parry};

@@ -13,8 +13,11 @@
 //! counts as contact up to that width.
 //!
 //! # Cost
-//! Two point transforms and about 2 × [`SEARCH_STEPS`] closed-form point distances (a square
-//! root each): about 0.4 µs per pair (`cargo bench --bench core -- primitive`).
+//! Two point transforms and [`SEARCH_STEPS`] + 4 closed-form point distances (two square
+//! roots each): measured at 1.5 µs per pair with `hypot` (`cargo bench --bench core`, the
+//! `primitive` table, median over 256 seeded segments), about four course-box GJK runs; the
+//! arm queries skip every pair whose bounding boxes are farther apart than the best
+//! clearance so far, so only nearby cylinders pay it.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::shape::Cylinder;
@@ -25,9 +28,11 @@ pub const SEARCH_STEPS: usize = 64;
 /// The distance of the point `p` (parry's frame) from the solid cylinder.
 #[inline]
 fn point_distance(p: &Vector3<f64>, cylinder: &Cylinder) -> f64 {
-    let radial = (p.x.hypot(p.z) - cylinder.radius).max(0.0);
+    // Plain square roots: `hypot`'s overflow care costs several times as much, and every
+    // value here is a few metres at most.
+    let radial = ((p.x * p.x + p.z * p.z).sqrt() - cylinder.radius).max(0.0);
     let axial = (p.y.abs() - cylinder.half_height).max(0.0);
-    radial.hypot(axial)
+    (radial * radial + axial * axial).sqrt()
 }
 
 /// The distance between the segment `a`–`b` and `cylinder` placed by `frame` (0 when they

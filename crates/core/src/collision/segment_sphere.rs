@@ -6,7 +6,7 @@
 //! exact up to rounding, so it is both the reported value and the cheap bound.
 //!
 //! # Cost
-//! A dot product, a clamp and a norm: a few nanoseconds.
+//! A dot product, a clamp and a norm: 10 ns (`cargo bench --bench core`, `primitive` table).
 
 use nalgebra::Vector3;
 
