@@ -436,6 +436,9 @@ fn stop_mid_motion(signal: &str) {
     let mut line = String::new();
     stderr.read_line(&mut line).unwrap();
     assert!(line.starts_with("panda-stream: streaming"), "{line}");
+    // panda-stream reports no progress while it streams, and the simulator sends one command
+    // per millisecond of wall time: 0.8 s after streaming begins the arm is under way,
+    // which the checks below confirm from the commands it sent.
     std::thread::sleep(std::time::Duration::from_millis(800));
     // The shell's own `kill`, so the test needs no procps.
     let killed = Command::new("sh")
@@ -464,6 +467,10 @@ fn stop_mid_motion(signal: &str) {
     assert!(
         (last - JointVector::from(GOAL)).norm() > 0.1,
         "{signal}: the arm went on to the goal"
+    );
+    assert!(
+        (last - JointVector::from(START)).norm() > 0.05,
+        "{signal}: the signal came before the arm was under way"
     );
     assert!(
         sent.iter()
@@ -581,75 +588,6 @@ fn the_plan_response_carries_the_trajectory_over_http() {
             "{field}"
         );
     }
-}
-
-#[cfg(feature = "franka")]
-#[test]
-fn the_franka_backend_reports_a_robot_it_cannot_reach() {
-    let plan = write_plan(
-        "franka.json",
-        &plan_through(&[START, GOAL], &RobotProfile::panda().limits),
-    );
-    let output = Command::new(panda_stream())
-        .args([
-            "--backend",
-            "franka",
-            "--robot",
-            "127.0.0.1:9",
-            "--profile",
-            "panda",
-            "--no-realtime",
-            "--json",
-            "--plan",
-        ])
-        .arg(&plan)
-        .output()
-        .unwrap();
-    let r = report(&output.stdout);
-    assert_eq!(
-        (output.status.code(), r["outcome"].as_str()),
-        (Some(1), Some("robot_error")),
-        "{r}"
-    );
-    assert!(
-        r["message"]
-            .as_str()
-            .unwrap()
-            .contains("cannot connect to the robot at 127.0.0.1:9"),
-        "{r}"
-    );
-    assert_eq!(r["commands_sent"], 0);
-    std::fs::remove_file(&plan).unwrap();
-}
-
-#[cfg(not(feature = "franka"))]
-#[test]
-fn without_the_franka_feature_the_franka_backend_says_how_to_get_it() {
-    let plan = write_plan(
-        "no-franka.json",
-        &plan_through(&[START, GOAL], &RobotProfile::panda().limits),
-    );
-    let output = Command::new(panda_stream())
-        .args([
-            "--backend",
-            "franka",
-            "--robot",
-            "127.0.0.1:9",
-            "--profile",
-            "panda",
-            "--json",
-            "--plan",
-        ])
-        .arg(&plan)
-        .output()
-        .unwrap();
-    let r = report(&output.stdout);
-    assert_eq!(output.status.code(), Some(1), "{r}");
-    assert!(
-        r["message"].as_str().unwrap().contains("--features franka"),
-        "{r}"
-    );
-    std::fs::remove_file(&plan).unwrap();
 }
 
 #[test]

@@ -13,8 +13,11 @@ const TURN: [f64; 4] = [0.0, 0.0, 0.258_819_045_102_520_8, 0.965_925_826_289_068
 /// The object pose of the MoveIt document: a translation only.
 const OBJECT: [f64; 3] = [0.5, 0.0, 0.25];
 
-/// The primitives in the object's frame: (type, dimensions, position, orientation).
-fn primitives() -> Vec<(&'static str, Vec<f64>, [f64; 3], [f64; 4])> {
+/// One primitive in the object's frame: type, dimensions, position, orientation.
+type Primitive = (&'static str, Vec<f64>, [f64; 3], [f64; 4]);
+
+/// The primitives in the object's frame.
+fn primitives() -> Vec<Primitive> {
     vec![
         ("BOX", vec![0.3, 0.2, 0.3], [-0.08, 0.0, -0.05], TURN),
         (

@@ -16,6 +16,7 @@ pub mod plan;
 pub mod response;
 pub mod robot;
 pub mod scene_objects;
+pub mod schema;
 pub mod status;
 pub mod trajectory;
 

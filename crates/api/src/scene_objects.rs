@@ -16,11 +16,9 @@
 
 use super::error::ApiError;
 use super::objects::{CollisionObjectMsg, ObjectSpec, PoseMsg, PrimitiveType, SolidPrimitiveMsg};
+use super::schema::FRAMES;
 use nalgebra::Isometry3;
 use panda_planner_core::scene::{Cylinder, Obstacle, Pose, Scene, Sphere, pose};
-
-/// The frames a MoveIt object may be given in: the planning frame or the robot's base.
-pub const FRAMES: [&str; 3] = ["", "world", "panda_link0"];
 
 const IDENTITY: [f64; 4] = [0.0, 0.0, 0.0, 1.0];
 

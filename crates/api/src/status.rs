@@ -4,9 +4,10 @@
 
 use panda_planner_core::planner::Status;
 use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
 
-/// The `status` of a plan response.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize, Serialize)]
+/// What ended a plan: the `status` of a plan response.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Deserialize, Serialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum PlanStatus {
     Reached,

@@ -1,5 +1,5 @@
 //! What the Panda enforces on a joint position command stream, with the robot's own error
-//! names (`PANDA-LIMITS.md`; names as libfranka's `getErrorName` spells them).
+//! names (Franka's FCI documentation of the joint-space limits; names as libfranka's `getErrorName` spells them).
 //!
 //! # Behaviour
 //! The first command must be the robot's position (it starts at rest). Every command is then

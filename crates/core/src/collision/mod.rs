@@ -1,5 +1,5 @@
 //! Collision and clearance queries between the arm and the obstacles (the course's boxes and
-//! posed primitives: oriented boxes, cylinders, spheres), built on parry3d.
+//! posed primitives: oriented boxes, cylinders, spheres), itself and the floor, built on parry3d.
 //!
 //! Shapes (each obstacle's [`Geometry`] and bounding box, [`ObstacleShape`] in
 //! [`Obstacles`]; Franka's self-collision capsules, [`self_capsules`]) are kept apart from the

@@ -41,7 +41,7 @@ pub struct ParamError {
     pub rule: &'static str,
 }
 
-/// The artificial potential field's parameters (report §2; `DESIGN.md` names).
+/// The artificial potential field's parameters (report §2, with its symbols).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ApfParams {
     /// α: joint-space length of one normalised gradient step, rad.
@@ -71,7 +71,7 @@ pub const MAX_ITERATIONS_LIMIT: u64 = 1_000_000_000;
 
 /// Defaults chosen by measurement (`cargo run --release --example tune_apf -- search`):
 /// a coordinate search over every parameter's grid for the best success rate on the course
-/// pairs and seeded random pairs; the README records the figures.
+/// pairs and seeded random pairs; the book's planner page (`docs/src/planner.md`) says how to read them.
 impl Default for ApfParams {
     fn default() -> Self {
         ApfParams {
