@@ -14,10 +14,10 @@
 //!
 //! # Cost
 //! Two point transforms and [`SEARCH_STEPS`] + 4 closed-form point distances (two square
-//! roots each): measured at 1.5 µs per pair with `hypot` (`cargo bench --bench core`, the
-//! `primitive` table, median over 256 seeded segments), about four course-box GJK runs; the
-//! arm queries skip every pair whose bounding boxes are farther apart than the best
-//! clearance so far, so only nearby cylinders pay it.
+//! roots each): 0.51 µs per pair (`cargo bench --bench core`, the `primitive` table, median
+//! over 256 seeded segments; 1.5 µs with `hypot`), about 1.4 course-box GJK runs (0.37 µs in
+//! the same run). The arm queries skip every pair whose bounding boxes are farther apart than
+//! the best clearance so far, so only nearby cylinders pay it.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::shape::Cylinder;

@@ -14,10 +14,10 @@
 //! ([`super::segment_box`]), so the course maps give the same answers bit for bit.
 //!
 //! # Cost
-//! Per pair (`cargo bench --bench core`, `primitive` table): a course box, 63 ns for the
-//! closed form and 386 ns for GJK, which only the reported pair gets; an oriented box, 84 and
-//! 392 ns; a cylinder, its exact search for both (about 1.5 µs with `hypot`, see
-//! [`super::segment_cylinder`]); a sphere, 10 ns.
+//! Per pair (`cargo bench --bench core`, `primitive` table, one run on a loaded 2-core
+//! machine): a course box, 40–63 ns for the closed form and 370–390 ns for GJK, which only
+//! the reported pair gets; an oriented box, 50–84 and 390 ns; a cylinder, its exact search
+//! for both, 0.5 µs (see [`super::segment_cylinder`]); a sphere, 10 ns.
 
 use super::segment_box::{
     segment_box_distance, segment_box_distance_closed_form, segment_touches_box,
