@@ -98,7 +98,7 @@ pub struct CollisionObjectMsg {
 pub struct Header {
     /// The planning frame or the robot's base: empty, `world` or `panda_link0`.
     #[serde(default)]
-    #[schema(value_type = crate::schema::FrameName, inline)]
+    #[schema(value_type = crate::schema::FrameName)]
     pub frame_id: String,
     /// Ignored.
     #[schema(value_type = Option<Object>)]
