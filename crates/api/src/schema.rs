@@ -33,16 +33,34 @@ impl PartialSchema for JointValues {
 
 impl ToSchema for JointValues {}
 
-/// `[f64; 6]`: an axis-aligned box, `[x_min, y_min, z_min, x_max, y_max, z_max]`.
-pub struct BoxBounds;
+/// A marker type for a fixed-size array of numbers (`[f64; N]`).
+macro_rules! fixed_numbers {
+    ($(#[$doc:meta])* $name:ident = $count:expr) => {
+        $(#[$doc])*
+        pub struct $name;
 
-impl PartialSchema for BoxBounds {
-    fn schema() -> RefOr<Schema> {
-        numbers(6).into()
-    }
+        impl PartialSchema for $name {
+            fn schema() -> RefOr<Schema> {
+                numbers($count).into()
+            }
+        }
+
+        impl ToSchema for $name {}
+    };
 }
 
-impl ToSchema for BoxBounds {}
+fixed_numbers!(
+    /// `[f64; 6]`: an axis-aligned box, `[x_min, y_min, z_min, x_max, y_max, z_max]`.
+    BoxBounds = 6
+);
+fixed_numbers!(
+    /// `[f64; 3]`: a point or edge lengths, metres.
+    Vector3 = 3
+);
+fixed_numbers!(
+    /// `[f64; 4]`: a quaternion `[x, y, z, w]`.
+    Quaternion = 4
+);
 
 /// `[&str; 2]`: a pair of names (two control points, or two Franka links).
 pub struct NamePair;
@@ -186,28 +204,6 @@ impl ToSchema for NonNegative {}
 pub fn control_period() -> Object {
     constant(CONTROL_PERIOD)
 }
-
-/// `[f64; 3]`: a point or edge lengths, metres.
-pub struct Vector3;
-
-impl PartialSchema for Vector3 {
-    fn schema() -> RefOr<Schema> {
-        numbers(3).into()
-    }
-}
-
-impl ToSchema for Vector3 {}
-
-/// `[f64; 4]`: a quaternion `[x, y, z, w]`.
-pub struct Quaternion;
-
-impl PartialSchema for Quaternion {
-    fn schema() -> RefOr<Schema> {
-        numbers(4).into()
-    }
-}
-
-impl ToSchema for Quaternion {}
 
 names!(
     /// An `objects` entry's `type`.
