@@ -75,15 +75,13 @@ pub struct CollisionObjectMsg {
     #[schema(value_type = Vec<Object>, max_items = 0)]
     pub meshes: Vec<serde_json::Value>,
     #[serde(default)]
-    #[schema(value_type = Vec<Object>)]
-    pub mesh_poses: Vec<serde_json::Value>,
+    pub mesh_poses: Vec<PoseMsg>,
     /// Must be empty: planes are not supported.
     #[serde(default)]
     #[schema(value_type = Vec<Object>, max_items = 0)]
     pub planes: Vec<serde_json::Value>,
     #[serde(default)]
-    #[schema(value_type = Vec<Object>)]
-    pub plane_poses: Vec<serde_json::Value>,
+    pub plane_poses: Vec<PoseMsg>,
     #[serde(default)]
     pub subframe_names: Vec<String>,
     #[serde(default)]
