@@ -22,6 +22,7 @@
 
 pub mod arm_arm;
 pub mod arm_boxes;
+pub mod arm_meshes;
 pub mod broad_phase;
 pub mod link_box;
 pub mod link_floor;
@@ -35,6 +36,7 @@ pub mod segment_obstacle;
 pub mod segment_segment;
 pub mod segment_sphere;
 pub mod self_capsules;
+pub mod stl;
 
 pub use arm_arm::{
     SelfClearance, SelfClearances, link_pair_clearance_in, self_clearance, self_clearance_in,
