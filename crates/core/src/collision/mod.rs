@@ -36,6 +36,7 @@ pub mod segment_obstacle;
 pub mod segment_segment;
 pub mod segment_sphere;
 pub mod self_capsules;
+pub mod shape_obstacle;
 pub mod stl;
 
 pub use arm_arm::{
