@@ -64,8 +64,7 @@ pub struct CollisionObjectMsg {
     pub id: String,
     /// `object_recognition_msgs/ObjectType`; ignored.
     #[serde(rename = "type", default)]
-    #[schema(value_type = Option<Object>)]
-    pub object_type: Option<serde_json::Value>,
+    pub object_type: Option<ObjectTypeMsg>,
     #[serde(default)]
     pub primitives: Vec<SolidPrimitiveMsg>,
     #[serde(default)]
@@ -88,6 +87,16 @@ pub struct CollisionObjectMsg {
     pub subframe_poses: Vec<PoseMsg>,
     /// `ADD` (0), the only operation a scene document can mean; absent is `ADD`.
     pub operation: Option<i64>,
+}
+
+/// `object_recognition_msgs/ObjectType`: a database key, which does not change the geometry.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectTypeMsg {
+    #[serde(default)]
+    pub key: String,
+    #[serde(default)]
+    pub db: String,
 }
 
 /// `std_msgs/Header`.
