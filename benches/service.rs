@@ -1,8 +1,8 @@
 //! `cargo bench --bench service`: the HTTP service against the same plan in-process.
 //!
-//! The map3 course pair is planned (path, trajectory and diagnostics: the pipeline and its response, then the
-//! JSON body) in-process, and through the real `panda-planner serve` process on a loopback
-//! port, driven by `wrk` (installed by `scripts/setup.sh`) with 1, 2 and 16 connections,
+//! The map3 course pair is planned (path, trajectory and diagnostics: the pipeline and its
+//! response, then the JSON body) in-process, and through the real `panda-planner serve`
+//! process on a loopback port, driven by `wrk` (installed by `scripts/setup.sh`) with 1, 2 and 16 connections,
 //! against one and against two planning workers. `wrk` is a separate process that takes a
 //! few percent of one core, as a load generator on another machine would take none; the
 //! bench prints that share so the reader can judge it. This machine's speed drifts by tens

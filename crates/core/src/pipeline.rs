@@ -12,9 +12,10 @@
 //! goal and its clearance from the nearest box.
 //!
 //! # Cost
-//! The planner's, then shortcutting (at most [`SHORTCUT_ATTEMPTS`](crate::trajectory::path::SHORTCUT_ATTEMPTS)
-//! motion checks after the greedy reduction), timing, and one forward kinematics and
-//! clearance query per 1 ms sample of the final check, plus one per returned row.
+//! The planner's, then shortcutting (at most
+//! [`SHORTCUT_ATTEMPTS`](crate::trajectory::path::SHORTCUT_ATTEMPTS) motion checks after the
+//! greedy reduction), timing, and one forward kinematics and clearance query per 1 ms sample
+//! of the final check, plus one per returned row.
 
 use crate::collision::arm_clearance;
 use crate::planner::{Outcome, Planner, PlanningProblem, Status, Termination};

@@ -15,44 +15,25 @@
 //! counts under callgrind: 4 probes +6 %, 2 probes +26 %, 16 probes +14 %).
 
 use super::validity::{CheckedState, ValidityChecker};
-use crate::robot::kinematics::sweep_radii;
-use crate::robot::{DOF, JointVector};
+use crate::robot::JointVector;
 
 /// Fractions of the motion probed, in bisection order.
 const PROBES: [f64; 8] = [1.0, 0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875];
 
-/// Checks motions with probes first.
-#[derive(Debug, Clone)]
-pub struct ProbedMotion {
-    sweep_radii: [f64; DOF],
-}
-
-impl Default for ProbedMotion {
-    fn default() -> Self {
-        ProbedMotion {
-            sweep_radii: sweep_radii(),
-        }
-    }
-}
-
-impl ProbedMotion {
-    /// The checked state at `to` when the straight motion from `from` is free, `None` when a
-    /// probe or the motion check finds contact.
-    pub fn check(
-        &self,
-        checker: &ValidityChecker,
-        from: &CheckedState,
-        to: &JointVector,
-    ) -> Option<CheckedState> {
-        let delta = to - from.q;
-        let sweep: f64 = (0..DOF).map(|j| delta[j].abs() * self.sweep_radii[j]).sum();
-        if sweep > from.distance() {
-            for t in PROBES {
-                if !checker.check_state(&(from.q + delta * t)).is_free() {
-                    return None;
-                }
+/// The checked state at `to` when the straight motion from `from` is free, `None` when a
+/// probe or the motion check finds contact.
+pub fn probed_motion(
+    checker: &ValidityChecker,
+    from: &CheckedState,
+    to: &JointVector,
+) -> Option<CheckedState> {
+    let delta = to - from.q;
+    if checker.sweep(&delta) > from.distance() {
+        for t in PROBES {
+            if !checker.check_state(&(from.q + delta * t)).is_free() {
+                return None;
             }
         }
-        checker.check_motion(from, to).ok()
     }
+    checker.check_motion(from, to).ok()
 }

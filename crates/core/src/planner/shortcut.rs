@@ -6,7 +6,7 @@
 //! # Behaviour
 //! Each attempt draws two arc-length positions from the seeded RNG; if they fall on different
 //! segments, the stretch between them is replaced by the straight motion when it is shorter
-//! and [`ProbedMotion`] (the probes, then [`ValidityChecker::check_motion`]) accepts it. The
+//! and [`probed_motion`] (the probes, then [`ValidityChecker::check_motion`]) accepts it. The
 //! path keeps its first and last rows, every new row lies on the old path, and every segment
 //! stays motion-checked, so the result is as collision-free as the input and never longer.
 //! The termination value is polled before every attempt; a stopped shortcut returns the path
@@ -16,7 +16,7 @@
 //! One attempt is one state check and one motion check, plus a pass over the path's segment
 //! lengths.
 
-use super::motion::ProbedMotion;
+use super::motion::probed_motion;
 use super::outcome::Status;
 use super::termination::Termination;
 use super::validity::ValidityChecker;
@@ -61,7 +61,6 @@ pub fn shortcut(
     attempts: u32,
     termination: &Termination,
 ) -> ShortcutRun {
-    let motion = ProbedMotion::default();
     let mut cumulative: Vec<f64> = Vec::with_capacity(path.len());
     for attempt in 0..u64::from(attempts) {
         if let Some(reason) = termination.poll() {
@@ -96,7 +95,7 @@ pub fn shortcut(
             continue;
         }
         let a_state = checker.check_state(&a);
-        if !a_state.is_free() || motion.check(checker, &a_state, &b).is_none() {
+        if !a_state.is_free() || probed_motion(checker, &a_state, &b).is_none() {
             continue;
         }
         let ends = [

@@ -270,7 +270,7 @@ impl ValidityChecker {
         to: &JointVector,
     ) -> Result<CheckedState, Blocked> {
         let delta = to - from.q;
-        let sweep: f64 = (0..DOF).map(|j| delta[j].abs() * self.sweep_radii[j]).sum();
+        let sweep = self.sweep(&delta);
         let mut pairs = PairBounds::starting_at(from, self.pair_sweeps(&delta));
         let mut state = *from;
         let mut t = 0.0;
@@ -297,6 +297,12 @@ impl ValidityChecker {
     }
 
     /// How far each checked pair's links can close in over the motion `delta`.
+    /// How far (metres) any arm point can move over the joint-space motion `delta`: the
+    /// bound conservative advancement divides a clearance by.
+    pub fn sweep(&self, delta: &JointVector) -> f64 {
+        (0..DOF).map(|j| delta[j].abs() * self.sweep_radii[j]).sum()
+    }
+
     fn pair_sweeps(&self, delta: &JointVector) -> [f64; PAIRS] {
         self.pair_sweep_radii
             .map(|radii| (0..DOF).map(|j| delta[j].abs() * radii[j]).sum())

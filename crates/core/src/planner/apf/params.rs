@@ -71,7 +71,8 @@ pub const MAX_ITERATIONS_LIMIT: u64 = 1_000_000_000;
 
 /// Defaults chosen by measurement (`cargo run --release --example tune_apf -- search`):
 /// a coordinate search over every parameter's grid for the best success rate on the course
-/// pairs and seeded random pairs; the book's planner page (`docs/src/planner.md`) says how to read them.
+/// pairs and seeded random pairs; the book's planner page (`docs/src/planner.md`) says how
+/// to read them.
 impl Default for ApfParams {
     fn default() -> Self {
         ApfParams {

@@ -6,11 +6,11 @@
 //! joint limits from the request's seeded RNG, extends the current tree one step of at most
 //! `range` toward it, and, if that step was free, greedily extends the other tree toward the
 //! new node until it reaches it (a path) or is blocked; then the trees swap roles. Every
-//! step passes the cheap probes of [`motion`](super::motion) and then [`ValidityChecker::check_motion`], so
-//! every edge is collision-free at the checker's resolution (it cannot pass through map1's
-//! 6.35 mm plate). The found path is then shortened by [`shortcut`](super::shortcut). The termination value is
-//! polled before every extension step. The same problem, parameters and seed give the same
-//! path.
+//! step passes the cheap probes of [`motion`](super::motion) and then
+//! [`ValidityChecker::check_motion`], so every edge is collision-free at the checker's
+//! resolution (it cannot pass through map1's 6.35 mm plate). The found path is then
+//! shortened by [`shortcut`](super::shortcut). The termination value is polled before every
+//! extension step. The same problem, parameters and seed give the same path.
 //!
 //! When no path is found (iteration cap, deadline, cancellation or a full tree) the outcome's
 //! path is the start tree's branch to its node nearest the goal.
@@ -26,7 +26,7 @@ pub mod tree;
 pub use params::RrtParams;
 
 use super::apf::ParamError;
-use super::motion::ProbedMotion;
+use super::motion::probed_motion;
 use super::outcome::{
     ClearanceAt, Diagnostics, Method, Outcome, Stage, StageKind, Status, path_length,
 };
@@ -87,7 +87,6 @@ struct Run<'a> {
     params: RrtParams,
     problem: &'a PlanningProblem,
     checker: &'a ValidityChecker,
-    motion: ProbedMotion,
     rng: ChaCha8Rng,
     seed: u64,
     iterations: u64,
@@ -99,7 +98,6 @@ impl<'a> Run<'a> {
             params,
             problem,
             checker: problem.checker(),
-            motion: ProbedMotion::default(),
             rng: ChaCha8Rng::seed_from_u64(seed),
             seed,
             iterations: 0,
@@ -176,11 +174,7 @@ impl<'a> Run<'a> {
         trees: &mut [Tree; 2],
         termination: &Termination,
     ) -> Search {
-        if self
-            .motion
-            .check(self.checker, start, &self.problem.goal())
-            .is_some()
-        {
+        if probed_motion(self.checker, start, &self.problem.goal()).is_some() {
             return Search::Found(vec![self.problem.start(), self.problem.goal()]);
         }
         let mut active = 0;
@@ -245,7 +239,7 @@ impl<'a> Run<'a> {
         } else {
             state.q + offset * (self.params.range / distance)
         };
-        match self.motion.check(self.checker, &state, &next) {
+        match probed_motion(self.checker, &state, &next) {
             Some(free) => {
                 let node = tree.push(&free, from);
                 if reaches {
