@@ -274,7 +274,7 @@ fn lab_scene(kind: &str, seed: u64) -> Scene {
         }
         _ => unreachable!(),
     }
-    Scene { boxes, floor: None }
+    Scene::new(boxes)
 }
 
 const KINDS: [&str; 3] = ["table", "shelf", "cage"];

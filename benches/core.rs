@@ -4,7 +4,11 @@
 //! - one potential-field iteration (forward kinematics of 10 points, Jacobian-transpose
 //!   torques, attractive and repulsive forces, the motion's collision check) on map1 and on
 //!   a seeded 10-box scene, against the 2 µs target;
-//! - the whole map3 course-pair plan with the default parameters.
+//! - the whole map3 course-pair plan with the default parameters;
+//! - one link–obstacle query per obstacle kind (the `primitive` table): the reported
+//!   distance, the cheap bound the arm queries rank pairs by, and the field's closest point,
+//!   on 256 seeded segments near a course box, an oriented box, a cylinder and a sphere of
+//!   the same size.
 //!
 //! The baseline is `benches/apf_numpy.py`: the same iteration and plan in numpy, on the same
 //! problems and parameters (sent on its stdin), timed the same way; its module doc says where
@@ -16,13 +20,18 @@
 //! Each figure is the median over 31 batches; a batch repeats the measured call enough
 //! times to last about 10 ms.
 
-use panda_planner::core::collision::LinkModel;
+use nalgebra::Vector3;
+use panda_planner::core::collision::point_obstacle::closest_point;
+use panda_planner::core::collision::segment_obstacle::{segment_distance, segment_distance_bound};
+use panda_planner::core::collision::{LinkModel, ObstacleShape};
 use panda_planner::core::planner::apf::{ApfParams, ApfPlanner, Gain, gradient_step};
 use panda_planner::core::planner::{PlanningProblem, Termination};
 use panda_planner::core::robot::{
     CONTROL_POINT_COUNT, JointVector, RobotProfile, forward_kinematics,
 };
-use panda_planner::core::scene::{BoxObstacle, Scene, course_pair};
+use panda_planner::core::scene::{
+    BoxObstacle, Cylinder, Obstacle, OrientedBox, Scene, Sphere, course_pair, pose,
+};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{Value, json};
@@ -130,7 +139,7 @@ fn problem_json(name: &str, problem: &PlanningProblem) -> Value {
         problem.scene().floor.is_none(),
         "the numpy baseline has no floor"
     );
-    let boxes: Vec<[f64; 6]> = problem.scene().boxes.iter().map(|b| b.bounds()).collect();
+    let boxes: Vec<[f64; 6]> = problem.scene().boxes().map(|b| b.bounds()).collect();
     json!({
         "name": name,
         "boxes": boxes,
@@ -169,6 +178,82 @@ fn numpy_baseline(job: &Value) -> Result<Value, String> {
     }
     serde_json::from_slice(&output.stdout)
         .map_err(|e| format!("{NUMPY_BASELINE} printed no JSON answer ({e})"))
+}
+
+/// One obstacle of each kind, about 0.2 m across, at (0.5, 0, 0.4); the turned ones 30°
+/// about z.
+fn primitives() -> [(&'static str, Obstacle); 4] {
+    let turned = pose(
+        [0.5, 0.0, 0.4],
+        [0.0, 0.0, 0.258_819_045_102_520_8, 0.965_925_826_289_068_3],
+    )
+    .unwrap();
+    [
+        (
+            "course box",
+            Obstacle::Box(BoxObstacle::from_bounds([0.4, -0.1, 0.3, 0.6, 0.1, 0.5]).unwrap()),
+        ),
+        (
+            "oriented box",
+            Obstacle::OrientedBox(OrientedBox::new([0.2, 0.2, 0.2], turned).unwrap()),
+        ),
+        (
+            "cylinder",
+            Obstacle::Cylinder(Cylinder::new(0.2, 0.1, turned).unwrap()),
+        ),
+        (
+            "sphere",
+            Obstacle::Sphere(Sphere::new(0.1, [0.5, 0.0, 0.4]).unwrap()),
+        ),
+    ]
+}
+
+/// Median seconds per query over 256 seeded segments (about link-sized, within 0.4 m).
+fn primitive_query_seconds(shape: &ObstacleShape) -> [f64; 3] {
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let mut point = || {
+        Vector3::new(
+            rng.random_range(0.1..0.9),
+            rng.random_range(-0.4..0.4),
+            rng.random_range(0.0..0.8),
+        )
+    };
+    let segments: Vec<(Vector3<f64>, Vector3<f64>)> =
+        (0..256).map(|_| (point(), point())).collect();
+    let per = |total: f64| total / segments.len() as f64;
+    [
+        per(median_seconds(|| {
+            for (a, b) in &segments {
+                black_box(segment_distance(black_box(a), b, shape));
+            }
+        })),
+        per(median_seconds(|| {
+            for (a, b) in &segments {
+                black_box(segment_distance_bound(black_box(a), b, shape));
+            }
+        })),
+        per(median_seconds(|| {
+            for (a, _) in &segments {
+                black_box(closest_point(black_box(a), shape));
+            }
+        })),
+    ]
+}
+
+/// The primitive table: one query per obstacle kind.
+fn print_primitive_queries() {
+    println!();
+    println!("| primitive query (per call) | reported distance | cheap bound | closest point |");
+    println!("|---|---|---|---|");
+    for (name, obstacle) in primitives() {
+        let [distance, bound, closest] = primitive_query_seconds(&ObstacleShape::new(&obstacle));
+        println!(
+            "| {name} | {:.0} ns | {:.0} ns | {:.0} ns |",
+            distance * 1e9,
+            bound * 1e9,
+            closest * 1e9
+        );
+    }
 }
 
 fn main() {
@@ -262,4 +347,5 @@ fn main() {
     println!(
         "The lab report says its map3 plan took 1.54 s (its own start and goal, its machine, its Python): quoted, not a measured ratio."
     );
+    print_primitive_queries();
 }

@@ -15,7 +15,7 @@
 use panda_planner::core::collision::arm_boxes::{
     arm_clearance_broad_phase, arm_clearance_exhaustive,
 };
-use panda_planner::core::collision::segment_box::segment_box_distance;
+use panda_planner::core::collision::segment_obstacle::segment_distance;
 use panda_planner::core::collision::{Clearance, LinkModel, Obstacles};
 use panda_planner::core::planner::apf::ApfParams;
 use panda_planner::core::planner::rrt::RrtParams;
@@ -265,7 +265,7 @@ fn check_cost(count: usize, queries: usize) -> CheckCost {
         for link in &LINKS {
             let (a, b) = (&arm.points[link.from], &arm.points[link.to]);
             for shape in &obstacles.shapes {
-                smallest = smallest.min(segment_box_distance(a, b, shape));
+                smallest = smallest.min(segment_distance(a, b, shape));
             }
         }
         smallest

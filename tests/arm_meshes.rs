@@ -42,10 +42,7 @@ fn cube(centre: Vector3<f64>, half: f64) -> Scene {
         centre.z + half,
     ])
     .unwrap();
-    Scene {
-        boxes: vec![b],
-        floor: None,
-    }
+    Scene::new(vec![b])
 }
 
 #[test]

@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use panda_planner::core::collision::arm_boxes::{
     arm_clearance_broad_phase, arm_clearance_exhaustive,
 };
-use panda_planner::core::collision::segment_box::segment_box_distance;
+use panda_planner::core::collision::segment_obstacle::segment_distance;
 use panda_planner::core::collision::{Clearance, LinkModel, LinkShape, Obstacles};
 use panda_planner::core::planner::apf::{ApfParams, total_forces};
 use panda_planner::core::robot::{ArmState, JointVector, LINKS, RobotProfile, forward_kinematics};
@@ -51,7 +51,7 @@ fn reference_clearance(
         let (a, b) = (&arm.points[segment.from], &arm.points[segment.to]);
         for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
             all.push(Clearance {
-                distance: segment_box_distance(a, b, shape) - model.radius(link),
+                distance: segment_distance(a, b, shape) - model.radius(link),
                 link,
                 obstacle,
             });

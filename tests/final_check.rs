@@ -252,7 +252,7 @@ fn a_trajectory_through_a_box_fails_at_the_first_sample_in_contact() {
     let check = final_check(&trajectory, &checker, &panda.limits);
     let failure = check.failure.expect("the plate is in the way");
     let Violation::Collision(Hazard::Box(contact)) = failure.violation else {
-        panic!("{failure}");
+        panic!("{failure:?}");
     };
     assert_eq!((failure.check(), contact.obstacle), ("collision", 0));
     assert!(failure.excess() >= 0.0);
@@ -265,8 +265,13 @@ fn a_trajectory_through_a_box_fails_at_the_first_sample_in_contact() {
     );
     assert!(
         failure
+            .describe(checker.obstacles())
             .to_string()
-            .contains(&format!("sample {}", failure.sample))
+            .contains(&format!(
+                "sample {} (t = {:.3} s): the arm touches box 0 (link ",
+                failure.sample,
+                failure.t()
+            ))
     );
     // The check runs on after the failure: the deepest contact is later, inside the plate,
     // and it is the smallest clearance over every sample.
@@ -281,7 +286,7 @@ fn a_trajectory_through_a_box_fails_at_the_first_sample_in_contact() {
     assert_eq!((reported.value.distance, reported.sample), deepest);
     assert!(
         reported.sample > failure.sample,
-        "{deepest:?} after {failure}"
+        "{deepest:?} after {failure:?}"
     );
 }
 
@@ -303,7 +308,7 @@ fn a_panda_timed_trajectory_breaks_the_fr3_velocity_limit_and_says_by_how_much()
     let (quantity, joint, value, limit) = broken_limit(&failure, "Panda-timed under FR3");
     assert!(
         matches!(quantity, Quantity::Velocity | Quantity::Acceleration),
-        "{failure}"
+        "{failure:?}"
     );
     assert_eq!(
         limit,
@@ -336,7 +341,7 @@ fn broken_limit(failure: &Failure, label: &str) -> (Quantity, usize, f64, f64) {
             value,
             limit,
         } => (quantity, joint, value, limit),
-        Violation::Collision(_) => panic!("{label}: expected a limit, got {failure}"),
+        Violation::Collision(_) => panic!("{label}: expected a limit, got {failure:?}"),
     }
 }
 
@@ -396,15 +401,12 @@ fn assert_too_fast_fails_on(kind: Quantity, factor: f64) {
         let label = format!("{} x{factor} on {}", kind.as_str(), profile.name);
         let too_fast = MotionLimits::streaming(&limits_with(&profile, kind, factor));
         let trajectory = trajectory_through(&[start, goal], &too_fast);
-        let check = final_check(
-            &trajectory,
-            &checker(Scene::default(), start, profile.clone()),
-            &profile.limits,
-        );
+        let free = checker(Scene::default(), start, profile.clone());
+        let check = final_check(&trajectory, &free, &profile.limits);
         let failure = check.failure.unwrap_or_else(|| panic!("{label}: passed"));
         let (quantity, joint, value, limit) = broken_limit(&failure, &label);
-        assert_eq!(failure.check(), kind.as_str(), "{label}: {failure}");
-        assert_eq!(quantity, kind, "{label}: {failure}");
+        assert_eq!(failure.check(), kind.as_str(), "{label}: {failure:?}");
+        assert_eq!(quantity, kind, "{label}: {failure:?}");
         let (sample, name, first_joint, first_value) =
             first_rate_excess(&trajectory, &profile.limits);
         assert_eq!(
@@ -419,13 +421,13 @@ fn assert_too_fast_fails_on(kind: Quantity, factor: f64) {
         assert_eq!(limit, profile_limit, "{label}: the profile's limit");
         assert!(
             failure.sample > 0 && failure.excess() > 0.0,
-            "{label}: {failure}"
+            "{label}: {failure:?}"
         );
         assert!(
             (failure.excess() - (value.abs() - limit)).abs() < 1e-9,
-            "{label}: {failure}"
+            "{label}: {failure:?}"
         );
-        let text = failure.to_string();
+        let text = failure.describe(free.obstacles()).to_string();
         assert!(
             text.starts_with(&format!(
                 "sample {} (t = {:.3} s): joint {joint} {} ",
@@ -482,7 +484,7 @@ fn a_waypoint_outside_the_fr3_range_fails_on_position_naming_the_joint() {
     let step = fr3.limits.velocity[5] * CONTROL_PERIOD;
     assert!(
         failure.sample > 0 && failure.excess() > 0.0 && failure.excess() <= step,
-        "{failure}"
+        "{failure:?}"
     );
 }
 
@@ -506,7 +508,7 @@ fn self_collision_and_the_floor_fail_the_check_too() {
         &panda.limits,
     );
     let failure = check.failure.unwrap();
-    assert_eq!(failure.check(), "floor", "{failure}");
+    assert_eq!(failure.check(), "floor", "{failure:?}");
     assert!(check.min_floor_clearance.unwrap().value.distance <= 0.0);
 }
 

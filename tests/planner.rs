@@ -56,7 +56,12 @@ fn every_course_pair_is_inside_the_limits_and_collision_free() {
 fn map3_course_pair_reaches_the_goal_exactly_on_a_free_path() {
     let problem = course("map3-demo");
     let outcome = plan(&problem, 0);
-    assert_eq!(outcome.status, Status::Reached, "{}", outcome.summary());
+    assert_eq!(
+        outcome.status,
+        Status::Reached,
+        "{}",
+        outcome.summary(problem.checker().obstacles())
+    );
     assert_eq!(outcome.path.first(), Some(&problem.start()));
     assert_eq!(outcome.path.last(), Some(&problem.goal()));
     assert!(outcome.diagnostics.final_error < ApfParams::default().tolerance);
@@ -79,15 +84,21 @@ fn map1_course_pair_fails_as_the_report_warns_and_says_why() {
                 .contact
                 .expect("a collision names its contact");
             let Hazard::Box(contact) = contact else {
-                panic!("map1's plate, not {contact}");
+                panic!("map1's plate, not {contact:?}");
             };
             assert_eq!(contact.obstacle, 0);
             assert!(contact.distance <= 0.0);
         }
         Status::LocalMinimum => assert!(
-            outcome.diagnostics.random_walks > 0 || outcome.summary().contains("local minimum")
+            outcome.diagnostics.random_walks > 0
+                || outcome
+                    .summary(problem.checker().obstacles())
+                    .contains("local minimum")
         ),
-        other => panic!("unexpected {other:?}: {}", outcome.summary()),
+        other => panic!(
+            "unexpected {other:?}: {}",
+            outcome.summary(problem.checker().obstacles())
+        ),
     }
     assert_path_is_free(&problem, &outcome);
 }
@@ -104,7 +115,7 @@ fn map2_course_pair_ends_with_its_cause_and_a_free_partial_path() {
             .expect("a collision names its contact");
         assert!(
             matches!(contact, Hazard::Box(c) if c.obstacle < 2),
-            "{contact}"
+            "{contact:?}"
         );
     }
     if outcome.status == Status::Reached {
@@ -187,12 +198,12 @@ fn a_start_touching_a_box_is_refused_naming_the_box_and_link() {
     .unwrap_err();
     assert!(
         matches!(
-            err,
+            &err,
             ProblemError::InCollision {
                 field: "start",
-                obstacle: 0,
+                obstacle,
                 ..
-            }
+            } if obstacle == "box 0"
         ),
         "{err}"
     );
@@ -337,7 +348,7 @@ fn an_oscillating_arm_is_a_local_minimum_escaped_by_random_walks() {
     assert_eq!(outcome.status, Status::LocalMinimum);
     assert_eq!(outcome.diagnostics.random_walks, 3);
     assert_eq!(
-        outcome.summary(),
+        outcome.summary(problem.checker().obstacles()),
         "stopped: local minimum after 3 random walks"
     );
     assert_path_is_free(&problem, &outcome);

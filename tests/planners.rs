@@ -101,7 +101,7 @@ fn assert_reaches(problem: &PlanningProblem, outcome: &Outcome, what: &str) {
         outcome.status,
         Status::Reached,
         "{what}: {}",
-        outcome.summary()
+        outcome.summary(problem.checker().obstacles())
     );
     assert_eq!(outcome.path.first(), Some(&problem.start()), "{what}");
     assert_eq!(outcome.path.last(), Some(&problem.goal()), "{what}");
@@ -194,9 +194,11 @@ fn auto_hands_over_to_rrt_connect_when_the_field_stops_and_says_so() {
         "{stages:?}"
     );
     assert!(
-        outcome.summary().starts_with("apf stopped ("),
+        outcome
+            .summary(problem.checker().obstacles())
+            .starts_with("apf stopped ("),
         "{}",
-        outcome.summary()
+        outcome.summary(problem.checker().obstacles())
     );
     let auto = Planner::new(
         PlannerChoice::Auto,
@@ -234,7 +236,12 @@ fn auto_keeps_the_potential_field_path_where_the_field_reaches() {
         planner.solve(&problem, 2, &Termination::unbounded())
     };
     let (field, auto) = (solve(PlannerChoice::Apf), solve(PlannerChoice::Auto));
-    assert_eq!(field.status, Status::Reached, "{}", field.summary());
+    assert_eq!(
+        field.status,
+        Status::Reached,
+        "{}",
+        field.summary(problem.checker().obstacles())
+    );
     assert_eq!(field.diagnostics.random_walks, 0);
     assert_eq!(auto.diagnostics.planner, Method::Apf);
     assert_eq!(auto.path, field.path);
@@ -325,7 +332,12 @@ fn cluttered_problem(seed: u64) -> PlanningProblem {
 fn auto_solves_a_thousand_box_scene_on_a_collision_free_path() {
     let problem = cluttered_problem(5);
     let outcome = plan(PlannerChoice::Auto, &problem, 1);
-    assert_eq!(outcome.status, Status::Reached, "{}", outcome.summary());
+    assert_eq!(
+        outcome.status,
+        Status::Reached,
+        "{}",
+        outcome.summary(problem.checker().obstacles())
+    );
     assert_eq!(
         (outcome.path.first(), outcome.path.last()),
         (Some(&problem.start()), Some(&problem.goal()))

@@ -372,7 +372,12 @@ fn planning_goes_around_the_floor_where_the_straight_motion_dips_below_it() {
             1,
             &Termination::with_timeout(Duration::from_secs(10)),
         );
-        assert_eq!(outcome.status, Status::Reached, "{}", outcome.summary());
+        assert_eq!(
+            outcome.status,
+            Status::Reached,
+            "{}",
+            outcome.summary(problem.checker().obstacles())
+        );
         let mut state = checker.check_state(&outcome.path[0]);
         for q in &outcome.path[1..] {
             state = checker.check_motion(&state, q).expect("every edge is free");

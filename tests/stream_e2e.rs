@@ -223,6 +223,60 @@ fn panda_stream_takes_the_services_plans_to_the_goal_in_the_simulator() {
     }
 }
 
+/// A lab's scene as a MoveIt collision-object file: panda-stream plans among it through the
+/// service and every command it sends keeps clear of the objects.
+#[test]
+fn panda_stream_plans_among_moveit_collision_objects_from_a_file() {
+    let service = Service::start();
+    let document = json!({ "collision_objects": [{
+        "header": { "frame_id": "world" }, "id": "can",
+        "pose": { "position": { "x": 0.76, "y": 0.0, "z": 0.45 }, "orientation": { "x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0 } },
+        "primitives": [{ "type": "CYLINDER", "dimensions": [0.2, 0.04] }, { "type": 1, "dimensions": [0.3, 0.2, 0.3] }],
+        "primitive_poses": [
+            { "position": { "x": 0.0, "y": 0.0, "z": 0.0 } },
+            { "position": { "x": -0.34, "y": 0.0, "z": -0.25 },
+              "orientation": { "x": 0.0, "y": 0.0, "z": 0.258_819_045_102_520_8, "w": 0.965_925_826_289_068_3 } }]
+    }]});
+    let scene_file = scratch("cell.json");
+    std::fs::write(&scene_file, document.to_string()).unwrap();
+    let log = scratch("cell.ndjson");
+    let (start, goal) = (
+        [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707],
+        [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707],
+    );
+    let output = Command::new(panda_stream())
+        .args(["--server", &service.url(), "--backend", "sim", "--map"])
+        .arg(&scene_file)
+        .arg("--json")
+        .arg(format!("--start={}", joints(&start)))
+        .arg(format!("--goal={}", joints(&goal)))
+        .args(["--format", "ndjson", "--dry-run"])
+        .arg(&log)
+        .output()
+        .unwrap();
+    let r = report(&output.stdout);
+    assert_eq!(output.status.code(), Some(0), "{r}");
+    assert_eq!(r["outcome"], "reached", "{r}");
+    let sent = logged_positions(&log);
+    let map: panda_planner::api::map::MapSpec = serde_json::from_value(document).unwrap();
+    let scene = panda_planner::api::convert::scene(&map, 10).unwrap();
+    let problem = PlanningProblem::new(
+        RobotProfile::panda(),
+        scene,
+        LinkModel::default(),
+        start.into(),
+        goal.into(),
+    )
+    .unwrap();
+    let checker = problem.checker();
+    assert!(
+        sent.iter().all(|q| checker.check_state(q).is_free()),
+        "a command touches an object"
+    );
+    std::fs::remove_file(&log).unwrap();
+    std::fs::remove_file(&scene_file).unwrap();
+}
+
 fn write_plan(name: &str, plan: &ReceivedPlan) -> PathBuf {
     let file = scratch(name);
     let document =

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 
 pub fn run() -> ExitCode {
     for map in &BUILTIN_MAPS {
-        let count = map.scene().boxes.len();
+        let count = map.scene().obstacles.len();
         let boxes = if count == 1 { "box" } else { "boxes" };
         println!("{:<9} {count} {boxes:<6} {}", map.name, map.description);
     }

@@ -4,7 +4,7 @@
 // Values go to the service as typed: the service validates, and its problem is shown.
 
 import { getMap } from './api.js';
-import { boxesFromCourseText, boxesFromJson } from './map_preview.js';
+import { boxObstacle, boxesFromCourseText, obstaclesFromJson } from './map_preview.js';
 import { JointSliders } from './sliders.js';
 
 const APF_PARAMS = [
@@ -30,7 +30,7 @@ export class PlanForm {
   /**
    * @param {HTMLFormElement} form
    * @param {{maps: object[], pairs: object[], profiles: string[], limitsOf: (profile: string) => object}} catalogue
-   * @param {{onBoxes: (boxes: number[][]) => void, onPose: (q: number[]) => void,
+   * @param {{onObstacles: (obstacles: object[]) => void, onPose: (q: number[]) => void,
    *          onSubmit: () => void}} events
    */
   constructor(form, { maps, pairs, profiles, limitsOf }, events) {
@@ -136,11 +136,11 @@ export class PlanForm {
       const name = this.field('map-name').value;
       this.field('map-description').textContent = this.mapDescriptions.get(name) || '';
       const map = await getMap(name);
-      if (this.mapSource() === 'builtin' && this.field('map-name').value === name) this.events.onBoxes(map.boxes);
+      if (this.mapSource() === 'builtin' && this.field('map-name').value === name) this.events.onObstacles(map.boxes.map(boxObstacle));
     } else if (source === 'text') {
-      this.events.onBoxes(boxesFromCourseText(this.field('map-text').value));
+      this.events.onObstacles(boxesFromCourseText(this.field('map-text').value).map(boxObstacle));
     } else {
-      this.events.onBoxes(boxesFromJson(this.field('map-boxes').value));
+      this.events.onObstacles(obstaclesFromJson(this.field('map-boxes').value));
     }
   }
 
@@ -185,11 +185,15 @@ export class PlanForm {
     if (source === 'builtin') return this.field('map-name').value;
     if (source === 'text') return { text: this.field('map-text').value };
     const text = this.field('map-boxes').value;
+    let value;
     try {
-      return { boxes: JSON.parse(text) };
+      value = JSON.parse(text);
     } catch (error) {
-      throw new FormError(`boxes: not JSON (${error.message})`);
+      throw new FormError(`map: not JSON (${error.message})`);
     }
+    // A bare array is the boxes; an object is sent as it is (boxes, objects or
+    // collision_objects), for the service to check.
+    return Array.isArray(value) ? { boxes: value } : value;
   }
 }
 

@@ -42,7 +42,7 @@ async function start() {
   };
   const catalogue = { maps: maps.maps, pairs: pairs.pairs, profiles: profileNames(robotDocument), limitsOf };
   const form = new PlanForm($('plan-form'), catalogue, {
-    onBoxes: (boxes) => view.setBoxes(boxes),
+    onObstacles: (obstacles) => view.setObstacles(obstacles),
     onPose: pose,
     onSubmit: () => plan(form, player, limitsOf),
   });

@@ -1,9 +1,11 @@
 // The 3D view: renderer, camera with orbit controls, lights and floor grid, the scene's
-// boxes, and the end-effector traces. World = the robot's base frame (z up, metres), the
+// obstacles (boxes, turned boxes, cylinders, spheres, each at its pose), and the end-effector
+// traces. World = the robot's base frame (z up, metres), the
 // frame of the course maps and of the URDF, so nothing is converted.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { boxObstacle } from './map_preview.js';
 
 const BOX_COLOR = 0xd9534f;
 export const PATH_COLOR = 0xf0a020;
@@ -68,17 +70,27 @@ export class SceneView {
     this.render();
   }
 
-  /** Replaces the drawn boxes; each is [x_min, y_min, z_min, x_max, y_max, z_max]. */
+  /** Replaces the drawn obstacles by course boxes [x_min, y_min, z_min, x_max, y_max, z_max]. */
   setBoxes(boxes) {
+    this.setObstacles(boxes.map(boxObstacle));
+  }
+
+  /**
+   * Replaces the drawn obstacles: {type: 'box' | 'cylinder' | 'sphere', size | height +
+   * radius | radius, position, orientation [x, y, z, w]} (see map_preview.js), each drawn as
+   * a translucent solid and its outline.
+   */
+  setObstacles(obstacles) {
     disposeChildren(this.boxes, false);
-    for (const [x0, y0, z0, x1, y1, z1] of boxes) {
-      // A zero-thickness box still shows as a face and its outline.
-      const geometry = new THREE.BoxGeometry(
-        Math.max(x1 - x0, 1e-4), Math.max(y1 - y0, 1e-4), Math.max(z1 - z0, 1e-4));
+    for (const obstacle of obstacles) {
+      const geometry = obstacleGeometry(obstacle);
       const mesh = new THREE.Mesh(geometry, this.boxFill);
-      const outline = new THREE.LineSegments(new THREE.EdgesGeometry(geometry), this.boxEdges);
+      const outline = new THREE.LineSegments(new THREE.EdgesGeometry(geometry, 20), this.boxEdges);
+      const [x, y, z] = obstacle.position;
+      const [qx, qy, qz, qw] = obstacle.orientation;
       for (const object of [mesh, outline]) {
-        object.position.set((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2);
+        object.position.set(x, y, z);
+        object.quaternion.set(qx, qy, qz, qw);
         this.boxes.add(object);
       }
     }
@@ -97,6 +109,19 @@ export class SceneView {
     }
     this.render();
   }
+}
+
+/** An obstacle's geometry in its own frame (a cylinder's axis along z, as MoveIt's). */
+function obstacleGeometry(obstacle) {
+  // A zero-thickness box still shows as a face and its outline.
+  const thick = (v) => Math.max(v, 1e-4);
+  if (obstacle.type === 'sphere') return new THREE.SphereGeometry(thick(obstacle.radius), 24, 16);
+  if (obstacle.type === 'cylinder') {
+    const geometry = new THREE.CylinderGeometry(thick(obstacle.radius), thick(obstacle.radius), thick(obstacle.height), 32);
+    return geometry.rotateX(Math.PI / 2);
+  }
+  const [sx, sy, sz] = obstacle.size;
+  return new THREE.BoxGeometry(thick(sx), thick(sy), thick(sz));
 }
 
 /** Removes a group's objects and frees their geometry (and materials they own). */

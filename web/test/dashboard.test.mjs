@@ -232,6 +232,38 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
     await page.check('input[name="map-source"][value="boxes"]');
     await page.fill('#map-boxes', '[[0.2, -0.1, 0.05, 0.6, 0.1, 0.45], [0, 0.5, 0, 0.1, 0.6, 0.1], [0, -0.6, 0, 0.1, -0.5, 0.1]]');
     assert.equal(await drawnBoxes(), 3);
+    // Posed objects and MoveIt's collision objects are drawn at their poses, and planned.
+    const turn = [0, 0, Math.sin(Math.PI / 12), Math.cos(Math.PI / 12)];
+    await page.fill('#map-boxes', JSON.stringify({ objects: [
+      { id: 'block', type: 'box', size: [0.3, 0.2, 0.3], position: [0.42, 0, 0.2], orientation: turn },
+      { id: 'can', type: 'cylinder', height: 0.2, radius: 0.04, position: [0.76, 0, 0.45] },
+      { type: 'sphere', radius: 0.05, position: [-0.4, 0, 0.6] }] }));
+    assert.equal(await drawnBoxes(), 3);
+    const drawnObstacles = () => page.evaluate(() => window.dashboard.view.boxes.children
+      .filter((_, i) => i % 2 === 0)
+      .map((m) => ({ kind: m.geometry.type, p: m.position.toArray(), q: m.quaternion.toArray() })));
+    const objects = await drawnObstacles();
+    assert.deepEqual(objects.map((o) => o.kind), ['BoxGeometry', 'CylinderGeometry', 'SphereGeometry']);
+    assert.deepEqual(objects[0].q.map((c) => c.toFixed(6)), turn.map((c) => c.toFixed(6)));
+    await page.fill('#map-boxes', JSON.stringify({ collision_objects: [{
+      header: { frame_id: 'panda_link0' }, id: 'cell',
+      pose: { position: { x: 0.5, y: 0, z: 0.25 }, orientation: { x: 0, y: 0, z: Math.SQRT1_2, w: Math.SQRT1_2 } },
+      primitives: [{ type: 1, dimensions: [0.1, 0.1, 0.1] }, { type: 'SPHERE', dimensions: [0.03] }],
+      primitive_poses: [{ position: { x: 0.1, y: 0, z: 0 } }, { position: { x: 0, y: 0, z: 0.3 } }] }] }));
+    const cell = await drawnObstacles();
+    assert.deepEqual(cell.map((o) => o.kind), ['BoxGeometry', 'SphereGeometry']);
+    // The object turned 90° about z carries its box's x offset onto the base's y.
+    assert.deepEqual(cell[0].p.map((c) => c.toFixed(6)), [0.5, 0.1, 0.25].map((c) => c.toFixed(6)));
+    await page.selectOption('#course-pair', 'map3-demo');
+    await page.check('input[name="map-source"][value="boxes"]');
+    await page.fill('#map-boxes', JSON.stringify({ objects: [
+      { id: 'can', type: 'cylinder', height: 0.2, radius: 0.04, position: [0.76, 0, 0.45] }] }));
+    const planned = page.waitForResponse((r) => r.url().endsWith('/v1/plan'));
+    await page.click('#plan-button');
+    const amongObjects = await (await planned).json();
+    assert.equal(amongObjects.status, 'reached', amongObjects.message);
+    assert.equal(amongObjects.diagnostics.min_clearance.id, 'can');
+    await page.waitForSelector('#playback[data-playing="false"]', { timeout: 30_000 });
 
     // A plan the field cannot finish (map1's plate) has no trajectory: the page steps
     // through its path rows instead and says why there are no velocities.

@@ -66,13 +66,22 @@ pub fn joints(text: &str) -> Result<JointVector, ArgError> {
     Ok(JointVector::from_column_slice(&values))
 }
 
-/// The map `value` names: a built-in map by name, else the course map file at that path.
-/// `argument` is the argument as the caller's errors name it (`map`, `--map`).
+/// The map `value` names: a built-in map by name, else the file at that path: a JSON map
+/// document (`{"boxes": …}`, `{"objects": …}` or `{"collision_objects": …}`, as the request's
+/// `map`) when it starts with `{`, otherwise course map text. `argument` is the argument as
+/// the caller's errors name it (`map`, `--map`).
 pub fn map_spec(argument: &str, value: &str) -> Result<MapSpec, ArgError> {
     if builtin_map(value).is_some() {
         return Ok(MapSpec::Name(value.to_string()));
     }
     match std::fs::read_to_string(value) {
+        Ok(text) if text.trim_start().starts_with('{') => {
+            serde_json::from_str(&text).map_err(|err| ArgError::Map {
+                argument: argument.to_string(),
+                value: value.to_string(),
+                reason: format!("not a JSON map document: {err}"),
+            })
+        }
         Ok(text) => Ok(MapSpec::Text(InlineText { text })),
         Err(err) => Err(ArgError::Map {
             argument: argument.to_string(),
@@ -85,6 +94,24 @@ pub fn map_spec(argument: &str, value: &str) -> Result<MapSpec, ArgError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_json_map_file_is_read_as_a_map_document() {
+        let dir = std::env::temp_dir().join(format!("panda-args-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("can.json");
+        let document = r#"{"objects": [{"id": "can", "type": "cylinder", "height": 0.2, "radius": 0.04, "position": [0.5, 0, 0.1]}]}"#;
+        std::fs::write(&file, document).unwrap();
+        let spec = map_spec("--map", file.to_str().unwrap()).unwrap();
+        assert_eq!(spec, serde_json::from_str::<MapSpec>(document).unwrap());
+        assert!(matches!(spec, MapSpec::Objects(_)));
+        std::fs::write(&file, r#"{"objects": 3}"#).unwrap();
+        let error = map_spec("--map", file.to_str().unwrap())
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains("not a JSON map document"), "{error}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn number_lists_take_negative_and_fractional_values_around_spaces() {

@@ -4,6 +4,7 @@
 use panda_planner_core::collision::{Clearance, FloorClearance, SelfClearance};
 use panda_planner_core::planner::{ClearanceAt, Hazard};
 use panda_planner_core::robot::LINKS;
+use panda_planner_core::scene::Scene;
 use serde::Serialize;
 use utoipa::ToSchema;
 
@@ -22,10 +23,15 @@ pub struct ClearanceReport {
     /// For `box` and `floor`: the link, named by its two control points, e.g.
     /// `joint5-joint6`. For `self`: the base-side Franka link, e.g. `link1`.
     pub link: String,
-    /// For `box`: 0-based index of the box in the map.
+    /// For `box`: 0-based index of the obstacle in the map (its box, object, or
+    /// collision-object primitive).
     #[serde(rename = "box", skip_serializing_if = "Option::is_none")]
     #[schema(value_type = usize)]
     pub obstacle: Option<usize>,
+    /// For `box`: the object's `id`, when the map gave it one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = String)]
+    pub id: Option<String>,
     /// For `self`: the other Franka link, e.g. `hand`.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(value_type = String)]
@@ -41,19 +47,21 @@ pub struct ClearanceReport {
 }
 
 impl ClearanceReport {
-    pub fn at(c: &ClearanceAt) -> Self {
+    pub fn at(c: &ClearanceAt, scene: &Scene) -> Self {
         ClearanceReport {
             path_index: Some(c.path_index),
-            ..Self::of_box(&c.clearance)
+            ..Self::of_box(&c.clearance, scene)
         }
     }
 
-    pub fn of_box(c: &Clearance) -> Self {
+    /// The clearance from an obstacle of `scene`, named by its index and id.
+    pub fn of_box(c: &Clearance, scene: &Scene) -> Self {
         ClearanceReport {
             kind: "box",
             distance: c.distance,
             link: LINKS[c.link].name(),
             obstacle: Some(c.obstacle),
+            id: scene.id(c.obstacle).map(str::to_string),
             other_link: None,
             floor_height: None,
             path_index: None,
@@ -67,6 +75,7 @@ impl ClearanceReport {
             distance: c.distance,
             link: first.to_string(),
             obstacle: None,
+            id: None,
             other_link: Some(second),
             floor_height: None,
             path_index: None,
@@ -79,15 +88,16 @@ impl ClearanceReport {
             distance: c.distance,
             link: LINKS[c.link].name(),
             obstacle: None,
+            id: None,
             other_link: None,
             floor_height: Some(c.floor_height),
             path_index: None,
         }
     }
 
-    pub fn contact(hazard: &Hazard) -> Self {
+    pub fn contact(hazard: &Hazard, scene: &Scene) -> Self {
         match hazard {
-            Hazard::Box(c) => Self::of_box(c),
+            Hazard::Box(c) => Self::of_box(c, scene),
             Hazard::SelfCollision(c) => Self::of_self(c),
             Hazard::Floor(c) => Self::of_floor(c),
         }

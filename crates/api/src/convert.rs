@@ -8,6 +8,7 @@
 use super::error::{ApiError, ErrorKind};
 use super::map::MapSpec;
 use super::plan::{FloorSpec, GainValue, ParamsRequest, PlanRequest};
+use super::scene_objects::{collision_objects_scene, objects_scene};
 use panda_planner_core::collision::link_model::MAX_MARGIN;
 use panda_planner_core::collision::{LinkModel, LinkShape};
 use panda_planner_core::pipeline::PlanJob;
@@ -89,7 +90,9 @@ pub fn plan_job(request: PlanRequest, limits: &RequestLimits) -> Result<PlanJob,
     })
 }
 
-/// Resolves the `map` field into a scene of at most `max_boxes` boxes.
+/// Resolves the `map` field into a scene of at most `max_boxes` obstacles (boxes, objects or
+/// primitives of collision objects; the object count is checked before, the primitive count
+/// after conversion).
 pub fn scene(map: &MapSpec, max_boxes: usize) -> Result<Scene, ApiError> {
     let scene = match map {
         MapSpec::Name(name) => match builtin_map(name) {
@@ -106,7 +109,7 @@ pub fn scene(map: &MapSpec, max_boxes: usize) -> Result<Scene, ApiError> {
             parse_map_file(&text.text).map_err(|e| ApiError::invalid(format!("map.text: {e}")))?
         }
         MapSpec::Boxes(inline) => {
-            check_box_count(inline.boxes.len(), max_boxes)?;
+            check_box_count(inline.boxes.len(), max_boxes, "boxes")?;
             let boxes = inline
                 .boxes
                 .iter()
@@ -114,15 +117,32 @@ pub fn scene(map: &MapSpec, max_boxes: usize) -> Result<Scene, ApiError> {
                 .map(|(i, values)| inline_box(i, values));
             Scene::new(boxes.collect::<Result<_, _>>()?)
         }
+        MapSpec::Objects(inline) => {
+            check_box_count(inline.objects.len(), max_boxes, "objects")?;
+            objects_scene(&inline.objects)?
+        }
+        MapSpec::CollisionObjects(inline) => {
+            check_box_count(
+                inline.collision_objects.len(),
+                max_boxes,
+                "collision objects",
+            )?;
+            collision_objects_scene(&inline.collision_objects)?
+        }
     };
-    check_box_count(scene.boxes.len(), max_boxes)?;
+    let noun = match map {
+        MapSpec::CollisionObjects(_) => "primitives",
+        MapSpec::Objects(_) => "objects",
+        _ => "boxes",
+    };
+    check_box_count(scene.obstacles.len(), max_boxes, noun)?;
     Ok(scene)
 }
 
-fn check_box_count(count: usize, max_boxes: usize) -> Result<(), ApiError> {
+fn check_box_count(count: usize, max_boxes: usize, noun: &str) -> Result<(), ApiError> {
     if count > max_boxes {
         return Err(ApiError::invalid(format!(
-            "map: {count} boxes is more than the limit of {max_boxes}"
+            "map: {count} {noun} is more than the limit of {max_boxes}"
         )));
     }
     Ok(())

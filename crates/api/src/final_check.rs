@@ -2,6 +2,7 @@
 //! 1 ms samples found, in the shape `openapi/openapi.json` documents (`FinalCheck`).
 
 use super::clearance::ClearanceReport;
+use panda_planner_core::planner::PlanningProblem;
 use panda_planner_core::trajectory::CONTROL_PERIOD;
 use panda_planner_core::trajectory::final_check::{AtSample, FinalCheck, Violation};
 use serde::Serialize;
@@ -103,12 +104,17 @@ pub struct FinalCheckReport {
 }
 
 impl FinalCheckReport {
-    pub fn new(check: &FinalCheck, time: Duration) -> Self {
+    /// The report of `check` on a trajectory of `problem`.
+    pub fn new(check: &FinalCheck, time: Duration, problem: &PlanningProblem) -> Self {
+        let scene = problem.scene();
         let failure = check.failure.map(|failure| {
             let (joint, value, limit, contact) = match failure.violation {
-                Violation::Collision(hazard) => {
-                    (None, None, None, Some(ClearanceReport::contact(&hazard)))
-                }
+                Violation::Collision(hazard) => (
+                    None,
+                    None,
+                    None,
+                    Some(ClearanceReport::contact(&hazard, scene)),
+                ),
                 Violation::Limit {
                     joint,
                     value,
@@ -125,7 +131,7 @@ impl FinalCheckReport {
                 value,
                 limit,
                 contact,
-                message: failure.to_string(),
+                message: failure.describe(problem.checker().obstacles()).to_string(),
             }
         });
         FinalCheckReport {
@@ -136,7 +142,7 @@ impl FinalCheckReport {
             min_clearance: check
                 .min_clearance
                 .as_ref()
-                .map(|at| SampleClearance::new(at, ClearanceReport::of_box(&at.value))),
+                .map(|at| SampleClearance::new(at, ClearanceReport::of_box(&at.value, scene))),
             min_self_clearance: check
                 .min_self_clearance
                 .as_ref()

@@ -1,14 +1,16 @@
 //! The `map` field of a plan request and the map documents of `GET /v1/maps`.
 
+use super::objects::{InlineCollisionObjects, InlineObjects};
 use panda_planner_core::scene::{BUILTIN_MAPS, BuiltinMap};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-/// Which obstacles to plan among: a built-in map's name, inline boxes, or course map text.
+/// Which obstacles to plan among: a built-in map's name, inline boxes, course map text, posed
+/// objects, or MoveIt collision objects.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize, ToSchema)]
 #[serde(
     untagged,
-    expecting = "a built-in map name, {\"boxes\": [...]} or {\"text\": \"...\"}"
+    expecting = "a built-in map name, {\"boxes\": [...]}, {\"text\": \"...\"}, {\"objects\": [...]} or {\"collision_objects\": [...]}"
 )]
 pub enum MapSpec {
     /// A built-in map name, e.g. `map3`. Unknown names are refused with 422.
@@ -16,6 +18,8 @@ pub enum MapSpec {
     Name(String),
     Boxes(#[schema(inline)] InlineBoxes),
     Text(#[schema(inline)] InlineText),
+    Objects(#[schema(inline)] InlineObjects),
+    CollisionObjects(#[schema(inline)] InlineCollisionObjects),
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize, ToSchema)]
@@ -69,7 +73,7 @@ pub fn map_list() -> MapList {
         .map(|m| MapSummary {
             name: m.name,
             description: m.description,
-            box_count: m.scene().boxes.len(),
+            box_count: m.scene().obstacles.len(),
         })
         .collect();
     MapList { maps }
@@ -79,7 +83,7 @@ pub fn map_document(map: &BuiltinMap) -> MapDocument {
     MapDocument {
         name: map.name,
         description: map.description,
-        boxes: map.scene().boxes.iter().map(|b| b.bounds()).collect(),
+        boxes: map.scene().boxes().map(|b| b.bounds()).collect(),
         text: map.text,
     }
 }

@@ -18,8 +18,10 @@ use utoipa::{PartialSchema, ToSchema};
     "goal": [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707]
 })))]
 pub struct PlanRequest {
-    /// The obstacles: a built-in map name (`GET /v1/maps`), inline boxes, or the text of a
-    /// course map file.
+    /// The obstacles: a built-in map name (`GET /v1/maps`), inline boxes, the text of a
+    /// course map file, posed objects (boxes, cylinders, spheres), or MoveIt collision
+    /// objects. The object count (for collision objects, the primitive count) shares the box
+    /// limit.
     pub map: MapSpec,
     /// Start configuration. Seven joint angles in radians, joint 1 first; each must lie
     /// inside the joint limits of `GET /v1/robot`.

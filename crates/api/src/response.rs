@@ -242,8 +242,14 @@ impl PlanResponse {
                 iterations: d.iterations,
                 random_walks: d.random_walks,
                 final_error: d.final_error,
-                min_clearance: d.min_clearance.as_ref().map(ClearanceReport::at),
-                contact: d.contact.as_ref().map(ClearanceReport::contact),
+                min_clearance: d
+                    .min_clearance
+                    .as_ref()
+                    .map(|c| ClearanceReport::at(c, problem.scene())),
+                contact: d
+                    .contact
+                    .as_ref()
+                    .map(|c| ClearanceReport::contact(c, problem.scene())),
                 path_length: d.path_length,
                 planning_time_ms: d.planning_time.as_secs_f64() * 1e3,
                 seed: d.seed,
@@ -254,7 +260,7 @@ impl PlanResponse {
                 final_check: result
                     .final_check
                     .as_ref()
-                    .map(|run| FinalCheckReport::new(&run.check, run.time)),
+                    .map(|run| FinalCheckReport::new(&run.check, run.time, problem)),
             },
         }
     }

@@ -33,16 +33,34 @@ impl PartialSchema for JointValues {
 
 impl ToSchema for JointValues {}
 
-/// `[f64; 6]`: an axis-aligned box, `[x_min, y_min, z_min, x_max, y_max, z_max]`.
-pub struct BoxBounds;
+/// A marker type for a fixed-size array of numbers (`[f64; N]`).
+macro_rules! fixed_numbers {
+    ($(#[$doc:meta])* $name:ident = $count:expr) => {
+        $(#[$doc])*
+        pub struct $name;
 
-impl PartialSchema for BoxBounds {
-    fn schema() -> RefOr<Schema> {
-        numbers(6).into()
-    }
+        impl PartialSchema for $name {
+            fn schema() -> RefOr<Schema> {
+                numbers($count).into()
+            }
+        }
+
+        impl ToSchema for $name {}
+    };
 }
 
-impl ToSchema for BoxBounds {}
+fixed_numbers!(
+    /// `[f64; 6]`: an axis-aligned box, `[x_min, y_min, z_min, x_max, y_max, z_max]`.
+    BoxBounds = 6
+);
+fixed_numbers!(
+    /// `[f64; 3]`: a point or edge lengths, metres.
+    Vector3 = 3
+);
+fixed_numbers!(
+    /// `[f64; 4]`: a quaternion `[x, y, z, w]`.
+    Quaternion = 4
+);
 
 /// `[&str; 2]`: a pair of names (two control points, or two Franka links).
 pub struct NamePair;
@@ -186,3 +204,15 @@ impl ToSchema for NonNegative {}
 pub fn control_period() -> Object {
     constant(CONTROL_PERIOD)
 }
+
+names!(
+    /// An `objects` entry's `type`.
+    ObjectType = ["box", "cylinder", "sphere"]
+);
+/// The frames a MoveIt object may be given in: the planning frame or the robot's base.
+pub const FRAMES: [&str; 3] = ["", "world", "panda_link0"];
+
+names!(
+    /// A MoveIt object's `header.frame_id`: one of [`FRAMES`].
+    FrameName = FRAMES
+);

@@ -76,7 +76,8 @@ pub struct PlanResult {
 pub fn run(job: &PlanJob, termination: &Termination, max_path_rows: usize) -> PlanResult {
     let outcome = job.planner.solve(&job.problem, job.seed, termination);
     let (trajectory, final_check) = timed_and_checked(job, &outcome, termination);
-    let (status, message) = verdict(&outcome, &trajectory, final_check.as_ref());
+    let summary = outcome.summary(job.problem.checker().obstacles());
+    let (status, message) = verdict(&outcome, summary, &trajectory, final_check.as_ref());
     let rows = path_rows(&job.problem, &outcome.path, max_path_rows);
     PlanResult {
         status,
@@ -132,7 +133,8 @@ fn checked(
     let trajectory = match &check.failure {
         None => Ok(timed),
         Some(failure) => Err(format!(
-            "no trajectory: the final check failed at {failure} ({} profile)",
+            "no trajectory: the final check failed at {} ({} profile)",
+            failure.describe(problem.checker().obstacles()),
             problem.robot().name
         )),
     };
@@ -143,16 +145,14 @@ fn checked(
 /// check, which is never reported as success.
 fn verdict(
     outcome: &Outcome,
+    summary: String,
     trajectory: &Result<TimedPath, String>,
     final_check: Option<&CheckRun>,
 ) -> (Status, String) {
     let failed = final_check.is_some_and(|run| run.check.failure.is_some());
     match trajectory {
-        Err(reason) if failed => (
-            Status::FinalCheckFailed,
-            format!("{}; {reason}", outcome.summary()),
-        ),
-        _ => (outcome.status, outcome.summary()),
+        Err(reason) if failed => (Status::FinalCheckFailed, format!("{summary}; {reason}")),
+        _ => (outcome.status, summary),
     }
 }
 
@@ -261,7 +261,8 @@ mod tests {
             sampled,
         };
         let (trajectory, check) = checked(problem, straight, &Termination::unbounded());
-        let (status, message) = verdict(&result.outcome, &trajectory, check.as_ref());
+        let summary = result.outcome.summary(problem.checker().obstacles());
+        let (status, message) = verdict(&result.outcome, summary, &trajectory, check.as_ref());
         assert_eq!(status, Status::FinalCheckFailed);
         assert!(
             message.contains("the final check failed at sample"),
@@ -271,7 +272,8 @@ mod tests {
         let failure = check.unwrap().check.failure.unwrap();
         assert!(
             matches!(failure.violation, Violation::Collision(Hazard::Box(c)) if c.obstacle == 0),
-            "{failure}"
+            "{}",
+            failure.describe(problem.checker().obstacles())
         );
     }
 

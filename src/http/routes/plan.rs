@@ -81,6 +81,36 @@ fn body_error(rejection: BytesRejection) -> ApiError {
             "start": [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707],
             "goal": [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707]
         }))),
+        ("objects" = (summary = "Posed objects: a turned block, a can and a ball", value = json!({
+            "map": {"objects": [
+                {"id": "block", "type": "box", "size": [0.3, 0.2, 0.3], "position": [0.42, 0.0, 0.2],
+                 "orientation": [0.0, 0.0, 0.2588190451025208, 0.9659258262890683]},
+                {"id": "can", "type": "cylinder", "height": 0.2, "radius": 0.04, "position": [0.76, 0.0, 0.45]},
+                {"type": "sphere", "radius": 0.05, "position": [-0.4, 0.0, 0.6]}
+            ]},
+            "start": [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707],
+            "goal": [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707]
+        }))),
+        ("collision_objects" = (summary = "The same scene as MoveIt collision objects (rosbridge JSON)", value = json!({
+            "map": {"collision_objects": [{
+                "header": {"frame_id": "panda_link0"},
+                "id": "cell",
+                "pose": {"position": {"x": 0.5, "y": 0.0, "z": 0.25}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
+                "primitives": [
+                    {"type": 1, "dimensions": [0.3, 0.2, 0.3]},
+                    {"type": "CYLINDER", "dimensions": [0.2, 0.04]},
+                    {"type": 2, "dimensions": [0.05]}
+                ],
+                "primitive_poses": [
+                    {"position": {"x": -0.08, "y": 0.0, "z": -0.05}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.2588190451025208, "w": 0.9659258262890683}},
+                    {"position": {"x": 0.26, "y": 0.0, "z": 0.2}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}},
+                    {"position": {"x": -0.9, "y": 0.0, "z": 0.35}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}}
+                ],
+                "operation": 0
+            }]},
+            "start": [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707],
+            "goal": [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707]
+        }))),
         ("fr3_floor" = (summary = "The map3 course pair for the FR3, above the course's floor", value = json!({
             "map": "map3",
             "start": [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707],

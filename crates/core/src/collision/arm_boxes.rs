@@ -20,7 +20,7 @@
 
 use super::broad_phase::BroadPhase;
 use super::link_box::{Clearance, LinkVolume, NearPairs};
-use super::segment_box::{segment_box_distance, segment_touches_box};
+use super::segment_obstacle::{segment_distance, segment_touches};
 use super::{LinkModel, Obstacles};
 use crate::robot::{ArmState, LINKS};
 
@@ -47,9 +47,9 @@ pub fn first_contact(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) ->
         let link = LinkVolume::new(arm, index, model);
         for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
             let hit = if link.radius > 0.0 {
-                segment_box_distance(link.a, link.b, shape) <= link.radius
+                segment_distance(link.a, link.b, shape) <= link.radius
             } else {
-                segment_touches_box(link.a, link.b, shape)
+                segment_touches(link.a, link.b, shape)
             };
             if hit {
                 return Some(Contact {

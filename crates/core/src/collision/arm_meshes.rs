@@ -18,12 +18,12 @@
 //! Up to 17 parts × boxes GJK queries a configuration, with a bounding-sphere test first:
 //! a reference for tests and benches, far slower than the capsule models.
 
+use super::shape_obstacle::shape_obstacle_distance;
 use super::stl::Triangle;
 use super::{Obstacles, to_parry};
 use crate::robot::link_frames::{FRANKA_LINK_COUNT, FRANKA_LINK_NAMES, HAND, LinkFrames};
 use nalgebra::{Matrix3, Vector3};
 use parry3d_f64::math::{Matrix, Pose, Rotation, Vector};
-use parry3d_f64::query;
 use parry3d_f64::shape::{ConvexPolyhedron, Cuboid, Shape};
 use std::f64::consts::FRAC_PI_6;
 use thiserror::Error;
@@ -235,10 +235,8 @@ impl ArmMeshes {
                     continue;
                 }
                 let pose1 = *part_pose.get_or_insert_with(|| part.world_pose(frames));
-                let pose2 = Pose::from_translation(shape.center);
-                let distance = query::distance(&pose1, part.shape.shape(), &pose2, &shape.cuboid)
-                    .expect("parry measures convex polyhedra and boxes")
-                    .distance;
+                let distance = shape_obstacle_distance(&pose1, part.shape.shape(), shape)
+                    .expect("parry measures convex polyhedra against every primitive");
                 if best.is_none_or(|b| distance < b.distance) {
                     best = Some(MeshClearance {
                         distance,

@@ -1,9 +1,9 @@
-//! One link against one box: the link's volume (its segment, bounding box and radius), the
+//! One link against one obstacle (a course box or a posed primitive): the link's volume (its segment, bounding box and radius), the
 //! clearance between them, and the record of the link–box pairs whose closed-form clearance
 //! came near the smallest one ([`NearPairs`]). The whole-arm queries ([`super::arm_boxes`])
 //! and the broad phase ([`super::broad_phase`]) are both built on these.
 
-use super::segment_box::{segment_box_distance, segment_box_distance_closed_form};
+use super::segment_obstacle::{segment_distance, segment_distance_bound};
 use super::{LinkModel, ObstacleShape, Obstacles};
 use crate::robot::{ArmState, LINKS};
 use nalgebra::Vector3;
@@ -78,16 +78,17 @@ impl<'a> LinkVolume<'a> {
         x * x + y * y + z * z <= limit * limit
     }
 
-    /// The closed-form clearance from `shape`.
+    /// The cheap clearance from `shape` (the closed form of a box; see
+    /// [`segment_distance_bound`]).
     #[inline]
     pub fn closed_form(&self, shape: &ObstacleShape) -> f64 {
-        segment_box_distance_closed_form(self.a, self.b, shape) - self.radius
+        segment_distance_bound(self.a, self.b, shape) - self.radius
     }
 
-    /// The GJK clearance from `shape`, the value reported.
+    /// The clearance from `shape`, the value reported (GJK for boxes and cylinders).
     #[inline]
     pub fn clearance(&self, shape: &ObstacleShape, obstacle: usize) -> Clearance {
-        let distance = segment_box_distance(self.a, self.b, shape) - self.radius;
+        let distance = segment_distance(self.a, self.b, shape) - self.radius;
         Clearance {
             distance,
             link: self.index,

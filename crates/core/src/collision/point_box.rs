@@ -1,14 +1,15 @@
-//! A control point against one box: the distance and the closest box point, which give the
+//! A control point against one axis-aligned box (a course box, or an oriented box in its own
+//! frame): the distance and the closest box point, which give the
 //! repulsive field its magnitude and direction.
 
-use super::{ObstacleShape, from_parry, to_parry};
+use super::{AxisBox, from_parry, to_parry};
 use nalgebra::Vector3;
 use parry3d_f64::query::PointQuery;
 
 /// The closest point of the (solid) box to `point`, and the distance to it; both are the
 /// point itself and 0 when the point is on or inside the box.
 #[inline]
-pub fn closest_point(point: &Vector3<f64>, shape: &ObstacleShape) -> (Vector3<f64>, f64) {
+pub fn closest_point(point: &Vector3<f64>, shape: &AxisBox) -> (Vector3<f64>, f64) {
     let projection = shape.aabb.project_local_point(to_parry(point), true);
     let closest = from_parry(projection.point);
     (closest, (point - closest).norm())
@@ -17,12 +18,11 @@ pub fn closest_point(point: &Vector3<f64>, shape: &ObstacleShape) -> (Vector3<f6
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::collision::Obstacles;
-    use crate::scene::{BoxObstacle, Scene};
+    use crate::scene::BoxObstacle;
 
-    fn unit_box() -> ObstacleShape {
+    fn unit_box() -> AxisBox {
         let b = BoxObstacle::from_bounds([0.0, 0.0, 0.0, 1.0, 1.0, 1.0]).unwrap();
-        Obstacles::new(&Scene::new(vec![b])).shapes.remove(0)
+        AxisBox::new(&b.min, &b.max)
     }
 
     #[test]

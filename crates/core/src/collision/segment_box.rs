@@ -1,4 +1,5 @@
-//! One link segment against one box.
+//! One link segment against one axis-aligned box (a course box, or an oriented box in its own
+//! frame, see [`super::segment_obb`]).
 //!
 //! # Behaviour
 //! [`segment_touches_box`] is the course checker's slab test: the segment from `a` to `b`
@@ -13,7 +14,7 @@
 //! nanoseconds and is skipped when the slab test already reports contact; the closed form is
 //! a sort of at most eight numbers and at most seven quadratic minimisations.
 
-use super::{ObstacleShape, from_parry, to_parry};
+use super::{AxisBox, from_parry, to_parry};
 use nalgebra::Vector3;
 use parry3d_f64::math::Pose;
 use parry3d_f64::query::details::distance_support_map_support_map;
@@ -21,7 +22,7 @@ use parry3d_f64::shape::Segment;
 
 /// Whether the segment `a`–`b` meets the closed box.
 #[inline]
-pub fn segment_touches_box(a: &Vector3<f64>, b: &Vector3<f64>, shape: &ObstacleShape) -> bool {
+pub fn segment_touches_box(a: &Vector3<f64>, b: &Vector3<f64>, shape: &AxisBox) -> bool {
     let origin = to_parry(a);
     match shape
         .aabb
@@ -34,7 +35,7 @@ pub fn segment_touches_box(a: &Vector3<f64>, b: &Vector3<f64>, shape: &ObstacleS
 
 /// The distance between the segment `a`–`b` and the box (0 when they meet).
 #[inline]
-pub fn segment_box_distance(a: &Vector3<f64>, b: &Vector3<f64>, shape: &ObstacleShape) -> f64 {
+pub fn segment_box_distance(a: &Vector3<f64>, b: &Vector3<f64>, shape: &AxisBox) -> f64 {
     if segment_touches_box(a, b, shape) {
         return 0.0;
     }
@@ -51,7 +52,7 @@ pub fn segment_box_distance(a: &Vector3<f64>, b: &Vector3<f64>, shape: &Obstacle
 pub fn segment_box_distance_closed_form(
     a: &Vector3<f64>,
     b: &Vector3<f64>,
-    shape: &ObstacleShape,
+    shape: &AxisBox,
 ) -> f64 {
     let (lo, hi) = (from_parry(shape.aabb.mins), from_parry(shape.aabb.maxs));
     let direction = b - a;
@@ -114,12 +115,11 @@ pub fn segment_box_distance_closed_form(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::collision::Obstacles;
-    use crate::scene::{BoxObstacle, Scene};
+    use crate::scene::BoxObstacle;
 
-    fn shape(bounds: [f64; 6]) -> ObstacleShape {
+    fn shape(bounds: [f64; 6]) -> AxisBox {
         let b = BoxObstacle::from_bounds(bounds).unwrap();
-        Obstacles::new(&Scene::new(vec![b])).shapes.remove(0)
+        AxisBox::new(&b.min, &b.max)
     }
 
     fn v(x: f64, y: f64, z: f64) -> Vector3<f64> {

@@ -4,7 +4,7 @@
 
 use super::termination::StopReason;
 use super::validity::Hazard;
-use crate::collision::Clearance;
+use crate::collision::{Clearance, Obstacles};
 use crate::robot::JointVector;
 use std::time::Duration;
 
@@ -150,8 +150,9 @@ pub struct Outcome {
 }
 
 impl Outcome {
-    /// The status said in words, e.g. "stopped: local minimum after 2 random walks".
-    pub fn summary(&self) -> String {
+    /// The status said in words, e.g. "stopped: local minimum after 2 random walks", naming
+    /// obstacles as `obstacles` does.
+    pub fn summary(&self, obstacles: &Obstacles) -> String {
         let d = &self.diagnostics;
         if d.planner == Method::RrtConnect {
             return self.sampling_summary();
@@ -163,13 +164,14 @@ impl Outcome {
             ),
             Status::Collision => match d.contact {
                 Some(Hazard::Box(c)) => format!(
-                    "stopped: link {} would touch box {} after {} iterations",
+                    "stopped: link {} would touch {} after {} iterations",
                     crate::robot::LINKS[c.link].name(),
-                    c.obstacle,
+                    obstacles.label(c.obstacle),
                     d.iterations
                 ),
                 Some(other) => format!(
-                    "stopped: the arm would touch {other} after {} iterations",
+                    "stopped: the arm would touch {} after {} iterations",
+                    other.describe(obstacles),
                     d.iterations
                 ),
                 None => format!("stopped: collision after {} iterations", d.iterations),

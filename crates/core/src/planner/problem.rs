@@ -8,8 +8,8 @@
 //! accessors, so the checker can never disagree with the scene it was built for.
 
 use super::validity::{Hazard, ValidityChecker};
-use crate::collision::LinkModel;
 use crate::collision::self_capsules::SELF_COLLISION_MARGIN;
+use crate::collision::{LinkModel, Obstacles};
 use crate::robot::{DOF, JointVector, LINKS, RobotProfile};
 use crate::scene::{CoursePair, Scene, builtin_map};
 use thiserror::Error;
@@ -43,10 +43,11 @@ pub enum ProblemError {
         pair: &'static str,
         map: &'static str,
     },
-    #[error("{field} is in collision with box {obstacle} (link {link})")]
+    /// `obstacle` as messages name it: `box 0`, `object "shelf"`, `object 2`.
+    #[error("{field} is in collision with {obstacle} (link {link})")]
     InCollision {
         field: &'static str,
-        obstacle: usize,
+        obstacle: String,
         link: String,
     },
     #[error(
@@ -101,7 +102,11 @@ impl PlanningProblem {
         let checker = ValidityChecker::new(&scene, link_model);
         for (field, q) in [("start", &start), ("goal", &goal)] {
             if let Some(contact) = checker.check_state(q).contact() {
-                return Err(ProblemError::in_contact(field, contact));
+                return Err(ProblemError::in_contact(
+                    field,
+                    contact,
+                    checker.obstacles(),
+                ));
             }
         }
         Ok(PlanningProblem {
@@ -159,12 +164,12 @@ impl PlanningProblem {
 }
 
 impl ProblemError {
-    /// The refusal of a start or goal (`field`) that touches `contact`.
-    pub fn in_contact(field: &'static str, contact: Hazard) -> Self {
+    /// The refusal of a start or goal (`field`) that touches `contact` among `obstacles`.
+    pub fn in_contact(field: &'static str, contact: Hazard, obstacles: &Obstacles) -> Self {
         match contact {
             Hazard::Box(c) => ProblemError::InCollision {
                 field,
-                obstacle: c.obstacle,
+                obstacle: obstacles.label(c.obstacle).to_string(),
                 link: LINKS[c.link].name(),
             },
             Hazard::SelfCollision(c) => {

@@ -61,13 +61,34 @@ impl Hazard {
     }
 }
 
-impl std::fmt::Display for Hazard {
-    /// What the arm touches, as errors say it: `box 0 (link joint7-end_effector)`,
+impl Hazard {
+    /// What the arm touches, as errors say it, naming obstacles as `obstacles` does:
+    /// `box 0 (link joint7-end_effector)`, `object "shelf" (link joint7-end_effector)`,
     /// `itself (Franka's capsules of link1 and hand, -0.0120 m apart with the 0.03 m
     /// margin)` or `the floor at z = 0.05 m (link joint7-end_effector, -0.0100 m above it)`.
+    pub fn describe<'a>(&'a self, obstacles: &'a Obstacles) -> Described<'a> {
+        Described {
+            hazard: self,
+            obstacles,
+        }
+    }
+}
+
+/// A hazard with the names of its scene's obstacles, for messages ([`Hazard::describe`]).
+pub struct Described<'a> {
+    hazard: &'a Hazard,
+    obstacles: &'a Obstacles,
+}
+
+impl std::fmt::Display for Described<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Hazard::Box(c) => write!(f, "box {} (link {})", c.obstacle, LINKS[c.link].name()),
+        match self.hazard {
+            Hazard::Box(c) => write!(
+                f,
+                "{} (link {})",
+                self.obstacles.label(c.obstacle),
+                LINKS[c.link].name()
+            ),
             Hazard::SelfCollision(c) => {
                 let (first, second) = c.names();
                 write!(

@@ -65,7 +65,7 @@ mod tests {
     fn every_builtin_map_parses_with_the_course_box_counts() {
         let counts: Vec<(&str, usize)> = BUILTIN_MAPS
             .iter()
-            .map(|m| (m.name, m.scene().boxes.len()))
+            .map(|m| (m.name, m.scene().obstacles.len()))
             .collect();
         assert_eq!(
             counts,
@@ -84,11 +84,11 @@ mod tests {
     fn map2_walls_match_the_course_file() {
         let scene = builtin_map("map2").unwrap().scene();
         assert_eq!(
-            scene.boxes[0].bounds(),
+            scene.boxes().next().unwrap().bounds(),
             [0.18, 0.19665, -0.25, 0.69, 0.20335, 0.65]
         );
         assert_eq!(
-            scene.boxes[1].bounds(),
+            scene.boxes().nth(1).unwrap().bounds(),
             [0.18, -0.20335, -0.25, 0.69, -0.19665, 0.65]
         );
     }

@@ -76,16 +76,16 @@ mod tests {
     fn reads_course_forms_and_skips_comments_blanks_and_boundaries() {
         let text = "# map\r\n\r\nboundary -400 -400 -200 400 400 500\r\n  block .15 -.300 0.496825  .45 .300 0.503175\r\n";
         let scene = parse_map_file(text).unwrap();
-        assert_eq!(scene.boxes.len(), 1);
+        assert_eq!(scene.obstacles.len(), 1);
         assert_eq!(
-            scene.boxes[0].bounds(),
+            scene.boxes().next().unwrap().bounds(),
             [0.15, -0.3, 0.496825, 0.45, 0.3, 0.503175]
         );
     }
 
     #[test]
     fn empty_text_is_an_empty_scene() {
-        assert!(parse_map_file("").unwrap().boxes.is_empty());
+        assert!(parse_map_file("").unwrap().obstacles.is_empty());
     }
 
     #[test]

@@ -28,7 +28,7 @@ pub use super::command_stream::Quantity;
 use super::command_stream::{CommandStream, HOLD_CYCLES, LimitBreach};
 use super::sample::sample_count;
 use super::timing::Trajectory;
-use crate::collision::{Clearance, FloorClearance, SelfClearance};
+use crate::collision::{Clearance, FloorClearance, Obstacles, SelfClearance};
 use crate::planner::{Hazard, ValidityChecker};
 use crate::robot::JointLimits;
 
@@ -114,13 +114,33 @@ impl Failure {
     }
 }
 
-impl std::fmt::Display for Failure {
+impl Failure {
+    /// The failure in words, naming obstacles as `obstacles` does.
+    pub fn describe<'a>(&'a self, obstacles: &'a Obstacles) -> DescribedFailure<'a> {
+        DescribedFailure {
+            failure: self,
+            obstacles,
+        }
+    }
+}
+
+/// A failure with the names of its scene's obstacles ([`Failure::describe`]).
+pub struct DescribedFailure<'a> {
+    failure: &'a Failure,
+    obstacles: &'a Obstacles,
+}
+
+impl std::fmt::Display for DescribedFailure<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "sample {} (t = {:.3} s): ", self.sample, self.t())?;
-        match self.violation {
-            Violation::Collision(hazard) => {
-                write!(f, "the arm touches {hazard}, {:.6} m deep", self.excess())
-            }
+        let failure = self.failure;
+        write!(f, "sample {} (t = {:.3} s): ", failure.sample, failure.t())?;
+        match failure.violation {
+            Violation::Collision(hazard) => write!(
+                f,
+                "the arm touches {}, {:.6} m deep",
+                hazard.describe(self.obstacles),
+                failure.excess()
+            ),
             Violation::Limit {
                 quantity,
                 joint,
@@ -130,7 +150,7 @@ impl std::fmt::Display for Failure {
                 f,
                 "joint {joint} {} {value} {unit} is beyond the limit {limit} {unit} by {:.6}",
                 quantity.as_str(),
-                self.excess(),
+                failure.excess(),
                 unit = quantity.unit()
             ),
         }

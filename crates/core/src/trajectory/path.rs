@@ -18,7 +18,7 @@
 
 use crate::planner::shortcut::shortcut;
 use crate::planner::validity::CheckedState;
-use crate::planner::{Hazard, Termination, ValidityChecker};
+use crate::planner::{Termination, ValidityChecker};
 use crate::robot::JointVector;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -36,12 +36,12 @@ pub enum PathError {
     #[error("the path has no configurations")]
     Empty,
     #[error("path[{index}] is in collision with {contact}")]
-    StateInCollision { index: usize, contact: Hazard },
+    StateInCollision { index: usize, contact: String },
     #[error(
         "the straight motion from path[{index}] to path[{next}] touches {contact}",
         next = index + 1
     )]
-    MotionInCollision { index: usize, contact: Hazard },
+    MotionInCollision { index: usize, contact: String },
 }
 
 /// Shortens `path` into straight segments that are all free; the first and last
@@ -81,7 +81,10 @@ fn free_state(
 ) -> Result<CheckedState, PathError> {
     let state = checker.check_state(&path[index]);
     match state.contact() {
-        Some(contact) => Err(PathError::StateInCollision { index, contact }),
+        Some(contact) => Err(PathError::StateInCollision {
+            index,
+            contact: contact.describe(checker.obstacles()).to_string(),
+        }),
         None => Ok(state),
     }
 }
@@ -120,7 +123,7 @@ fn reduce_greedily(
             (None, Some((_, hit))) => {
                 return Err(PathError::MotionInCollision {
                     index: anchor,
-                    contact: hit.contact,
+                    contact: hit.contact.describe(checker.obstacles()).to_string(),
                 });
             }
             (None, None) => unreachable!("the first jump is always tried"),

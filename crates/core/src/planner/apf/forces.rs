@@ -13,7 +13,7 @@
 //! as it avoids a box instead of only stopping on it).
 
 use crate::collision::ObstacleShape;
-use crate::collision::point_box::closest_point;
+use crate::collision::point_obstacle::closest_point;
 use nalgebra::Vector3;
 
 /// Attractive force on a point at `current` whose goal position is `target`.
