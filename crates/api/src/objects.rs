@@ -110,8 +110,9 @@ pub struct Header {
     /// Ignored.
     #[schema(value_type = Option<Object>)]
     pub stamp: Option<serde_json::Value>,
-    /// ROS 1's sequence number.
-    pub seq: Option<u64>,
+    /// ROS 1's sequence number, a `uint32` as in the message.
+    #[schema(value_type = Option<i64>, minimum = 0, maximum = 4294967295_u64)]
+    pub seq: Option<u32>,
 }
 
 /// `geometry_msgs/Pose`; a missing part is the origin or the identity.
