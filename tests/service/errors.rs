@@ -99,9 +99,21 @@ fn bad_requests() -> Vec<(Value, u16, &'static str)> {
         (
             with("map", json!({ "walls": [] })),
             400,
-            "map: a built-in map name",
+            "map: expected a built-in map name, {\"boxes\": [...]}",
         ),
-        (with("map", json!(7)), 400, "map: a built-in map name"),
+        (
+            with("map", json!(7)),
+            400,
+            "map: invalid type: number, expected a built-in map name",
+        ),
+        (
+            with(
+                "map",
+                json!({ "boxes": [[0.0, 0.0, 0.0, 1.0, 1.0, "one"]] }),
+            ),
+            400,
+            "map: boxes[0][5]: invalid type: string \"one\", expected f64",
+        ),
         (
             with("params", json!({ "step_size": 0 })),
             422,

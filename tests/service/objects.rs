@@ -290,8 +290,23 @@ async fn every_bad_object_is_refused_naming_the_object_field_and_rule() {
         json!({ "pose": { "orientation": { "x": 0.0, "y": 0.0, "z": 0.0, "w": 0.0 } } }),
     );
     assert_eq!(server.post_plan(&zero).await.status(), 200);
+    // A value of the wrong type is a 400 naming its path inside the map.
     let malformed = object(json!({ "size": "big" }));
-    assert_eq!(problem(server.post_plan(&malformed).await).await.0, 400);
+    let (code, body) = problem(server.post_plan(&malformed).await).await;
+    assert_eq!(code, 400, "{body}");
+    let detail = body["detail"].as_str().unwrap();
+    assert!(
+        detail.starts_with("map: objects[2].size: invalid type: string \"big\""),
+        "{detail}"
+    );
+    let mistyped = collision_object(json!({ "primitives": [{ "type": 1, "dimensions": "wide" }] }));
+    let (code, body) = problem(server.post_plan(&mistyped).await).await;
+    assert_eq!(code, 400, "{body}");
+    let detail = body["detail"].as_str().unwrap();
+    assert!(
+        detail.starts_with("map: collision_objects[0].primitives[0].dimensions: invalid type"),
+        "{detail}"
+    );
     server.stop().await;
 }
 

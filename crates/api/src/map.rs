@@ -2,16 +2,19 @@
 
 use super::objects::{InlineCollisionObjects, InlineObjects};
 use panda_planner_core::scene::{BUILTIN_MAPS, BuiltinMap};
-use serde::{Deserialize, Serialize};
+use serde::de::{DeserializeOwned, Error as _};
+use serde::{Deserialize, Deserializer, Serialize};
+use serde_json::Value;
 use utoipa::ToSchema;
 
 /// Which obstacles to plan among: a built-in map's name, inline boxes, course map text, posed
 /// objects, or MoveIt collision objects.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize, ToSchema)]
-#[serde(
-    untagged,
-    expecting = "a built-in map name, {\"boxes\": [...]}, {\"text\": \"...\"}, {\"objects\": [...]} or {\"collision_objects\": [...]}"
-)]
+///
+/// A map object's form is the one of `boxes`, `text`, `objects` and `collision_objects` it
+/// holds, so an error inside it names its path (`map: objects[2].radius: invalid type`)
+/// instead of only saying that no form matched.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[serde(untagged)]
 pub enum MapSpec {
     /// A built-in map name, e.g. `map3`. Unknown names are refused with 422.
     #[schema(examples("map3"))]
@@ -20,6 +23,56 @@ pub enum MapSpec {
     Text(#[schema(inline)] InlineText),
     Objects(#[schema(inline)] InlineObjects),
     CollisionObjects(#[schema(inline)] InlineCollisionObjects),
+}
+
+const MAP_FORMS: &str = "a built-in map name, {\"boxes\": [...]}, {\"text\": \"...\"}, \
+                         {\"objects\": [...]} or {\"collision_objects\": [...]}";
+
+impl<'de> Deserialize<'de> for MapSpec {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        match Value::deserialize(deserializer)? {
+            Value::String(name) => Ok(MapSpec::Name(name)),
+            Value::Object(fields) => {
+                let form = ["boxes", "text", "objects", "collision_objects"]
+                    .into_iter()
+                    .find(|key| fields.contains_key(*key))
+                    .ok_or_else(|| D::Error::custom(format!("expected {MAP_FORMS}")))?;
+                let document = Value::Object(fields);
+                match form {
+                    "boxes" => map_form(document, MapSpec::Boxes),
+                    "text" => map_form(document, MapSpec::Text),
+                    "objects" => map_form(document, MapSpec::Objects),
+                    _ => map_form(document, MapSpec::CollisionObjects),
+                }
+                .map_err(D::Error::custom)
+            }
+            other => Err(D::Error::custom(format!(
+                "invalid type: {}, expected {MAP_FORMS}",
+                json_kind(&other)
+            ))),
+        }
+    }
+}
+
+/// Reads one map form, naming the path inside the map of a value it refuses.
+fn map_form<T: DeserializeOwned>(
+    document: Value,
+    wrap: fn(T) -> MapSpec,
+) -> Result<MapSpec, String> {
+    serde_path_to_error::deserialize(document)
+        .map(wrap)
+        .map_err(|error| format!("{}: {}", error.path(), error.inner()))
+}
+
+fn json_kind(value: &Value) -> &'static str {
+    match value {
+        Value::Null => "null",
+        Value::Bool(_) => "boolean",
+        Value::Number(_) => "number",
+        Value::String(_) => "string",
+        Value::Array(_) => "array",
+        Value::Object(_) => "object",
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize, ToSchema)]
