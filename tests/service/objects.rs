@@ -299,6 +299,20 @@ async fn every_bad_object_is_refused_naming_the_object_field_and_rule() {
         detail.starts_with("map: objects[2].size: invalid type: string \"big\""),
         "{detail}"
     );
+    let ros1_stamp = collision_object(json!({ "header": { "stamp": { "secs": 7, "nsecs": 9 } } }));
+    assert_eq!(server.post_plan(&ros1_stamp).await.status(), 200);
+    let (code, body) = problem(
+        server
+            .post_plan(&collision_object(json!({ "header": { "stamp": 3 } })))
+            .await,
+    )
+    .await;
+    assert_eq!(code, 400, "{body}");
+    let detail = body["detail"].as_str().unwrap();
+    assert!(
+        detail.starts_with("map: collision_objects[0].header.stamp: invalid type: integer `3`"),
+        "{detail}"
+    );
     let mistyped = collision_object(json!({ "primitives": [{ "type": 1, "dimensions": "wide" }] }));
     let (code, body) = problem(server.post_plan(&mistyped).await).await;
     assert_eq!(code, 400, "{body}");

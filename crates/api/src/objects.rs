@@ -108,11 +108,32 @@ pub struct Header {
     #[schema(value_type = crate::schema::FrameName)]
     pub frame_id: String,
     /// Ignored.
-    #[schema(value_type = Option<Object>)]
-    pub stamp: Option<serde_json::Value>,
+    pub stamp: Option<Stamp>,
     /// ROS 1's sequence number, a `uint32` as in the message.
     #[schema(value_type = Option<i64>, minimum = 0, maximum = 4294967295_u64)]
     pub seq: Option<u32>,
+}
+
+/// A header's time, as ROS 2's `builtin_interfaces/Time` (`sec`, `nanosec`) or ROS 1's
+/// `time` (`secs`, `nsecs`) is written; read and ignored.
+#[derive(Debug, Clone, Default, PartialEq, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Stamp {
+    /// ROS 2's seconds, an `int32`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sec: Option<i32>,
+    /// ROS 2's nanoseconds, a `uint32`.
+    #[schema(value_type = Option<i64>, minimum = 0, maximum = 4294967295_u64)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nanosec: Option<u32>,
+    /// ROS 1's seconds, a `uint32`.
+    #[schema(value_type = Option<i64>, minimum = 0, maximum = 4294967295_u64)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub secs: Option<u32>,
+    /// ROS 1's nanoseconds, a `uint32`.
+    #[schema(value_type = Option<i64>, minimum = 0, maximum = 4294967295_u64)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nsecs: Option<u32>,
 }
 
 /// `geometry_msgs/Pose`; a missing part is the origin or the identity.
