@@ -11,4 +11,5 @@ pub use panda_planner_core as core;
 
 pub mod config;
 pub mod http;
+pub mod robot_meshes;
 pub mod telemetry;

@@ -1,0 +1,41 @@
+//! The Panda's collision meshes read from disk: example-robot-data's STL files, which
+//! `scripts/dashboard-assets.sh` installs under `web/dist/robot/`, parsed into the core's
+//! [`ArmMeshes`] (the core itself does no IO).
+//!
+//! # Behaviour
+//! [`installed_mesh_dir`] finds the newest installed example-robot-data under an assets
+//! directory (`web/dist` in a checkout); [`load_arm_meshes`] reads the nine link meshes from
+//! such a directory and builds the arm with the fingers fully open. Errors name the file.
+//!
+//! # Cost
+//! Reading and parsing nine small STL files and taking their convex hulls: milliseconds.
+
+use crate::core::collision::arm_meshes::{ArmMeshes, FINGER_TRAVEL};
+use crate::core::collision::stl::parse_stl;
+use crate::core::robot::link_frames::{FRANKA_LINK_COUNT, FRANKA_LINK_NAMES};
+use std::path::{Path, PathBuf};
+
+/// The collision-mesh directory of the newest example-robot-data under `assets`
+/// (`assets/robot/example-robot-data@<version>/robots/panda_description/meshes/collision`),
+/// or `None` when none is installed.
+pub fn installed_mesh_dir(assets: &Path) -> Option<PathBuf> {
+    let newest = std::fs::read_dir(assets.join("robot"))
+        .ok()?
+        .flatten()
+        .map(|entry| entry.path())
+        .max()?;
+    let dir = newest.join("robots/panda_description/meshes/collision");
+    dir.is_dir().then_some(dir)
+}
+
+/// The arm from the link meshes in `dir` (`link0.stl` … `link7.stl`, `hand.stl`), fingers
+/// fully open.
+pub fn load_arm_meshes(dir: &Path) -> Result<ArmMeshes, String> {
+    let mut meshes: [Vec<_>; FRANKA_LINK_COUNT] = Default::default();
+    for (link, mesh) in meshes.iter_mut().enumerate() {
+        let path = dir.join(format!("{}.stl", FRANKA_LINK_NAMES[link]));
+        let bytes = std::fs::read(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        *mesh = parse_stl(&bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    ArmMeshes::new(&meshes, FINGER_TRAVEL).map_err(|e| format!("{}: {e}", dir.display()))
+}
