@@ -9,24 +9,41 @@
 //! motion between them is blocked. Times are wall-clock around `Planner::new` + `solve`
 //! (checker and broad-phase construction included), each plan under a 2 s deadline.
 //!
-//! `PLANNERS_QUICK=1` runs a tenth of the problems. Run without `--bench` (as
+//! Lab scenes: the same kind of problems among 5 oriented boxes (turned at random) and among
+//! 5 cylinders; and MotionBenchMaker-style table, shelf and cage scenes (`core` `lab`), one
+//! problem a scene, whose start and goal are pick poses ([`PickPoses`]: hand within 5 cm of
+//! an obstacle, free for the robot's collision meshes). Those meshes are read from
+//! `web/dist/robot` (`scripts/dashboard-assets.sh` installs them); without them the bench
+//! says so and skips the table, shelf and cage rows. A pick pose the capsule model refuses
+//! makes the problem not accepted: rows count solved over accepted problems, and the label
+//! says how many of the drawn problems were accepted.
+//!
+//! `PLANNERS_QUICK=1` runs a tenth of the problems. Arguments after `--` pick sections by
+//! key (`course`, `generated`, `lab`, `query`): `cargo bench --bench planners -- lab`. Run without `--bench` (as
 //! `cargo test --all-targets` does), it only smoke-tests itself on a handful of problems.
 
+use nalgebra::{Translation3, UnitQuaternion, Vector3};
 use panda_planner::core::collision::arm_boxes::{
     arm_clearance_broad_phase, arm_clearance_exhaustive,
 };
+use panda_planner::core::collision::arm_meshes::ArmMeshes;
 use panda_planner::core::collision::segment_obstacle::segment_distance;
 use panda_planner::core::collision::{Clearance, LinkModel, Obstacles};
+use panda_planner::core::lab::{PickPoses, SceneKind};
 use panda_planner::core::planner::apf::ApfParams;
 use panda_planner::core::planner::rrt::RrtParams;
 use panda_planner::core::planner::{
     Outcome, Planner, PlannerChoice, PlanningProblem, StageKind, Status, Termination,
 };
 use panda_planner::core::robot::{JointVector, LINKS, RobotProfile, forward_kinematics};
-use panda_planner::core::scene::{BUILTIN_MAPS, BoxObstacle, COURSE_PAIRS, Scene};
+use panda_planner::core::scene::{
+    BUILTIN_MAPS, BoxObstacle, COURSE_PAIRS, Cylinder, Obstacle, Pose, Scene,
+};
+use panda_planner::robot_meshes::{installed_mesh_dir, load_arm_meshes};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 const DEADLINE: Duration = Duration::from_secs(2);
@@ -220,6 +237,157 @@ fn generated(model: LinkModel, sizes: &[(usize, usize)]) {
     }
 }
 
+/// The planners that the lab rows compare: the field alone rarely gets out of a shelf, but
+/// its row shows how rarely.
+const LAB_CHOICES: [PlannerChoice; 3] = [
+    PlannerChoice::Auto,
+    PlannerChoice::RrtConnect,
+    PlannerChoice::Apf,
+];
+
+/// The kind of posed primitive filling a generated scene.
+#[derive(Clone, Copy)]
+enum Primitive {
+    OrientedBox,
+    Cylinder,
+}
+
+/// `count` primitives of `primitive` in the shell of [`generated_scene`], each turned by a
+/// uniformly random rotation, with ids.
+fn primitive_scene(rng: &mut ChaCha8Rng, primitive: Primitive, count: usize) -> Scene {
+    let side = 0.2 * (5.0 / count as f64).cbrt();
+    let objects = (0..count)
+        .map(|i| {
+            let (radius, angle) = (
+                rng.random_range(0.3..0.8f64),
+                rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
+            );
+            let centre = Vector3::new(
+                radius * angle.cos(),
+                radius * angle.sin(),
+                rng.random_range(0.0..1.0),
+            );
+            let axis = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            let turn = UnitQuaternion::from_scaled_axis(
+                axis.normalize() * rng.random_range(0.0..std::f64::consts::PI),
+            );
+            let pose = Pose::from_parts(Translation3::from(centre), turn);
+            let size: [f64; 3] = std::array::from_fn(|_| rng.random_range(0.5 * side..1.5 * side));
+            let obstacle = match primitive {
+                Primitive::OrientedBox => Obstacle::posed_box(size, pose).unwrap(),
+                Primitive::Cylinder => {
+                    Obstacle::Cylinder(Cylinder::new(size[0] * 2.0, size[1] / 2.0, pose).unwrap())
+                }
+            };
+            (Some(format!("object_{i}")), obstacle)
+        })
+        .collect();
+    Scene::objects(objects)
+}
+
+/// Problems among 5 posed primitives: start and goal free, the straight line blocked.
+fn primitive_problems(primitive: Primitive, problems: usize, seed: u64) -> Vec<PlanningProblem> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let limits = RobotProfile::panda().limits;
+    let mut found = Vec::with_capacity(problems);
+    while found.len() < problems {
+        let scene = primitive_scene(&mut rng, primitive, 5);
+        for _ in 0..100 {
+            let mut sample =
+                || JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]));
+            let (start, goal) = (sample(), sample());
+            let Ok(problem) = PlanningProblem::new(
+                RobotProfile::panda(),
+                scene.clone(),
+                LinkModel::CAPSULES,
+                start,
+                goal,
+            ) else {
+                continue;
+            };
+            let checker = problem.checker();
+            if checker
+                .check_motion(&checker.check_state(&start), &goal)
+                .is_err()
+            {
+                found.push(problem);
+                break;
+            }
+        }
+    }
+    found
+}
+
+/// Prints one row per planner over `problems`, one seed each.
+fn rows(label: &str, problems: &[PlanningProblem]) {
+    for choice in LAB_CHOICES {
+        let mut tally = Tally::default();
+        for (seed, problem) in problems.iter().enumerate() {
+            run(choice, problem, seed as u64, &mut tally);
+        }
+        println!("{}", tally.row(label, choice));
+    }
+}
+
+/// One problem in each of `scenes` scenes of `kind`, start and goal pick poses; returns the
+/// problems the capsule model accepts and how many were drawn.
+fn lab_problems(kind: SceneKind, scenes: u64, meshes: &ArmMeshes) -> (Vec<PlanningProblem>, u64) {
+    let limits = RobotProfile::panda().limits;
+    let (mut accepted, mut drawn) = (Vec::new(), 0);
+    for seed in 0..scenes {
+        let scene = kind.generate(seed);
+        let mut poses = PickPoses::new(&scene, meshes, &limits, seed);
+        let (Some(start), Some(goal)) = (poses.next(1_000_000), poses.next(1_000_000)) else {
+            println!(
+                "({} {seed}: no pick pose in 1e6 draws; left out)",
+                kind.name()
+            );
+            continue;
+        };
+        drawn += 1;
+        accepted.extend(
+            PlanningProblem::new(
+                RobotProfile::panda(),
+                scene,
+                LinkModel::CAPSULES,
+                start,
+                goal,
+            )
+            .ok(),
+        );
+    }
+    (accepted, drawn)
+}
+
+fn lab_scenes(scale: &dyn Fn(usize) -> usize) {
+    for (name, primitive) in [
+        ("oriented boxes", Primitive::OrientedBox),
+        ("cylinders", Primitive::Cylinder),
+    ] {
+        let count = scale(100);
+        let problems = primitive_problems(primitive, count, 17);
+        rows(&format!("5 {name}: {count} problems"), &problems);
+    }
+    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("web/dist");
+    let Some(dir) = installed_mesh_dir(&assets) else {
+        println!(
+            "\nTable, shelf and cage rows skipped: no collision meshes under {}; run `bash scripts/dashboard-assets.sh`",
+            assets.join("robot").display()
+        );
+        return;
+    };
+    let meshes = load_arm_meshes(&dir).unwrap();
+    for kind in SceneKind::ALL {
+        let (problems, drawn) = lab_problems(kind, scale(50) as u64, &meshes);
+        let label = format!(
+            "{}: {}/{drawn} pick-pose problems accepted",
+            kind.name(),
+            problems.len()
+        );
+        rows(&label, &problems);
+    }
+}
+
 /// The three ways of answering one clearance query, timed in nanoseconds per query.
 struct CheckCost {
     every_pair_gjk: f64,
@@ -306,33 +474,54 @@ fn main() {
         (false, true) => ", quick run",
         (false, false) => "",
     };
+    // `cargo bench --bench planners -- lab` runs only the sections whose key contains `lab`.
+    let filter: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|arg| !arg.starts_with("--"))
+        .collect();
+    let wanted = |key: &str| filter.is_empty() || filter.iter().any(|f| key.contains(f.as_str()));
     println!("# panda-planner planners bench ({machine} cores{run})\n");
 
-    println!("## Course pairs, segment model (the course's)\n");
-    header();
-    course_pairs(LinkModel::SEGMENTS, scale(20) as u64);
-    println!("\n## Course pairs, capsule model (the real arm's)\n");
-    header();
-    course_pairs(LinkModel::CAPSULES, scale(20) as u64);
+    if wanted("course") {
+        println!("## Course pairs, segment model (the course's)\n");
+        header();
+        course_pairs(LinkModel::SEGMENTS, scale(20) as u64);
+        println!("\n## Course pairs, capsule model (the real arm's)\n");
+        header();
+        course_pairs(LinkModel::CAPSULES, scale(20) as u64);
+    }
 
-    println!("\n## Generated scenes, segment model\n");
-    header();
-    generated(
-        LinkModel::SEGMENTS,
-        &[
-            (5, scale(300)),
-            (10, scale(100)),
-            (100, scale(100)),
-            (if smoke { 100 } else { 1000 }, scale(50)),
-        ],
-    );
-    println!("\n## Generated scenes, capsule model\n");
-    header();
-    generated(
-        LinkModel::CAPSULES,
-        &[(5, scale(300)), (10, scale(100)), (100, scale(50))],
-    );
+    if wanted("generated") {
+        println!("\n## Generated scenes, segment model\n");
+        header();
+        generated(
+            LinkModel::SEGMENTS,
+            &[
+                (5, scale(300)),
+                (10, scale(100)),
+                (100, scale(100)),
+                (if smoke { 100 } else { 1000 }, scale(50)),
+            ],
+        );
+        println!("\n## Generated scenes, capsule model\n");
+        header();
+        generated(
+            LinkModel::CAPSULES,
+            &[(5, scale(300)), (10, scale(100)), (100, scale(50))],
+        );
+    }
 
+    if wanted("lab") {
+        println!(
+            "\n## Lab scenes, capsule model: posed primitives, and table / shelf / cage with pick poses free for the meshes\n"
+        );
+        header();
+        lab_scenes(&scale);
+    }
+
+    if !wanted("query") {
+        return;
+    }
     println!("\n## One clearance query (forward kinematics + arm vs every box), segment model\n");
     println!(
         "| boxes | every pair through GJK ns | exhaustive ns | broad phase ns | exhaustive / broad phase |"

@@ -32,6 +32,7 @@ use crate::scene::{Cylinder, Obstacle, Pose, Scene};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::f64::consts::FRAC_PI_6;
 
 /// How far from the base's z axis every obstacle stays, metres.
 pub const KEEP_CLEAR: f64 = 0.3;
@@ -241,7 +242,7 @@ fn shelf(rng: &mut ChaCha8Rng, objects: &mut Objects) {
         rng.random_range(-0.4..0.4),
         rng.random_range(0.45..0.6),
         rng.random_range(-0.25..0.0),
-        rng.random_range(-0.5236..0.5236),
+        rng.random_range(-FRAC_PI_6..FRAC_PI_6),
     );
     objects.cuboid(
         "shelf_back".into(),
