@@ -271,7 +271,10 @@ pub fn robot_profile(field: &str, name: Option<&str>) -> Result<RobotProfile, Ap
 }
 
 /// The request's floor, or the server's when the request does not say.
-fn floor(spec: Option<&FloorSpec>, default: Option<Floor>) -> Result<Option<Floor>, ApiError> {
+pub(crate) fn floor(
+    spec: Option<&FloorSpec>,
+    default: Option<Floor>,
+) -> Result<Option<Floor>, ApiError> {
     match spec {
         None => Ok(default),
         Some(FloorSpec::Enabled(false)) => Ok(None),

@@ -9,6 +9,7 @@ pub mod clearance;
 pub mod convert;
 pub mod course_pairs;
 pub mod error;
+pub mod experiment;
 pub mod final_check;
 pub mod map;
 pub mod objects;

@@ -6,6 +6,7 @@
 //! shortening, timing and final check of [`trajectory`], all on one validity checker.
 
 pub mod collision;
+pub mod experiment;
 pub mod pipeline;
 pub mod planner;
 pub mod robot;

@@ -1,0 +1,641 @@
+//! An experiment document, validated and expanded: its problems (random pairs drawn), its
+//! settings (the grid's product) and its seeds, and each cell's plan request.
+//!
+//! # Behaviour
+//! [`Experiment::new`] refuses a document before anything runs, naming the field: an empty
+//! list, a grid key also fixed, too many cells (checked before any pair is drawn), a
+//! problem that cannot be planned, a grid value out of its range, or a setting that cannot
+//! be planned with a problem. Every cell's plan request goes through
+//! [`plan_job`](crate::convert::plan_job), the validation of `POST /v1/plan`, so an
+//! experiment accepts exactly the values a plan request accepts. Cells are numbered
+//! `(problem × settings + setting) × seeds + seed position`.
+//!
+//! # Cost
+//! Validation converts one plan request per grid value and one per problem and setting
+//! (each builds its problem's validity checker); drawing random pairs costs one validity
+//! check per draw. A cell's request is rebuilt from the document on demand, so the
+//! expansion holds no per-cell state.
+
+use super::document::{ExperimentRequest, GainChoice, ProblemSpec, SeedsSpec, ShapeName};
+use super::events::{
+    CellReport, ConvergenceReport, ExperimentProblem, ExperimentStart, ProblemReach, SettingSummary,
+};
+use crate::convert::{RequestLimits, floor, plan_job, robot_profile, scene};
+use crate::error::{ApiError, ErrorKind};
+use crate::map::MapSpec;
+use crate::plan::{GainValue, PlanRequest};
+use crate::status::PlanStatus;
+use panda_planner_core::collision::{LinkModel, LinkShape};
+use panda_planner_core::experiment::stats::{
+    Z_95, convergence_bands, median, percentile, wilson_interval,
+};
+use panda_planner_core::experiment::{
+    CONVERGENCE_POINTS, CellOutcome, GainShape, GainStream, random_pairs, shaped_gain,
+};
+use panda_planner_core::pipeline::PlanJob;
+use panda_planner_core::planner::apf::{ApfParams, Gain};
+use panda_planner_core::scene::COURSE_PAIRS;
+use serde_json::{Map, Value};
+use std::collections::BTreeMap;
+
+/// The grid's keys in setting order, and whether each is a `params` key.
+pub const GRID_KEYS: [(&str, bool); 18] = [
+    ("step_size", true),
+    ("attractive_gain", true),
+    ("repulsive_gain", true),
+    ("influence_distance", true),
+    ("conic_threshold", true),
+    ("tolerance", true),
+    ("max_iterations", true),
+    ("minimum_progress", true),
+    ("walk_size", true),
+    ("max_random_walks", true),
+    ("planner", false),
+    ("link_model", false),
+    ("link_radius", false),
+    ("robot", false),
+    ("floor", false),
+    ("max_velocity_scaling_factor", false),
+    ("max_acceleration_scaling_factor", false),
+    ("sample_period", false),
+];
+
+/// Most seeds, and most random pairs per problem, a document may ask for.
+pub const MAX_SEEDS: usize = 1000;
+pub const MAX_RANDOM_PAIRS: u32 = 1000;
+
+/// The service's bounds on an experiment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperimentLimits {
+    /// Most cells one experiment may have (`PANDA_PLANNER_MAX_EXPERIMENT_CELLS`).
+    pub max_cells: usize,
+    /// Every cell's plan request is held to these.
+    pub plan: RequestLimits,
+}
+
+/// The default cell limit.
+pub const DEFAULT_MAX_CELLS: usize = 10_000;
+
+impl Default for ExperimentLimits {
+    fn default() -> Self {
+        ExperimentLimits {
+            max_cells: DEFAULT_MAX_CELLS,
+            plan: RequestLimits::default(),
+        }
+    }
+}
+
+/// One grid key and its values.
+#[derive(Debug, Clone)]
+struct Axis {
+    key: &'static str,
+    in_params: bool,
+    values: Vec<Value>,
+}
+
+/// Which problem, setting and seed a cell is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CellId {
+    pub index: usize,
+    pub problem: usize,
+    pub setting: usize,
+    pub seed: u64,
+}
+
+/// A validated, expanded experiment.
+#[derive(Debug, Clone)]
+pub struct Experiment {
+    problems: Vec<ExperimentProblem>,
+    axes: Vec<Axis>,
+    settings: usize,
+    seeds: Vec<u64>,
+    /// The fixed fields of every cell's plan request (`params` always present).
+    base: Map<String, Value>,
+    limits: RequestLimits,
+}
+
+/// Parses a JSON body; errors name the JSON path of the offending value.
+pub fn parse_experiment_request(body: &[u8]) -> Result<ExperimentRequest, ApiError> {
+    let deserializer = &mut serde_json::Deserializer::from_slice(body);
+    serde_path_to_error::deserialize(deserializer).map_err(|err| {
+        let path = err.path().to_string();
+        let detail = if path == "." {
+            err.inner().to_string()
+        } else {
+            format!("{path}: {}", err.inner())
+        };
+        ApiError::new(ErrorKind::MalformedBody, detail)
+    })
+}
+
+fn seeds(spec: Option<&SeedsSpec>) -> Result<Vec<u64>, ApiError> {
+    match spec {
+        None => Ok(vec![0]),
+        Some(SeedsSpec::Count(n)) => {
+            if *n == 0 || *n > MAX_SEEDS as u64 {
+                return Err(ApiError::invalid(format!(
+                    "seeds = {n}: must be between 1 and {MAX_SEEDS}"
+                )));
+            }
+            Ok((0..*n).collect())
+        }
+        Some(SeedsSpec::List(list)) => {
+            if list.is_empty() || list.len() > MAX_SEEDS {
+                return Err(ApiError::invalid(format!(
+                    "seeds: {} seeds listed: must be between 1 and {MAX_SEEDS}",
+                    list.len()
+                )));
+            }
+            Ok(list.clone())
+        }
+    }
+}
+
+/// The grid's axes in setting order, refusing empty lists, an empty grid and keys also
+/// fixed in `base`.
+fn axes(request: &ExperimentRequest, base: &Map<String, Value>) -> Result<Vec<Axis>, ApiError> {
+    let grid = serde_json::to_value(&request.grid).expect("grids serialize");
+    let fixed_params = base.get("params").and_then(Value::as_object);
+    let mut axes = Vec::new();
+    for (key, in_params) in GRID_KEYS {
+        let Some(values) = grid.get(key).and_then(Value::as_array) else {
+            continue;
+        };
+        if values.is_empty() {
+            return Err(ApiError::invalid(format!(
+                "grid.{key}: empty list (give at least one value)"
+            )));
+        }
+        let fixed = if in_params {
+            fixed_params.is_some_and(|p| p.contains_key(key))
+        } else {
+            base.contains_key(key)
+        };
+        if fixed {
+            let place = if in_params { "in params" } else { "at the top" };
+            return Err(ApiError::invalid(format!(
+                "grid.{key}: also fixed {place}; give it in one place"
+            )));
+        }
+        axes.push(Axis {
+            key,
+            in_params,
+            values: values.clone(),
+        });
+    }
+    if axes.is_empty() {
+        return Err(ApiError::invalid(
+            "grid: no parameters (give at least one key with a list of values)",
+        ));
+    }
+    Ok(axes)
+}
+
+/// The number of problems `problems` expands into.
+fn problem_count(problems: &[ProblemSpec]) -> usize {
+    problems
+        .iter()
+        .map(|p| match p {
+            ProblemSpec::RandomPairs(r) => r.random_pairs as usize,
+            _ => 1,
+        })
+        .sum()
+}
+
+impl Experiment {
+    /// Validates and expands `request`; see the module's behaviour.
+    pub fn new(request: ExperimentRequest, limits: &ExperimentLimits) -> Result<Self, ApiError> {
+        if request.problems.is_empty() {
+            return Err(ApiError::invalid(
+                "problems: empty list (give at least one problem)",
+            ));
+        }
+        let seeds = seeds(request.seeds.as_ref())?;
+        let mut base = match serde_json::to_value(&request).expect("experiments serialize") {
+            Value::Object(map) => map,
+            _ => unreachable!("an experiment serializes to an object"),
+        };
+        for key in ["problems", "grid", "seeds"] {
+            base.remove(key);
+        }
+        base.entry("params")
+            .or_insert_with(|| Value::Object(Map::new()));
+        let axes = axes(&request, &base)?;
+        let settings = axes.iter().map(|a| a.values.len()).product::<usize>();
+        let problems = problem_count(&request.problems);
+        let cells = problems
+            .saturating_mul(settings)
+            .saturating_mul(seeds.len());
+        if cells > limits.max_cells {
+            return Err(ApiError::invalid(format!(
+                "cells: {problems} problems × {settings} settings × {} seeds = {cells} cells is more than the limit of {} (PANDA_PLANNER_MAX_EXPERIMENT_CELLS)",
+                seeds.len(),
+                limits.max_cells
+            )));
+        }
+        let mut experiment = Experiment {
+            problems: Vec::new(),
+            axes,
+            settings,
+            seeds,
+            base,
+            limits: limits.plan.clone(),
+        };
+        experiment.problems = experiment.expand_problems(&request)?;
+        experiment.validate()?;
+        Ok(experiment)
+    }
+
+    /// Every problem, random pairs drawn, in document order.
+    fn expand_problems(
+        &self,
+        request: &ExperimentRequest,
+    ) -> Result<Vec<ExperimentProblem>, ApiError> {
+        let mut problems = Vec::new();
+        for (i, spec) in request.problems.iter().enumerate() {
+            match spec {
+                ProblemSpec::CoursePair(p) => {
+                    let Some(pair) = COURSE_PAIRS.iter().find(|c| c.name == p.course_pair) else {
+                        let known: Vec<&str> = COURSE_PAIRS.iter().map(|c| c.name).collect();
+                        return Err(ApiError::invalid(format!(
+                            "problems[{i}].course_pair: unknown course pair {:?} (course pairs: {})",
+                            p.course_pair,
+                            known.join(", ")
+                        )));
+                    };
+                    problems.push(ExperimentProblem {
+                        name: pair.name.to_string(),
+                        map: MapSpec::Name(pair.map.to_string()),
+                        start: pair.start.to_vec(),
+                        goal: pair.goal.to_vec(),
+                    });
+                }
+                ProblemSpec::Pair(p) => problems.push(ExperimentProblem {
+                    name: p.name.clone().unwrap_or_else(|| format!("problems[{i}]")),
+                    map: p.map.clone(),
+                    start: p.start.clone(),
+                    goal: p.goal.clone(),
+                }),
+                ProblemSpec::RandomPairs(r) => {
+                    problems.extend(self.random_problems(
+                        i,
+                        r.random_pairs,
+                        &r.map,
+                        r.seed.unwrap_or(0),
+                    )?);
+                }
+            }
+        }
+        Ok(problems)
+    }
+
+    /// `count` random pairs on `map`, valid for the fixed robot, floor and link radius with
+    /// Franka's capsules.
+    fn random_problems(
+        &self,
+        i: usize,
+        count: u32,
+        map: &MapSpec,
+        seed: u64,
+    ) -> Result<Vec<ExperimentProblem>, ApiError> {
+        if count == 0 || count > MAX_RANDOM_PAIRS {
+            return Err(ApiError::invalid(format!(
+                "problems[{i}].random_pairs = {count}: must be between 1 and {MAX_RANDOM_PAIRS}"
+            )));
+        }
+        let in_problem = |e: ApiError| ApiError::invalid(format!("problems[{i}].{}", e.detail));
+        let fixed: PlanRequest = self.request_for(map, &[0.0; 7], &[0.0; 7], 0, &[])?;
+        let robot = robot_profile("robot", fixed.robot.as_deref())?;
+        let scene = scene(map, self.limits.max_boxes).map_err(in_problem)?;
+        let scene = scene.with_floor(floor(fixed.floor.as_ref(), self.limits.default_floor)?);
+        let model = LinkModel::new(LinkShape::Capsules, fixed.link_radius.unwrap_or(0.0))
+            .unwrap_or(LinkModel::CAPSULES);
+        let pairs = random_pairs(&robot, &scene, model, count as usize, seed).map_err(|e| {
+            ApiError::invalid(format!("problems[{i}].random_pairs: {e} on this map"))
+        })?;
+        let prefix = match map {
+            MapSpec::Name(name) => name.clone(),
+            _ => format!("problems[{i}]"),
+        };
+        Ok(pairs
+            .into_iter()
+            .enumerate()
+            .map(|(k, (start, goal))| ExperimentProblem {
+                name: format!("{prefix}-random-{k}"),
+                map: map.clone(),
+                start: start.iter().copied().collect(),
+                goal: goal.iter().copied().collect(),
+            })
+            .collect())
+    }
+
+    /// Refuses, naming the field, a problem that cannot be planned with the fixed values, a
+    /// grid value that cannot (on the first problem), or a setting that cannot with a
+    /// problem.
+    fn validate(&self) -> Result<(), ApiError> {
+        let seed = self.seeds[0];
+        for (p, problem) in self.problems.iter().enumerate() {
+            let request =
+                self.request_for(&problem.map, &problem.start, &problem.goal, seed, &[])?;
+            self.job(request).map_err(|e| {
+                ApiError::invalid(format!("problems[{p}] ({}): {}", problem.name, e.detail))
+            })?;
+        }
+        let first = &self.problems[0];
+        for (a, axis) in self.axes.iter().enumerate() {
+            for (v, value) in axis.values.iter().enumerate() {
+                let request = self
+                    .request_for(&first.map, &first.start, &first.goal, seed, &[(a, value)])
+                    .and_then(|r| self.job(r));
+                request.map_err(|e| {
+                    ApiError::invalid(format!("grid.{}[{v}]: {}", axis.key, e.detail))
+                })?;
+            }
+        }
+        for (p, problem) in self.problems.iter().enumerate() {
+            for s in 0..self.settings {
+                let values = self.setting_values(s);
+                let chosen: Vec<(usize, &Value)> = values.iter().copied().enumerate().collect();
+                let request = self
+                    .request_for(&problem.map, &problem.start, &problem.goal, seed, &chosen)
+                    .and_then(|r| self.job(r));
+                request.map_err(|e| {
+                    ApiError::invalid(format!(
+                        "problems[{p}] ({}), setting {s} ({}): {}",
+                        problem.name,
+                        describe(&self.setting_map(s)),
+                        e.detail
+                    ))
+                })?;
+            }
+        }
+        Ok(())
+    }
+
+    fn job(&self, request: PlanRequest) -> Result<PlanJob, ApiError> {
+        plan_job(request, &self.limits)
+    }
+
+    /// The plan request of a problem with the fixed values and the chosen grid values
+    /// (axis index, value), gains resolved for `seed`.
+    fn request_for(
+        &self,
+        map: &MapSpec,
+        start: &[f64],
+        goal: &[f64],
+        seed: u64,
+        chosen: &[(usize, &Value)],
+    ) -> Result<PlanRequest, ApiError> {
+        let mut document = self.base.clone();
+        document.insert(
+            "map".into(),
+            serde_json::to_value(map).expect("maps serialize"),
+        );
+        document.insert("start".into(), start.into());
+        document.insert("goal".into(), goal.into());
+        document.insert("seed".into(), seed.into());
+        for (a, value) in chosen {
+            let axis = &self.axes[*a];
+            let value = resolved(axis.key, value, seed)?;
+            if axis.in_params {
+                document
+                    .get_mut("params")
+                    .and_then(Value::as_object_mut)
+                    .expect("the base has params")
+                    .insert(axis.key.into(), value);
+            } else {
+                document.insert(axis.key.into(), value);
+            }
+        }
+        serde_json::from_value(Value::Object(document))
+            .map_err(|e| ApiError::new(ErrorKind::MalformedBody, e.to_string()))
+    }
+
+    /// The grid values of setting `s`, one per axis.
+    fn setting_values(&self, s: usize) -> Vec<&Value> {
+        let mut rest = s;
+        let mut values = vec![&Value::Null; self.axes.len()];
+        for (a, axis) in self.axes.iter().enumerate().rev() {
+            values[a] = &axis.values[rest % axis.values.len()];
+            rest /= axis.values.len();
+        }
+        values
+    }
+
+    /// Setting `s` as grid key → value.
+    pub fn setting_map(&self, s: usize) -> BTreeMap<String, Value> {
+        self.axes
+            .iter()
+            .zip(self.setting_values(s))
+            .map(|(axis, value)| (axis.key.to_string(), value.clone()))
+            .collect()
+    }
+
+    /// Every cell.
+    pub fn total(&self) -> usize {
+        self.problems.len() * self.settings * self.seeds.len()
+    }
+
+    pub fn problems(&self) -> &[ExperimentProblem] {
+        &self.problems
+    }
+
+    pub fn settings(&self) -> usize {
+        self.settings
+    }
+
+    /// Which problem, setting and seed cell `index` is.
+    pub fn cell(&self, index: usize) -> CellId {
+        let seeds = self.seeds.len();
+        CellId {
+            index,
+            problem: index / (self.settings * seeds),
+            setting: (index / seeds) % self.settings,
+            seed: self.seeds[index % seeds],
+        }
+    }
+
+    /// Cell `index`'s plan request.
+    pub fn cell_request(&self, index: usize) -> Result<PlanRequest, ApiError> {
+        let id = self.cell(index);
+        let problem = &self.problems[id.problem];
+        let values = self.setting_values(id.setting);
+        let chosen: Vec<(usize, &Value)> = values.into_iter().enumerate().collect();
+        self.request_for(
+            &problem.map,
+            &problem.start,
+            &problem.goal,
+            id.seed,
+            &chosen,
+        )
+    }
+
+    /// Cell `index`'s plan job and request (validated when the experiment was; a failure
+    /// here is a bug).
+    pub fn cell_job(&self, index: usize) -> Result<(PlanJob, PlanRequest), ApiError> {
+        let request = self.cell_request(index)?;
+        Ok((self.job(request.clone())?, request))
+    }
+
+    /// The first event of a run from `from_cell`.
+    pub fn start_event(&self, from_cell: usize) -> ExperimentStart {
+        ExperimentStart {
+            total: self.total(),
+            from_cell,
+            problems: self.problems.clone(),
+            settings: (0..self.settings).map(|s| self.setting_map(s)).collect(),
+            seeds: self.seeds.clone(),
+        }
+    }
+
+    /// Cell `index`'s event from its request and what it measured.
+    pub fn report(&self, index: usize, request: &PlanRequest, outcome: &CellOutcome) -> CellReport {
+        let id = self.cell(index);
+        let mut request = serde_json::to_value(request).expect("plan requests serialize");
+        if let Some(fields) = request.as_object_mut() {
+            for key in ["map", "start", "goal"] {
+                fields.remove(key);
+            }
+        }
+        CellReport {
+            index,
+            problem: id.problem,
+            setting: id.setting,
+            seed: id.seed,
+            values: self.setting_map(id.setting),
+            status: PlanStatus::from(outcome.status),
+            planner: outcome.planner.as_str().to_string(),
+            iterations: outcome.iterations,
+            random_walks: outcome.random_walks,
+            path_length: outcome.path_length,
+            planning_time_ms: outcome.planning_time.as_secs_f64() * 1e3,
+            final_error: outcome.final_error,
+            convergence: outcome.convergence.clone(),
+            request,
+        }
+    }
+
+    /// One summary per setting over `cells` (any subset of the experiment's cells).
+    pub fn summaries(&self, cells: &[CellReport]) -> Vec<SettingSummary> {
+        (0..self.settings)
+            .map(|s| {
+                let mine: Vec<&CellReport> = cells.iter().filter(|c| c.setting == s).collect();
+                summary(s, self.setting_map(s), &mine, self.problems.len())
+            })
+            .collect()
+    }
+}
+
+/// A grid value as the plan request takes it: gain shapes become numbers for `seed`.
+fn resolved(key: &str, value: &Value, seed: u64) -> Result<Value, ApiError> {
+    let stream = match key {
+        "attractive_gain" => GainStream::Attractive,
+        "repulsive_gain" => GainStream::Repulsive,
+        _ => return Ok(value.clone()),
+    };
+    let choice: GainChoice = serde_json::from_value(value.clone())
+        .map_err(|e| ApiError::new(ErrorKind::MalformedBody, e.to_string()))?;
+    let default = match stream {
+        GainStream::Attractive => ApfParams::default().attractive_gain,
+        GainStream::Repulsive => ApfParams::default().repulsive_gain,
+    };
+    let (shape, base) = match choice {
+        GainChoice::Value(v) => return Ok(serde_json::to_value(v).expect("gains serialize")),
+        GainChoice::Shape(shape) => (shape, default.at(0)),
+        GainChoice::Scaled(scaled) => {
+            if !(scaled.scale.is_finite() && scaled.scale >= 0.0) {
+                return Err(ApiError::invalid(format!(
+                    "scale = {}: must be a finite number >= 0",
+                    scaled.scale
+                )));
+            }
+            (scaled.shape, scaled.scale)
+        }
+    };
+    let shape = match shape {
+        ShapeName::Scalar => GainShape::Scalar,
+        ShapeName::Increasing => GainShape::Increasing,
+        ShapeName::Gaussian => GainShape::Gaussian,
+    };
+    let gain = match shaped_gain(shape, base, seed, stream) {
+        Gain::Uniform(g) => GainValue::Uniform(g),
+        Gain::PerPoint(g) => GainValue::PerPoint(g.to_vec()),
+    };
+    Ok(serde_json::to_value(gain).expect("gains serialize"))
+}
+
+/// `step_size 0.01, planner "apf"`.
+fn describe(values: &BTreeMap<String, Value>) -> String {
+    let parts: Vec<String> = values.iter().map(|(k, v)| format!("{k} {v}")).collect();
+    parts.join(", ")
+}
+
+fn reach(cells: &[&CellReport]) -> (usize, Option<f64>, Option<(f64, f64)>) {
+    let reached = cells
+        .iter()
+        .filter(|c| c.status == PlanStatus::Reached)
+        .count();
+    let rate = (!cells.is_empty()).then(|| reached as f64 / cells.len() as f64);
+    (reached, rate, wilson_interval(reached, cells.len(), Z_95))
+}
+
+/// The summary of setting `setting` over its `cells`.
+fn summary(
+    setting: usize,
+    values: BTreeMap<String, Value>,
+    cells: &[&CellReport],
+    problems: usize,
+) -> SettingSummary {
+    let (reached, reach_rate, reach_interval) = reach(cells);
+    let mut status_counts = BTreeMap::new();
+    for cell in cells {
+        *status_counts
+            .entry(cell.status.as_str().to_string())
+            .or_insert(0) += 1;
+    }
+    let times: Vec<f64> = cells.iter().map(|c| c.planning_time_ms).collect();
+    let lengths: Vec<f64> = cells
+        .iter()
+        .filter(|c| c.status == PlanStatus::Reached)
+        .map(|c| c.path_length)
+        .collect();
+    let iterations: Vec<f64> = cells.iter().map(|c| c.iterations as f64).collect();
+    let curves: Vec<&[(usize, f64)]> = cells.iter().map(|c| c.convergence.as_slice()).collect();
+    let bands = convergence_bands(&curves, CONVERGENCE_POINTS);
+    let by_problem = (0..problems)
+        .filter_map(|p| {
+            let mine: Vec<&CellReport> = cells.iter().copied().filter(|c| c.problem == p).collect();
+            if mine.is_empty() {
+                return None;
+            }
+            let (reached, reach_rate, reach_interval) = reach(&mine);
+            Some(ProblemReach {
+                problem: p,
+                cells: mine.len(),
+                reached,
+                reach_rate,
+                reach_interval,
+            })
+        })
+        .collect();
+    SettingSummary {
+        setting,
+        values,
+        cells: cells.len(),
+        reached,
+        reach_rate,
+        reach_interval,
+        status_counts,
+        median_time_ms: median(&times),
+        p95_time_ms: percentile(&times, 95.0),
+        median_path_length: median(&lengths),
+        median_iterations: median(&iterations),
+        convergence: ConvergenceReport {
+            rows: bands.rows,
+            median: bands.median,
+            q1: bands.q1,
+            q3: bands.q3,
+        },
+        problems: by_problem,
+    }
+}
