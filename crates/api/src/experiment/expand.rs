@@ -639,3 +639,292 @@ fn summary(
         problems: by_problem,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn experiment(document: Value) -> Result<Experiment, ApiError> {
+        let body = serde_json::to_vec(&document).unwrap();
+        Experiment::new(
+            parse_experiment_request(&body)?,
+            &ExperimentLimits::default(),
+        )
+    }
+
+    fn refusal(document: Value) -> String {
+        experiment(document).unwrap_err().detail
+    }
+
+    /// The issue's example, with fewer random pairs.
+    fn example() -> Value {
+        json!({
+            "problems": [
+                {"course_pair": "map3-demo"},
+                {"map": "map2", "start": [0.0, 0.4, 0.0, -2.5, 0.0, 2.7, 0.707],
+                 "goal": [1.9, 1.57, -1.57, -1.57, 1.57, 1.57, 0.707]},
+                {"random_pairs": 3, "map": "map1"}
+            ],
+            "grid": {"step_size": [0.01, 0.03], "attractive_gain": ["scalar", "increasing", "gaussian"]},
+            "seeds": 5,
+            "timeout_ms": 2000,
+            "planner": "apf"
+        })
+    }
+
+    #[test]
+    fn the_issue_example_expands_into_problems_settings_and_seeds() {
+        let e = experiment(example()).unwrap();
+        assert_eq!(e.problems().len(), 5);
+        assert_eq!(e.settings(), 6);
+        assert_eq!(e.total(), 5 * 6 * 5);
+        let names: Vec<&str> = e.problems().iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "map3-demo",
+                "problems[1]",
+                "map1-random-0",
+                "map1-random-1",
+                "map1-random-2"
+            ]
+        );
+        // The last key varies fastest; seeds are innermost.
+        assert_eq!(
+            e.setting_map(1),
+            BTreeMap::from([
+                ("step_size".to_string(), json!(0.01)),
+                ("attractive_gain".to_string(), json!("increasing")),
+            ])
+        );
+        assert_eq!(
+            e.cell(37),
+            CellId {
+                index: 37,
+                problem: 1,
+                setting: 1,
+                seed: 2
+            }
+        );
+    }
+
+    #[test]
+    fn cell_requests_carry_the_fixed_values_the_setting_and_resolved_gains() {
+        let e = experiment(example()).unwrap();
+        // Problem 0, setting 2 (step 0.01, gaussian), seed position 3.
+        let request = e.cell_request(2 * 5 + 3).unwrap();
+        assert_eq!(request.planner.as_deref(), Some("apf"));
+        assert_eq!((request.seed, request.timeout_ms), (Some(3), Some(2000)));
+        assert_eq!(request.params.step_size, Some(0.01));
+        let Some(GainValue::PerPoint(gains)) = &request.params.attractive_gain else {
+            panic!("a gaussian gain is one value per control point: {request:?}");
+        };
+        assert!(gains.iter().all(|g| (0.0..=1.0).contains(g)));
+        assert_eq!(
+            e.cell_request(13).unwrap(),
+            request,
+            "the same cell, the same request"
+        );
+        assert_ne!(
+            e.cell_request(14).unwrap().params,
+            request.params,
+            "another seed draws others"
+        );
+    }
+
+    #[test]
+    fn the_same_document_draws_the_same_random_pairs() {
+        let (a, b) = (
+            experiment(example()).unwrap(),
+            experiment(example()).unwrap(),
+        );
+        assert_eq!(a.problems(), b.problems());
+    }
+
+    #[test]
+    fn bad_documents_are_refused_naming_the_field() {
+        let with = |patch: Value| {
+            let mut document = example();
+            for (k, v) in patch.as_object().unwrap() {
+                document[k] = v.clone();
+            }
+            refusal(document)
+        };
+        let unknown = with(json!({"grid": {"alpha": [1]}}));
+        assert!(
+            unknown.starts_with("grid.alpha: unknown field `alpha`, expected one of `step_size`"),
+            "{unknown}"
+        );
+        assert_eq!(
+            with(json!({"grid": {}})),
+            "grid: no parameters (give at least one key with a list of values)"
+        );
+        assert_eq!(
+            with(json!({"grid": {"step_size": []}})),
+            "grid.step_size: empty list (give at least one value)"
+        );
+        assert_eq!(
+            with(json!({"grid": {"step_size": [0.01, 2]}})),
+            "grid.step_size[1]: params.step_size = 2: must be > 0 and <= 1"
+        );
+        assert_eq!(
+            with(json!({"grid": {"planner": ["apf", "rrt"]}})),
+            "grid.planner: also fixed at the top; give it in one place"
+        );
+        assert_eq!(
+            with(json!({"grid": {"step_size": [0.01]}, "params": {"step_size": 0.02}})),
+            "grid.step_size: also fixed in params; give it in one place"
+        );
+        let unknown_planner = with(json!({"grid": {"link_model": ["segments", "capsule"]}}));
+        assert!(
+            unknown_planner
+                .starts_with("grid.link_model[1]: link_model: unknown link model \"capsule\""),
+            "{unknown_planner}"
+        );
+        assert_eq!(
+            with(json!({"grid": {"attractive_gain": [{"shape": "gaussian", "scale": -1}]}})),
+            "grid.attractive_gain[0]: scale = -1: must be a finite number >= 0"
+        );
+        assert_eq!(
+            with(json!({"seeds": 0})),
+            "seeds = 0: must be between 1 and 1000"
+        );
+        assert_eq!(
+            with(json!({"problems": []})),
+            "problems: empty list (give at least one problem)"
+        );
+        let pair = with(json!({"problems": [{"course_pair": "map9"}]}));
+        assert!(
+            pair.starts_with("problems[0].course_pair: unknown course pair \"map9\""),
+            "{pair}"
+        );
+        let collision = with(
+            json!({"problems": [{"map": {"boxes": [[-1, -1, -1, 1, 1, 1]]},
+            "start": [0.0, 0.4, 0.0, -2.5, 0.0, 2.7, 0.707], "goal": [0.0, 0.4, 0.0, -2.5, 0.0, 2.7, 0.707]}]}),
+        );
+        assert!(
+            collision.starts_with("problems[0] (problems[0]): start is in collision with box 0"),
+            "{collision}"
+        );
+        let joints = with(json!({"problems": [{"map": "map1", "start": [0.0], "goal": [0.0]}]}));
+        assert_eq!(
+            joints,
+            "problems[0] (problems[0]): start: expected 7 joint values, got 1"
+        );
+        let shape = with(json!({"problems": [{"map": "map1", "start": [0.0]}]}));
+        assert!(
+            shape.starts_with("problems[0]: missing field `goal`"),
+            "{shape}"
+        );
+        let full = with(
+            json!({"problems": [{"random_pairs": 2, "map": {"boxes": [[-2, -2, -2, 2, 2, 2]]}}]}),
+        );
+        assert_eq!(
+            full,
+            "problems[0].random_pairs: found only 0 of 2 valid pairs in 2000 draws on this map"
+        );
+    }
+
+    #[test]
+    fn too_many_cells_are_refused_naming_the_limit_before_pairs_are_drawn() {
+        let body = serde_json::to_vec(&json!({
+            "problems": [{"random_pairs": 1000, "map": "map1"}, {"course_pair": "map1-demo"}],
+            "grid": {"step_size": [0.01, 0.02, 0.03]},
+            "seeds": 4
+        }))
+        .unwrap();
+        let limits = ExperimentLimits {
+            max_cells: 50,
+            ..ExperimentLimits::default()
+        };
+        let error = Experiment::new(parse_experiment_request(&body).unwrap(), &limits).unwrap_err();
+        assert_eq!(
+            error.detail,
+            "cells: 1001 problems × 3 settings × 4 seeds = 12012 cells is more than the limit of 50 (PANDA_PLANNER_MAX_EXPERIMENT_CELLS)"
+        );
+    }
+
+    #[test]
+    fn a_setting_that_breaks_a_problem_is_named_with_both() {
+        // A 0.5 m safety margin puts map1's demo start in collision.
+        let detail = refusal(json!({
+            "problems": [{"course_pair": "map1-demo"}],
+            "grid": {"link_radius": [0.0, 0.5]},
+            "link_model": "capsules"
+        }));
+        assert!(
+            detail.starts_with("grid.link_radius[1]: start is in"),
+            "{detail}"
+        );
+    }
+
+    #[test]
+    fn summaries_count_reach_with_its_interval_per_setting_and_problem() {
+        let e = experiment(json!({
+            "problems": [{"course_pair": "map1-demo"}, {"course_pair": "map3-demo"}],
+            "grid": {"step_size": [0.01, 0.03]},
+            "seeds": 2
+        }))
+        .unwrap();
+        let cell = |index: usize, status: PlanStatus, time: f64| {
+            let id = e.cell(index);
+            CellReport {
+                index,
+                problem: id.problem,
+                setting: id.setting,
+                seed: id.seed,
+                values: e.setting_map(id.setting),
+                status,
+                planner: "apf".into(),
+                iterations: 10 * index as u64,
+                random_walks: 0,
+                path_length: index as f64,
+                planning_time_ms: time,
+                final_error: 0.0,
+                convergence: vec![(0, 2.0), (10, 0.0)],
+                request: json!({}),
+            }
+        };
+        // Setting 0 is cells 0, 1 (problem 0) and 4, 5 (problem 1).
+        let cells = [
+            cell(0, PlanStatus::Reached, 1.0),
+            cell(1, PlanStatus::LocalMinimum, 2.0),
+            cell(4, PlanStatus::Reached, 3.0),
+            cell(5, PlanStatus::Reached, 40.0),
+            cell(2, PlanStatus::Collision, 5.0),
+        ];
+        let summaries = e.summaries(&cells);
+        assert_eq!(summaries.len(), 2);
+        let s = &summaries[0];
+        assert_eq!((s.cells, s.reached, s.reach_rate), (4, 3, Some(0.75)));
+        let (low, high) = s.reach_interval.unwrap();
+        assert!(
+            (low - 0.3006).abs() < 1e-3 && (high - 0.9544).abs() < 1e-3,
+            "{low} {high}"
+        );
+        assert_eq!(
+            s.status_counts,
+            BTreeMap::from([("local_minimum".into(), 1), ("reached".into(), 3)])
+        );
+        assert_eq!((s.median_time_ms, s.p95_time_ms), (Some(2.5), Some(40.0)));
+        assert_eq!(
+            s.median_path_length,
+            Some(4.0),
+            "over the reached cells 0, 4, 5"
+        );
+        assert_eq!(
+            s.problems
+                .iter()
+                .map(|p| (p.problem, p.reached))
+                .collect::<Vec<_>>(),
+            [(0, 1), (1, 2)]
+        );
+        assert_eq!(s.convergence.rows.len(), 11);
+        assert_eq!(
+            summaries[1].status_counts,
+            BTreeMap::from([("collision".into(), 1)])
+        );
+        assert_eq!(summaries[1].median_path_length, None);
+    }
+}

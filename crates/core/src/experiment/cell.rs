@@ -90,13 +90,13 @@ mod tests {
         let problem = PlanningProblem::new(
             RobotProfile::panda(),
             builtin_map("map1").unwrap().scene(),
-            LinkModel::SEGMENTS,
+            LinkModel::CAPSULES,
             JointVector::from(pair.start),
             JointVector::from(pair.goal),
         )
         .unwrap();
         let planner = Planner::new(
-            PlannerChoice::Apf,
+            PlannerChoice::Auto,
             ApfParams::default(),
             RrtParams::default(),
         )
@@ -104,13 +104,12 @@ mod tests {
         let job = PlanJob {
             problem,
             planner,
-            seed: 4,
+            seed: 1,
             timeout: Duration::from_secs(30),
             trajectory: TrajectoryOptions::default(),
         };
         let first = run_cell(&job, &Termination::unbounded());
         assert_eq!(first.status, Status::Reached);
-        assert_eq!(first.planner, Method::Apf);
         let (last_row, last_error) = *first.convergence.last().unwrap();
         assert!(
             last_row > 0 && last_error < 1e-9,

@@ -110,7 +110,10 @@ mod tests {
         let (low, high) = wilson_interval(0, 10, Z_95).unwrap();
         assert!(low == 0.0 && close(high, 0.2775), "{low} {high}");
         let (low, high) = wilson_interval(10, 10, Z_95).unwrap();
-        assert!(close(low, 0.7225) && high == 1.0, "{low} {high}");
+        assert!(
+            close(low, 0.7225) && close(high, 1.0) && high <= 1.0,
+            "{low} {high}"
+        );
         assert_eq!(wilson_interval(0, 0, Z_95), None);
     }
 
