@@ -7,7 +7,9 @@ cd "$(dirname "$0")/.."
 examples="${1:-100}"
 cargo build --release --bin panda-planner
 log="$(mktemp)"
-PANDA_PLANNER_ADDR=127.0.0.1:0 PANDA_PLANNER_LOG=info ./target/release/panda-planner serve >/dev/null 2>"$log" &
+# Few cells per experiment, so a generated valid experiment streams to its end within the
+# request timeout.
+PANDA_PLANNER_MAX_EXPERIMENT_CELLS=4 PANDA_PLANNER_ADDR=127.0.0.1:0 PANDA_PLANNER_LOG=info ./target/release/panda-planner serve >/dev/null 2>"$log" &
 server=$!
 trap 'kill "$server" 2>/dev/null || true; rm -f "$log"' EXIT
 for _ in $(seq 100); do

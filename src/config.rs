@@ -1,6 +1,7 @@
 //! Service configuration: every setting has a flag and a `PANDA_PLANNER_*` variable.
 
 use crate::api::RequestLimits;
+use crate::api::experiment::ExperimentLimits;
 use crate::core::scene::Floor;
 use axum::http::HeaderValue;
 use clap::{Args, Parser, ValueEnum};
@@ -51,6 +52,17 @@ pub struct ServeConfig {
     /// Most boxes one map may have.
     #[arg(long, env = "PANDA_PLANNER_MAX_BOXES", default_value_t = 1000)]
     pub max_boxes: usize,
+    /// Most cells (problems × settings × seeds) one experiment may have.
+    #[arg(
+        long,
+        env = "PANDA_PLANNER_MAX_EXPERIMENT_CELLS",
+        default_value_t = 10_000
+    )]
+    pub max_experiment_cells: usize,
+    /// Planning threads all experiments together may hold (default: half the workers, at
+    /// least one), so interactive plans always find a worker no experiment holds.
+    #[arg(long, env = "PANDA_PLANNER_EXPERIMENT_WORKERS", value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub experiment_workers: Option<u16>,
     /// Most path rows in a response (the first and last are always kept).
     #[arg(long, env = "PANDA_PLANNER_MAX_PATH_ROWS", default_value_t = 1000,
           value_parser = clap::value_parser!(u64).range(2..))]
@@ -216,6 +228,23 @@ impl ServeConfig {
     /// Requests admitted at once: running plus waiting.
     pub fn admission_capacity(&self) -> usize {
         self.worker_count() * (1 + usize::from(self.queue_per_worker))
+    }
+
+    /// Workers experiments may hold: the configured count (at most every worker), or half
+    /// the workers, at least one.
+    pub fn experiment_worker_count(&self) -> usize {
+        let workers = self.worker_count();
+        match self.experiment_workers {
+            Some(n) => usize::from(n).min(workers),
+            None => (workers / 2).max(1),
+        }
+    }
+
+    pub fn experiment_limits(&self) -> ExperimentLimits {
+        ExperimentLimits {
+            max_cells: self.max_experiment_cells,
+            plan: self.request_limits(),
+        }
     }
 
     pub fn request_limits(&self) -> RequestLimits {

@@ -1,5 +1,6 @@
 //! Command-line interface: argument types and dispatch to the subcommands.
 
+mod experiment;
 mod fk;
 mod health;
 mod maps;
@@ -26,6 +27,8 @@ enum Command {
     Serve(ServeConfig),
     /// Plan once and print the same JSON document `POST /v1/plan` answers.
     Plan(Box<plan::PlanArgs>),
+    /// Run an experiment document locally or on a service, printing its summary table.
+    Experiment(experiment::ExperimentArgs),
     /// Print the 10 control points at a configuration.
     Fk(fk::FkArgs),
     /// List the built-in maps.
@@ -41,6 +44,7 @@ pub fn run(cli: Cli) -> ExitCode {
         None => serve(ServeConfig::from_env_and_defaults()),
         Some(Command::Serve(config)) => serve(config),
         Some(Command::Plan(args)) => plan::run(*args),
+        Some(Command::Experiment(args)) => experiment::run(args),
         Some(Command::Fk(args)) => fk::run(args),
         Some(Command::Maps) => maps::run(),
         Some(Command::Health(args)) => health::run(args),

@@ -6,7 +6,9 @@
 //! and the body-size limit. Error answers are logged at debug level only: a 503 storm under
 //! overload is counted by the metrics, not written line by line.
 
-use super::routes::{course_pairs, dashboard, health, maps, metrics, openapi, plan, robot};
+use super::routes::{
+    course_pairs, dashboard, experiments, health, maps, metrics, openapi, plan, robot,
+};
 use super::state::AppState;
 use crate::api::{ApiError, ErrorKind};
 use crate::config::CorsOrigin;
@@ -33,6 +35,7 @@ pub fn router(state: AppState) -> Router {
         .route("/", get(dashboard::index))
         .merge(dashboard::asset_routes(&state.assets_dir))
         .route("/v1/plan", post(plan::plan))
+        .route("/v1/experiments", post(experiments::run))
         .route("/v1/maps", get(maps::list))
         .route("/v1/maps/{name}", get(maps::get))
         .route("/v1/robot", get(robot::get))

@@ -4,10 +4,12 @@
 use super::metrics::Metrics;
 use super::pool::PlanPool;
 use crate::api::RequestLimits;
+use crate::api::experiment::ExperimentLimits;
 use crate::config::{CorsOrigins, ServeConfig};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use tokio::sync::Semaphore;
 
 #[derive(Debug)]
 pub struct Shared {
@@ -18,6 +20,9 @@ pub struct Shared {
     /// The dashboard's installed files.
     pub assets_dir: PathBuf,
     pub pool: PlanPool,
+    pub experiment_limits: ExperimentLimits,
+    /// One permit per worker experiments may hold; a cell holds one while it runs.
+    pub experiment_slots: Arc<Semaphore>,
     pub metrics: Metrics,
     shutting_down: AtomicBool,
 }
@@ -38,6 +43,8 @@ impl AppState {
             cors_origins: config.cors_origins.clone(),
             assets_dir: config.assets_dir.clone(),
             pool,
+            experiment_limits: config.experiment_limits(),
+            experiment_slots: Arc::new(Semaphore::new(config.experiment_worker_count())),
             metrics,
             shutting_down: AtomicBool::new(false),
         }))

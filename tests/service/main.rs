@@ -5,6 +5,7 @@ mod concurrency;
 mod dashboard;
 mod endpoints;
 mod errors;
+mod experiments;
 mod objects;
 #[path = "../common/process.rs"]
 mod process;

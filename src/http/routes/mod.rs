@@ -2,6 +2,7 @@
 
 pub mod course_pairs;
 pub mod dashboard;
+pub mod experiments;
 pub mod health;
 pub mod maps;
 pub mod metrics;

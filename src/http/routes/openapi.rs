@@ -3,7 +3,10 @@
 //! declarations beside each handler. `openapi/openapi.json` is this document, checked in
 //! (`panda-planner openapi > openapi/openapi.json` writes it; a test fails when they differ).
 
-use super::{course_pairs, dashboard, health, maps, metrics, plan, robot};
+use super::{course_pairs, dashboard, experiments, health, maps, metrics, plan, robot};
+use crate::api::experiment::{
+    CellReport, ExperimentEnd, ExperimentStart, ProgressReport, SettingSummary,
+};
 use axum::http::header;
 use axum::response::IntoResponse;
 use std::sync::LazyLock;
@@ -14,19 +17,29 @@ use utoipa::openapi::{Info, Server};
 pub const REGENERATE: &str = "cargo run -q --bin panda-planner -- openapi > openapi/openapi.json";
 
 #[derive(OpenApi)]
-#[openapi(paths(
-    dashboard::index,
-    dashboard::asset_routes,
-    plan::plan,
-    maps::list,
-    maps::get,
-    robot::get,
-    course_pairs::list,
-    health::healthz,
-    health::readyz,
-    metrics::get,
-    get,
-))]
+#[openapi(
+    paths(
+        dashboard::index,
+        dashboard::asset_routes,
+        plan::plan,
+        experiments::run,
+        maps::list,
+        maps::get,
+        robot::get,
+        course_pairs::list,
+        health::healthz,
+        health::readyz,
+        metrics::get,
+        get,
+    ),
+    components(schemas(
+        ExperimentStart,
+        CellReport,
+        ProgressReport,
+        SettingSummary,
+        ExperimentEnd,
+    ))
+)]
 struct Contract;
 
 /// The contract as a document.

@@ -431,6 +431,11 @@ impl Experiment {
             .collect()
     }
 
+    /// The grid's keys in setting order.
+    pub fn grid_keys(&self) -> Vec<&'static str> {
+        self.axes.iter().map(|a| a.key).collect()
+    }
+
     /// Every cell.
     pub fn total(&self) -> usize {
         self.problems.len() * self.settings * self.seeds.len()
