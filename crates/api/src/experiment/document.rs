@@ -1,7 +1,6 @@
 //! The experiment document as it arrives: problems, a grid of parameter values, seeds and
 //! the values fixed for every cell.
 
-use super::expand::MAX_SEEDS;
 use crate::map::MapSpec;
 use crate::plan::{FloorSpec, GainValue, ParamsRequest};
 use serde::de::Error as _;
@@ -9,6 +8,9 @@ use serde::{Deserialize, Deserializer, Serialize};
 use utoipa::openapi::RefOr;
 use utoipa::openapi::schema::{ArrayBuilder, ObjectBuilder, OneOfBuilder, Schema, Type};
 use utoipa::{PartialSchema, ToSchema};
+
+/// Most seeds a document may ask for.
+pub const MAX_SEEDS: usize = 1000;
 
 /// An experiment: every problem planned with every setting of the grid and every seed.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize, ToSchema)]

@@ -16,7 +16,9 @@
 //! check per draw. A cell's request is rebuilt from the document on demand, so the
 //! expansion holds no per-cell state.
 
-use super::document::{ExperimentRequest, GainChoice, ProblemSpec, SeedsSpec, ShapeName};
+use super::document::{
+    ExperimentRequest, GainChoice, MAX_SEEDS, ProblemSpec, SeedsSpec, ShapeName,
+};
 use super::events::{
     CellReport, ConvergenceReport, ExperimentProblem, ExperimentStart, ProblemReach, SettingSummary,
 };
@@ -60,8 +62,7 @@ pub const GRID_KEYS: [(&str, bool); 18] = [
     ("sample_period", false),
 ];
 
-/// Most seeds, and most random pairs per problem, a document may ask for.
-pub const MAX_SEEDS: usize = 1000;
+/// Most random pairs per problem a document may ask for.
 pub const MAX_RANDOM_PAIRS: u32 = 1000;
 
 /// The service's bounds on an experiment.
