@@ -7,6 +7,7 @@
 
 pub mod collision;
 pub mod lab;
+pub mod experiment;
 pub mod pipeline;
 pub mod planner;
 pub mod robot;
