@@ -1,6 +1,8 @@
 // The service's HTTP API as the page uses it: one function per endpoint, and refusals
 // turned into ProblemError carrying the RFC 9457 document, so the form can show its detail.
 
+import { readEvents } from './sse.js';
+
 /** A refused request: the HTTP status and the problem document the service answered. */
 export class ProblemError extends Error {
   constructor(status, problem) {
@@ -33,4 +35,25 @@ export async function postPlan(request) {
     headers: { 'content-type': 'application/json', accept: 'application/json' },
     body: JSON.stringify(request),
   }));
+}
+
+/**
+ * POST /v1/experiments: the experiment's events as they come, `{event, data}` with `data`
+ * parsed, or a ProblemError when the document is refused. `signal` aborts the fetch, and
+ * the service stops the experiment when the connection closes.
+ */
+export async function* postExperiment(document, signal) {
+  const response = await fetch('/v1/experiments', {
+    method: 'POST',
+    headers: { 'content-type': 'application/json', accept: 'text/event-stream' },
+    body: typeof document === 'string' ? document : JSON.stringify(document),
+    signal,
+  });
+  if (!response.ok || !(response.headers.get('content-type') || '').startsWith('text/event-stream')) {
+    await answer(response);
+    throw new ProblemError(response.status, { title: 'Not an event stream', detail: `the service answered ${response.headers.get('content-type')}` });
+  }
+  for await (const { event, data } of readEvents(response.body)) {
+    yield { event, data: JSON.parse(data) };
+  }
 }

@@ -180,6 +180,35 @@ export class PlanForm {
     return body;
   }
 
+  /**
+   * Shows a plan request in the form (an experiment cell's): its map, start and goal (at
+   * full precision, so planning the form again sends the same numbers) and its options and
+   * parameters; fields it does not give are cleared to their defaults.
+   */
+  load(request) {
+    const { map } = request;
+    const source = typeof map === 'string' ? 'builtin' : typeof map.text === 'string' ? 'text' : 'boxes';
+    this.form.querySelector(`input[name="map-source"][value="${source}"]`).checked = true;
+    if (source === 'builtin') this.field('map-name').value = map;
+    else if (source === 'text') this.field('map-text').value = map.text;
+    else this.field('map-boxes').value = JSON.stringify(Object.keys(map).length === 1 && map.boxes ? map.boxes : map);
+    this.field('course-pair').value = '';
+    this.field('start').value = request.start.join(', ');
+    this.field('goal').value = request.goal.join(', ');
+    for (const name of ['robot', 'planner', 'link_model']) this.field(name).value = request[name] ?? '';
+    if (!request.robot) this.field('robot').selectedIndex = 0;
+    for (const name of OPTIONS) this.field(name).value = request[name] ?? '';
+    this.field('floor_height').value = request.floor?.height ?? '';
+    for (const [name] of APF_PARAMS) {
+      const value = request.params?.[name];
+      this.field(`param-${name}`).value = Array.isArray(value) ? value.join(', ') : value ?? '';
+    }
+    this.sliders.setLimits(this.limitsOf(this.field('robot').value));
+    this.showMapSource();
+    this.previewMap();
+    this.syncSliders();
+  }
+
   mapSpec() {
     const source = this.mapSource();
     if (source === 'builtin') return this.field('map-name').value;

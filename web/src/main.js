@@ -1,9 +1,12 @@
 // The dashboard's entry point: loads the catalogue (maps, course pairs, robot limits) and
 // the arm, wires the form to the scene, posts plans and shows their results: the status,
 // the diagnostics, the plots, the end-effector traces and the arm moving in real time.
+// The Experiments view's cells come back here: a clicked cell is planned and shown the same way.
 
 import { getCoursePairs, getMaps, getRobot, postPlan, ProblemError } from './api.js';
 import { showDiagnostics, showStatus } from './diagnostics.js';
+import { ExperimentForm } from './experiment_form.js';
+import { ExperimentView } from './experiment_view.js';
 import { FormError, PlanForm } from './form.js';
 import { jointLimits, profileNames } from './limits.js';
 import { Playback } from './playback.js';
@@ -47,28 +50,44 @@ async function start() {
     onSubmit: () => plan(form, player, limitsOf),
   });
   await form.choosePair(pairs.pairs.some((p) => p.name === FIRST_PAIR) ? FIRST_PAIR : pairs.pairs[0].name);
+  const experimentForm = new ExperimentForm($('experiments'), { pairs: pairs.pairs, maps: maps.maps });
+  experimentForm.choosePairs([form.field('course-pair').value]);
+  const experiments = new ExperimentView(experimentForm, {
+    showProblem,
+    onCell: (request, label) => {
+      form.load(request);
+      $('view-panel').scrollIntoView({ behavior: 'smooth' });
+      send(request, player, limitsOf, label);
+    },
+  });
   $('plan-button').disabled = false;
+  $('exp-run').disabled = false;
   $('load-state').textContent = `ready: ${robotDocument.name}, ${maps.maps.length} maps, ${pairs.pairs.length} course pairs`;
   // For the browser console and the page test.
-  window.dashboard = { panda, view, player };
+  window.dashboard = { panda, view, player, experiments };
 }
 
 async function plan(form, player, limitsOf) {
-  const problem = $('problem');
-  problem.hidden = true;
   let request;
   try {
     request = form.request();
   } catch (error) {
     if (!(error instanceof FormError)) throw error;
-    showProblem(problem, { title: 'Not sent', detail: error.message });
+    showProblem($('problem'), { title: 'Not sent', detail: error.message });
     return;
   }
+  await send(request, player, limitsOf, 'planned');
+}
+
+/** Posts `request` as it is and shows its result; `label` says what was planned. */
+async function send(request, player, limitsOf, label) {
+  const problem = $('problem');
+  problem.hidden = true;
   $('plan-button').disabled = true;
   $('load-state').textContent = 'planning…';
   try {
     const result = await postPlan(request);
-    $('load-state').textContent = `planned in ${result.diagnostics.planning_time_ms.toFixed(1)} ms`;
+    $('load-state').textContent = `${label} in ${result.diagnostics.planning_time_ms.toFixed(1)} ms`;
     showResult(result, player, limitsOf(result.robot));
   } catch (error) {
     if (!(error instanceof ProblemError)) throw error;

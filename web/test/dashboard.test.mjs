@@ -9,46 +9,15 @@
 // Run by scripts/dashboard-test.sh (PANDA_PLANNER_BIN, CHROMIUM, DASHBOARD_SCREENSHOT).
 
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
 import { mkdirSync } from 'node:fs';
 import { dirname } from 'node:path';
 import { test } from 'node:test';
-import { chromium } from 'playwright-core';
+import { launchBrowser, startService, stopService } from './harness.mjs';
 
-const BINARY = process.env.PANDA_PLANNER_BIN;
-const CHROMIUM = process.env.CHROMIUM || '/usr/bin/chromium';
 const SCREENSHOT = process.env.DASHBOARD_SCREENSHOT || 'target/dashboard/page.png';
 /** The page with its meshes must load in less than this many bytes over the wire. */
 const PAGE_BUDGET_BYTES = 3_000_000;
 const MAP3_DEMO = { start: [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707], goal: [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707] };
-
-/** Starts `panda-planner serve` on 127.0.0.1:0; resolves with its URL once it listens. */
-function startService() {
-  assert.ok(BINARY, 'PANDA_PLANNER_BIN names the service binary');
-  const child = spawn(BINARY, ['serve'], {
-    env: { ...process.env, PANDA_PLANNER_ADDR: '127.0.0.1:0', PANDA_PLANNER_LOG: 'info', PANDA_PLANNER_LOG_FORMAT: 'text' },
-    stdio: ['ignore', 'ignore', 'pipe'],
-  });
-  let log = '';
-  return new Promise((resolve, reject) => {
-    const timer = setTimeout(() => reject(new Error(`the service did not start:\n${log}`)), 20_000);
-    child.stderr.on('data', (chunk) => {
-      log += chunk;
-      const match = /listening on (\d+\.\d+\.\d+\.\d+:\d+)/.exec(log);
-      if (match) {
-        clearTimeout(timer);
-        resolve({ url: `http://${match[1]}`, child });
-      }
-    });
-    child.on('exit', (code) => reject(new Error(`the service exited with ${code}:\n${log}`)));
-  });
-}
-
-async function stopService(child) {
-  const exited = new Promise((resolve) => child.on('exit', (code) => resolve(code)));
-  child.kill('SIGTERM');
-  assert.equal(await exited, 0, 'the service exits 0 on SIGTERM');
-}
 
 /** Every response's URL, headers and bytes on the wire, from the DevTools protocol. */
 async function recordNetwork(page) {
@@ -68,12 +37,7 @@ async function recordNetwork(page) {
 
 test('the dashboard plans the map3 course pair and shows it, then shows a refusal inline', { timeout: 110_000 }, async () => {
   const { url, child } = await startService();
-  const browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    headless: true,
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-gpu-sandbox',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'],
-  });
+  const browser = await launchBrowser();
   try {
     const page = await browser.newPage({ viewport: { width: 1440, height: 1000 } });
     const consoleErrors = [];
