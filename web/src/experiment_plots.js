@@ -37,6 +37,10 @@ export class ExperimentPlots {
 
   show(experiment, summaries) {
     this.clear();
+    if (!summaries.length) {
+      note(this.containers.reach, 'no summaries: this stream ran no cells');
+      return;
+    }
     this.shown = [experiment, summaries];
     this.reach(summaries);
     this.chooseHeatmapAxes(experiment);

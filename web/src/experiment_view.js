@@ -86,6 +86,8 @@ export class ExperimentView {
     } else if (event === 'cell') {
       this.cells.set(data.index, data);
       $('exp-cells').tBodies[0].append(this.cellRow(data));
+      // Progress events come at most every 500 ms; the bar counts every cell meanwhile.
+      this.showProgress({ ...this.progress, done: data.index + 1 });
     } else if (event === 'progress') {
       this.showProgress(data);
     } else if (event === 'summary') {
@@ -102,13 +104,15 @@ export class ExperimentView {
     }
   }
 
-  showProgress({ done, total, elapsed_ms: elapsed, remaining_ms: remaining }) {
+  showProgress(progress) {
+    this.progress = progress;
+    const { done, total, elapsed_ms: elapsed, remaining_ms: remaining } = progress;
     const bar = $('exp-progress');
     bar.max = Math.max(total, 1);
     bar.value = done;
     bar.dataset.done = String(done);
     bar.dataset.total = String(total);
-    const eta = remaining == null ? 'estimating…' : `about ${seconds(remaining)} left`;
+    const eta = total > 0 && done >= total ? 'all done' : remaining == null ? 'estimating…' : `about ${seconds(remaining)} left`;
     $('exp-progress-text').textContent = `${done} / ${total} cells · ${seconds(elapsed)} elapsed · ${eta}`;
   }
 

@@ -122,9 +122,10 @@ test('the Experiments view runs a study, shows its summary and plots, and loads 
     assert.equal(await page.inputValue('#param-step_size'), String(chosen.request.params.step_size));
     assert.equal(await page.evaluate(() => window.dashboard.view.boxes.children.length > 0), true, 'map3 is drawn');
     const again = page.waitForRequest((r) => r.url().endsWith('/v1/plan'));
+    const againAnswered = page.waitForResponse((r) => r.url().endsWith('/v1/plan'));
     await page.click('#plan-button');
     assert.deepEqual((await again).postDataJSON(), sent);
-    await page.waitForSelector('#playback[data-playing="true"], #playback[data-playing="false"]');
+    assert.equal((await (await againAnswered).json()).status, chosen.status);
     mkdirSync(dirname(SCREENSHOT), { recursive: true });
     await page.locator('#experiments').screenshot({ path: SCREENSHOT });
 
