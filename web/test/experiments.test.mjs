@@ -130,11 +130,11 @@ test('the Experiments view runs a study, shows its summary and plots, and loads 
     assert.equal(await page.inputValue('#seed'), String(chosen.seed));
     assert.equal(await page.inputValue('#param-step_size'), String(chosen.request.params.step_size));
     assert.equal(await page.evaluate(() => window.dashboard.view.boxes.children.length > 0), true, 'map3 is drawn');
-    const again = page.waitForRequest((r) => r.url().endsWith('/v1/plan'));
-    const againAnswered = page.waitForResponse((r) => r.url().endsWith('/v1/plan'));
-    await page.click('#plan-button');
-    assert.deepEqual((await again).postDataJSON(), sent);
-    assert.equal((await (await againAnswered).json()).status, chosen.status);
+    // (The form always names a robot profile: the default one when the cell gives none.)
+    const defaultProfile = await page.$eval('#robot option', (o) => o.value);
+    const [again] = await Promise.all([page.waitForRequest((r) => r.url().endsWith('/v1/plan')), page.click('#plan-button')]);
+    assert.deepEqual(again.postDataJSON(), { robot: defaultProfile, ...sent });
+    assert.equal((await (await again.response()).json()).status, chosen.status);
     mkdirSync(dirname(SCREENSHOT), { recursive: true });
     await page.locator('#experiments').screenshot({ path: SCREENSHOT });
 
