@@ -36,8 +36,9 @@ use std::time::{Duration, Instant};
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 const BODY: &str = r#"{"map":"map3","start":[-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707],"goal":[1.2,0.4,-0.7,-1.5,0.2,1.8,0.707]}"#;
-/// The same plan answered with 1 s trajectory samples: a body of a few kB, so that the
-/// difference shows what moving the default 300 kB answer costs.
+/// The same plan answered with 1 s trajectory samples on top of the default answer
+/// (waypoints and segment profiles, a few kB); `cargo bench --bench request` compares the
+/// default with the 1 ms samples that used to be it.
 const SPARSE_BODY: &str = r#"{"map":"map3","start":[-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707],"goal":[1.2,0.4,-0.7,-1.5,0.2,1.8,0.707],"sample_period":1.0}"#;
 const ROUNDS: usize = 7;
 const RUN_FOR: Duration = Duration::from_secs(2);

@@ -119,7 +119,10 @@ fn main() {
         });
         let law = time(runs, || {
             let t = Trajectory::new(&waypoints, &limits);
-            SampledTrajectory::new(&t, CONTROL_PERIOD).unwrap()
+            SampledTrajectory::new(&t, CONTROL_PERIOD)
+                .unwrap()
+                .samples
+                .len()
         });
         let profiles = time(runs * 10, || Trajectory::new(&waypoints, &limits));
         let (ruckig_duration, off_segment, ruckig_compute) =

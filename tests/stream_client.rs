@@ -8,9 +8,14 @@ use common::{
     GOAL, START, VIA, assert_within_robot_limits, distance_to_polyline, panda_with, plan_through,
 };
 use panda_planner::api::PlanStatus;
+use panda_planner::api::trajectory::TrajectoryReport;
+use panda_planner::api::{PlanResponse, RequestLimits, parse_plan_request, plan_job};
+use panda_planner::core::pipeline;
+use panda_planner::core::planner::{Status, Termination};
 use panda_planner::core::robot::{JointVector, RobotProfile};
 use panda_planner_client::backend::{Command, Cycle, MotionMonitor, SimulatedPanda};
 use panda_planner_client::fetch::read_plan_file;
+use panda_planner_client::plan::ReceivedPlan;
 use panda_planner_client::plan::{PlanError, StreamPlan};
 use panda_planner_client::playback::{Ending, Playback};
 use panda_planner_client::report::Outcome;
@@ -355,20 +360,125 @@ fn the_sim_enforces_the_fr3_limits_on_a_panda_timed_plan_labelled_fr3() {
     assert_eq!(sent.last(), Some(&timed.goal()));
 }
 
+/// The detail `StreamPlan::new` refuses `plan` with after `spoil` changed its trajectory.
+fn refusal(spoil: impl Fn(&mut TrajectoryReport)) -> String {
+    let mut plan = plan_through(&[START, VIA, GOAL], &RobotProfile::panda().limits);
+    spoil(plan.trajectory.as_mut().unwrap());
+    match StreamPlan::new(&plan) {
+        Err(PlanError::Trajectory(detail)) => detail,
+        other => panic!("not refused for its trajectory: {other:?}"),
+    }
+}
+
+/// In process, the service's pipeline and answer and the client's evaluation: a seeded
+/// map3 plan answered in the default (sample-free) form, read back by the client and streamed
+/// into the simulator, sends bit for bit the 1 ms commands the final check ran over.
 #[test]
-fn a_plan_without_a_trajectory_or_at_another_period_is_not_streamed() {
-    let mut plan = plan_through(&[START, GOAL], &RobotProfile::panda().limits);
-    plan.trajectory.as_mut().unwrap().sample_period = 0.004;
+fn the_streamed_commands_are_bit_for_bit_the_ones_the_final_check_approved() {
+    let pair = panda_planner::core::scene::COURSE_PAIRS
+        .iter()
+        .find(|p| p.map == "map3")
+        .unwrap();
+    let body = serde_json::json!({"map": "map3", "start": pair.start, "goal": pair.goal});
+    let request = parse_plan_request(body.to_string().as_bytes()).unwrap();
+    let job = plan_job(request, &RequestLimits::default()).unwrap();
+    let result = pipeline::run(&job, &Termination::with_timeout(job.timeout), 1000);
+    assert_eq!(result.status, Status::Reached, "{}", result.message);
+    let check = &result.final_check.as_ref().unwrap().check;
+    assert!(check.passed());
+    let approved: Vec<JointVector> = result
+        .trajectory
+        .as_ref()
+        .unwrap()
+        .trajectory
+        .samples(0.001)
+        .map(|s| s.position)
+        .collect();
+    assert_eq!(approved.len(), check.samples);
+
+    let answer = serde_json::to_string(&PlanResponse::new(&job, &result)).unwrap();
+    let received: ReceivedPlan = serde_json::from_str(&answer).unwrap();
+    assert!(received.trajectory.as_ref().unwrap().samples.is_none());
+    let plan = StreamPlan::new(&received).unwrap();
+    let (report, log) = stream_from(&plan, RobotProfile::panda(), plan.start());
+    assert_eq!(report.outcome, Outcome::Reached, "{}", report.message);
+    let sent = positions(&log);
+    assert_eq!(sent.len(), approved.len());
+    if let Some(k) = (0..sent.len()).find(|&k| sent[k] != approved[k]) {
+        panic!(
+            "command {k}: {:?} sent, {:?} approved",
+            sent[k], approved[k]
+        );
+    }
+}
+
+#[test]
+fn segments_that_do_not_define_a_motion_are_refused_naming_the_field() {
+    let cases: [(&str, Box<dyn Fn(&mut TrajectoryReport)>); 6] = [
+        (
+            "trajectory.segments: 1 for 3 waypoints, expected one per consecutive pair",
+            Box::new(|t| {
+                t.segments.pop();
+            }),
+        ),
+        (
+            "trajectory.segments: 0 for 3 waypoints",
+            Box::new(|t| t.segments.clear()),
+        ),
+        (
+            "trajectory.segments[1].phases[2]: duration NaN and jerk",
+            Box::new(|t| t.segments[1].phases[2].duration = f64::NAN),
+        ),
+        (
+            "trajectory.segments[0].phases[0]: duration -0.001",
+            Box::new(|t| t.segments[0].phases[0].duration = -0.001),
+        ),
+        (
+            "trajectory.segments[1].phases: they end at position",
+            Box::new(|t| t.segments[1].phases[3].duration *= 1.5),
+        ),
+        (
+            "trajectory.waypoints[2] has a value that is not a finite number",
+            Box::new(|t| t.waypoints[2][4] = f64::INFINITY),
+        ),
+    ];
+    for (expected, spoil) in cases {
+        let detail = refusal(spoil);
+        assert!(detail.starts_with(expected), "{detail}");
+    }
+    let still = refusal(|t| t.segments[0].phases.clear());
     assert_eq!(
-        StreamPlan::new(&plan).unwrap_err(),
-        PlanError::SamplePeriod(0.004)
+        still,
+        "trajectory.segments: segment 0 joins two different waypoints but its profile does not move"
     );
-    assert!(
-        StreamPlan::new(&plan)
-            .unwrap_err()
-            .to_string()
-            .starts_with("trajectory.sample_period = 0.004")
+    // Phases stretched to a duration the robot cannot take as 1 ms commands.
+    let endless = refusal(|t| {
+        for phase in &mut t.segments[0].phases {
+            phase.duration *= 1e3;
+            phase.jerk *= 1e-9;
+        }
+    });
+    assert!(endless.starts_with("trajectory.segments"), "{endless}");
+}
+
+#[test]
+fn samples_in_the_plan_are_not_what_is_streamed() {
+    // Samples at another period (or altered ones) do not change the commands: the client
+    // evaluates the segments.
+    let plain = plan_through(&[START, VIA, GOAL], &RobotProfile::panda().limits);
+    let mut with_samples = plain.clone();
+    let report = with_samples.trajectory.as_mut().unwrap();
+    report.sample_period = Some(0.004);
+    report.samples = Some(Vec::new());
+    assert_eq!(
+        StreamPlan::new(&with_samples).unwrap(),
+        StreamPlan::new(&plain).unwrap()
     );
+}
+
+#[test]
+fn a_plan_without_a_trajectory_is_not_streamed() {
+    let mut plan = plan_through(&[START, GOAL], &RobotProfile::panda().limits);
     plan.status = PlanStatus::LocalMinimum;
     plan.trajectory = None;
     plan.trajectory_error = Some("no trajectory: the plan ended with status local_minimum".into());
@@ -394,24 +504,14 @@ fn a_saved_plan_response_is_read_back_and_the_command_log_written() {
     });
     std::fs::write(&file, serde_json::to_vec(&document).unwrap()).unwrap();
     let read = read_plan_file(file.to_str().unwrap()).unwrap();
-    // serde_json reads floats back to within an ulp.
-    let (sent, back) = (
-        received.trajectory.as_ref().unwrap(),
-        read.trajectory.as_ref().unwrap(),
-    );
+    // The trajectory comes back bit for bit (serde_json's float_roundtrip), so the client
+    // streams exactly the commands of the plan it saved.
+    assert_eq!(read.status.as_str(), "reached");
+    assert_eq!(read.trajectory, received.trajectory);
     assert_eq!(
-        (read.status.as_str(), sent.samples.len()),
-        ("reached", back.samples.len())
+        StreamPlan::new(&read).unwrap(),
+        StreamPlan::new(&received).unwrap()
     );
-    for (a, b) in sent.samples.iter().zip(&back.samples) {
-        let apart = a
-            .position
-            .iter()
-            .zip(&b.position)
-            .map(|(x, y)| (x - y).abs())
-            .fold(0.0, f64::max);
-        assert!(apart < 1e-12 && (a.t - b.t).abs() < 1e-15);
-    }
     assert!(
         read_plan_file(dir.join("missing.json").to_str().unwrap())
             .unwrap_err()

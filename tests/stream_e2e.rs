@@ -223,6 +223,84 @@ fn panda_stream_takes_the_services_plans_to_the_goal_in_the_simulator() {
     }
 }
 
+/// The commands the real `panda-stream` sends the simulator for a plan it fetched in the
+/// default, sample-free form are bit for bit the 1 ms samples the service evaluates for the
+/// same request with `sample_period` 0.001: the command stream its final check approved
+/// (`diagnostics.final_check.samples` of them).
+#[test]
+fn panda_stream_sends_bit_for_bit_the_commands_the_final_check_approved() {
+    let service = Service::start();
+    let pair = reached_pairs(&service, 1)
+        .into_iter()
+        .next()
+        .expect("a pair reaches");
+    let log = scratch("bit-for-bit.ndjson");
+    let output = Command::new(panda_stream())
+        .args([
+            "--server",
+            &service.url(),
+            "--backend",
+            "sim",
+            "--map",
+            pair.map,
+            "--json",
+        ])
+        .arg(format!("--start={}", joints(&pair.start)))
+        .arg(format!("--goal={}", joints(&pair.goal)))
+        .args([
+            "--seed",
+            &pair.seed.to_string(),
+            "--format",
+            "ndjson",
+            "--dry-run",
+        ])
+        .arg(&log)
+        .output()
+        .unwrap();
+    let r = report(&output.stdout);
+    assert_eq!(r["outcome"], "reached", "{}: {r}", pair.label);
+    let sent = logged_positions(&log);
+
+    let request = json!({"map": pair.map, "start": pair.start, "goal": pair.goal,
+                         "seed": pair.seed, "sample_period": 0.001});
+    let (status, sampled) = service.plan(&request);
+    assert_eq!((status, sampled["status"].as_str()), (200, Some("reached")));
+    let served: Vec<JointVector> = sampled["trajectory"]["samples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            let q: [f64; 7] = serde_json::from_value(s["position"].clone()).unwrap();
+            JointVector::from(q)
+        })
+        .collect();
+    let checked = sampled["diagnostics"]["final_check"]["samples"]
+        .as_u64()
+        .unwrap();
+    assert_eq!(
+        (sent.len(), served.len()),
+        (checked as usize, checked as usize),
+        "{}",
+        pair.label
+    );
+    if let Some(k) = (0..sent.len()).find(|&k| sent[k] != served[k]) {
+        panic!(
+            "{}: command {k} is {:?}, the approved sample {:?}",
+            pair.label, sent[k], served[k]
+        );
+    }
+    // The default answer carries no samples, only what defines the motion.
+    let (_, compact) = service.plan(&json!({"map": pair.map, "start": pair.start,
+                                            "goal": pair.goal, "seed": pair.seed}));
+    assert_eq!(compact["trajectory"]["samples"], Value::Null);
+    assert_eq!(compact["trajectory"]["sample_period"], Value::Null);
+    assert_eq!(
+        compact["trajectory"]["segments"],
+        sampled["trajectory"]["segments"]
+    );
+    std::fs::remove_file(&log).unwrap();
+}
+
 /// A lab's scene as a MoveIt collision-object file: panda-stream plans among it through the
 /// service and every command it sends keeps clear of the objects.
 #[test]
@@ -542,10 +620,11 @@ fn the_plan_response_carries_the_trajectory_over_http() {
         documented, answered,
         "openapi/openapi.json documents the trajectory the service answers"
     );
-    assert_eq!(trajectory.sample_period, 0.01);
-    let first = JointVector::from(trajectory.samples[0].position);
-    assert!((first - JointVector::from(pair.start)).norm() < 1e-12);
-    let last = trajectory.samples.last().unwrap();
+    assert_eq!(trajectory.sample_period, Some(0.01));
+    let samples = trajectory.samples.as_ref().unwrap();
+    let first = JointVector::from(samples[0].position);
+    assert_eq!(first, JointVector::from(pair.start));
+    let last = samples.last().unwrap();
     assert!(last.t >= trajectory.duration && last.t < trajectory.duration + 0.01);
     assert_eq!((last.velocity, last.acceleration), ([0.0; 7], [0.0; 7]));
     assert_eq!(JointVector::from(trajectory.waypoints[0]), first);

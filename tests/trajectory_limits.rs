@@ -113,14 +113,14 @@ fn sampled_trajectories_stay_within_the_robots_limits_and_clear_of_obstacles() {
             &Termination::unbounded(),
         )
         .unwrap_or_else(|e| panic!("{}: {e}", plan.label));
-        let samples = &timed.sampled.samples;
+        let samples: Vec<_> = timed.trajectory.commands().unwrap().collect();
         let positions: Vec<JointVector> = samples.iter().map(|s| s.position).collect();
         eprintln!(
             "{}: {} path rows -> {} waypoints, {:.3} s, {} samples",
             plan.label,
             plan.path.len(),
             timed.trajectory.waypoints().len(),
-            timed.sampled.duration,
+            timed.trajectory.duration(),
             samples.len()
         );
         assert_eq!(positions[0], plan.problem.start(), "{}", plan.label);
@@ -185,7 +185,12 @@ fn shortcuts_never_cut_through_map1s_plate() {
                 .is_ok()
         );
     }
-    let positions: Vec<JointVector> = timed.sampled.samples.iter().map(|s| s.position).collect();
+    let positions: Vec<JointVector> = timed
+        .trajectory
+        .commands()
+        .unwrap()
+        .map(|s| s.position)
+        .collect();
     assert_within_robot_limits("map1 detour", &positions, &limits);
     assert_every_sample_free("map1 detour", &positions, checker);
 }
@@ -237,7 +242,7 @@ fn scaling_factors_bound_the_peaks_and_slow_the_motion() {
     };
     let options = TrajectoryOptions {
         scaling,
-        sample_period: 0.004,
+        sample_period: Some(0.004),
     };
     let slow = TimedPath::new(
         &path,
@@ -254,8 +259,10 @@ fn scaling_factors_bound_the_peaks_and_slow_the_motion() {
         "scaling does not change the path"
     );
     // Every regime slows by at least 0.2^(-1/3), the jerk-limited one's factor.
-    assert!(slow.sampled.duration >= full.sampled.duration * 0.2f64.powf(-1.0 / 3.0));
-    let peaks = slow.sampled.peaks;
+    let (slow_duration, full_duration) = (slow.trajectory.duration(), full.trajectory.duration());
+    assert!(slow_duration >= full_duration * 0.2f64.powf(-1.0 / 3.0));
+    assert!(full.sampled.is_none(), "no samples unless asked for");
+    let peaks = slow.trajectory.peaks();
     for j in 0..DOF {
         assert!(
             peaks.velocity[j] <= 0.3 * limits.velocity[j],
@@ -269,12 +276,12 @@ fn scaling_factors_bound_the_peaks_and_slow_the_motion() {
         );
         assert!(peaks.jerk[j] <= 0.2 * limits.jerk[j], "joint {}", j + 1);
     }
-    let times: Vec<f64> = slow.sampled.samples.iter().map(|s| s.t).collect();
+    let times: Vec<f64> = slow.sampled.unwrap().samples.iter().map(|s| s.t).collect();
     assert!(
         times
             .windows(2)
             .all(|w| ((w[1] - w[0]) - 0.004).abs() < 1e-12)
     );
     let end = *times.last().unwrap();
-    assert!(end >= slow.sampled.duration && end < slow.sampled.duration + 0.004);
+    assert!(end >= slow_duration && end < slow_duration + 0.004);
 }

@@ -76,7 +76,8 @@ pub struct PlanArgs {
     /// Fraction of the acceleration and jerk limits the trajectory uses, in (0, 1].
     #[arg(long, allow_hyphen_values = true)]
     max_acceleration_scaling_factor: Option<f64>,
-    /// Seconds between trajectory samples (default 0.001).
+    /// Seconds between the trajectory samples to include (default: none; the waypoints and
+    /// segments define the trajectory).
     #[arg(long, allow_hyphen_values = true)]
     sample_period: Option<f64>,
     /// Robot profile: panda (the default) or fr3.
@@ -139,12 +140,15 @@ fn print_json<T: serde::Serialize>(value: &T) {
 
 pub fn run(args: PlanArgs) -> ExitCode {
     let max_path_rows = args.max_path_rows;
+    let validating = std::time::Instant::now();
     let job = request(args).and_then(|r| plan_job(r, &RequestLimits::default()));
+    let validation = validating.elapsed();
     match job {
         Ok(job) => {
             let termination = Termination::with_timeout(job.timeout);
             let response =
-                PlanResponse::new(&job, &pipeline::run(&job, &termination, max_path_rows));
+                PlanResponse::new(&job, &pipeline::run(&job, &termination, max_path_rows))
+                    .with_validation_time(validation);
             print_json(&response);
             if response.status == PlanStatus::Reached {
                 ExitCode::SUCCESS

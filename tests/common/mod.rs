@@ -10,9 +10,7 @@ use panda_planner::api::PlanStatus;
 use panda_planner::api::trajectory::TrajectoryReport;
 use panda_planner::core::planner::ValidityChecker;
 use panda_planner::core::robot::{DOF, JointLimits, JointVector, RobotProfile};
-use panda_planner::core::trajectory::{
-    CONTROL_PERIOD, MotionLimits, SampledTrajectory, Trajectory,
-};
+use panda_planner::core::trajectory::{MotionLimits, Trajectory};
 use panda_planner_client::plan::ReceivedPlan;
 
 /// Checks that `checker` finds every one of `positions` free (no box, floor or self contact).
@@ -87,15 +85,15 @@ pub const VIA: [f64; 7] = [0.4, -0.3, 0.1, -1.6, 0.4, 2.2, -0.2];
 pub const GOAL: [f64; 7] = [0.9, 0.3, -0.4, -2.2, -0.2, 1.6, 0.9];
 
 /// A reached plan response for the straight segments through `waypoints`, timed under
-/// `limits` (the Panda's, or deliberately wrong ones) and sampled at 1 ms.
+/// `limits` (the Panda's, or deliberately wrong ones), as the service answers it by default
+/// (waypoints and segments, no samples).
 pub fn plan_through(waypoints: &[[f64; 7]], limits: &JointLimits) -> ReceivedPlan {
     let path: Vec<JointVector> = waypoints.iter().map(|&w| w.into()).collect();
     let trajectory = Trajectory::new(&path, &MotionLimits::streaming(limits));
-    let sampled = SampledTrajectory::new(&trajectory, CONTROL_PERIOD).unwrap();
     ReceivedPlan {
         status: PlanStatus::Reached,
         message: "made by the test".into(),
-        trajectory: Some(TrajectoryReport::new(trajectory.waypoints(), &sampled)),
+        trajectory: Some(TrajectoryReport::new(&trajectory, None)),
         trajectory_error: None,
         robot: None,
     }

@@ -101,8 +101,8 @@ fn assert_reached_for(plan: &Value, robot: &str) {
 #[tokio::test(flavor = "multi_thread")]
 async fn an_fr3_plan_is_timed_within_the_fr3_limits_and_says_its_profile() {
     let server = TestServer::start().await;
-    let body =
-        json!({"map": "map3", "start": MAP3_START, "goal": MAP3_GOAL, "robot": "fr3", "seed": 3});
+    let body = json!({"map": "map3", "start": MAP3_START, "goal": MAP3_GOAL, "robot": "fr3",
+                      "seed": 3, "sample_period": 0.001});
     let plan = server.plan_ok(&body).await;
     assert_reached_for(&plan, "fr3");
     let fr3 = RobotProfile::fr3().limits;

@@ -44,7 +44,8 @@ export function showDiagnostics(tbody, plan) {
   }
   if (plan.trajectory) {
     const t = plan.trajectory;
-    rows.push(['trajectory', `${t.duration.toFixed(3)} s, ${t.waypoints.length} waypoints, ${t.samples.length} samples every ${t.sample_period} s`]);
+    const samples = t.samples ? `, ${t.samples.length} samples every ${t.sample_period} s` : ', no samples';
+    rows.push(['trajectory', `${t.duration.toFixed(3)} s, ${t.waypoints.length} waypoints, ${t.segments.length} segments${samples}`]);
     rows.push(['peak velocity (rad/s)', t.peak_velocity.map((v) => v.toFixed(2)).join(', ')]);
   }
   for (const [name, value] of Object.entries(d.params)) {

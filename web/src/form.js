@@ -23,6 +23,14 @@ const GAINS = new Set(['attractive_gain', 'repulsive_gain']);
 const OPTIONS = ['link_radius', 'seed', 'timeout_ms', 'sample_period',
   'max_velocity_scaling_factor', 'max_acceleration_scaling_factor'];
 
+/**
+ * The sample period the page asks for when none is typed. A plan answers its trajectory as
+ * waypoints and segment profiles by default; the page has no evaluator of its own, so it has
+ * the service evaluate the motion (with the same core code the final check and panda-stream
+ * use) into samples it can animate.
+ */
+export const ANIMATION_SAMPLE_PERIOD = 0.01;
+
 /** A form value the page itself refuses (the request is not sent). */
 export class FormError extends Error {}
 
@@ -168,6 +176,7 @@ export class PlanForm {
       const value = this.field(name).value;
       if (value !== '') body[name] = Number(value);
     }
+    if (body.sample_period === undefined) body.sample_period = ANIMATION_SAMPLE_PERIOD;
     const floor = this.field('floor_height').value;
     if (floor !== '') body.floor = { height: Number(floor) };
     const params = {};

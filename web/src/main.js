@@ -114,9 +114,12 @@ function fullPathRows({ total, returned }) {
   return Array.from({ length: returned }, (_, k) => Math.floor((k * (total - 1)) / (returned - 1)));
 }
 
-/** What plays: the timed trajectory, or the path rows at a fixed pace when there is none. */
+/**
+ * What plays: the timed trajectory's samples (the form always asks for them), or the path
+ * rows at a fixed pace when there is no trajectory.
+ */
 function motionOf(result) {
-  if (result.trajectory) {
+  if (result.trajectory && result.trajectory.samples) {
     const samples = result.trajectory.samples;
     return {
       timed: true,

@@ -19,7 +19,7 @@ use panda_planner_core::robot::{CONTROL_POINT_COUNT, DOF, JointVector, RobotProf
 use panda_planner_core::scene::{
     BUILTIN_MAPS, BoxObstacle, Floor, Scene, builtin_map, parse_map_file,
 };
-use panda_planner_core::trajectory::{CONTROL_PERIOD, Scaling, TrajectoryOptions};
+use panda_planner_core::trajectory::{Scaling, TrajectoryOptions};
 use std::time::Duration;
 
 /// Service-wide bounds on what one request may ask for.
@@ -72,7 +72,7 @@ pub fn plan_job(request: PlanRequest, limits: &RequestLimits) -> Result<PlanJob,
             velocity: request.max_velocity_scaling_factor.unwrap_or(1.0),
             acceleration: request.max_acceleration_scaling_factor.unwrap_or(1.0),
         },
-        sample_period: request.sample_period.unwrap_or(CONTROL_PERIOD),
+        sample_period: request.sample_period,
     };
     trajectory
         .validate()

@@ -86,9 +86,11 @@ pub struct PlanRequest {
     #[schema(exclusive_minimum = 0, maximum = 1, default = 1)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_acceleration_scaling_factor: Option<f64>,
-    /// Seconds between trajectory samples. Out of range: 422, detail `sample_period = 0:
-    /// must be between 0.0001 and 1 (seconds)`. `null` is the same as leaving it out.
-    #[schema(minimum = 0.0001, maximum = 1, default = 0.001)]
+    /// Seconds between the trajectory samples to include (`trajectory.samples`). Left out
+    /// or `null`: no samples; the trajectory's waypoints and segments define it exactly.
+    /// Out of range: 422, detail `sample_period = 0: must be between 0.0001 and 1
+    /// (seconds)`.
+    #[schema(minimum = 0.0001, maximum = 1)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sample_period: Option<f64>,
     /// The robot profile to plan for: its joint ranges validate `start` and `goal` and bound

@@ -9,6 +9,7 @@ use super::trajectory::TrajectoryReport;
 use panda_planner_core::pipeline::{PlanJob, PlanResult};
 use panda_planner_core::planner::apf::{ApfParams, Gain};
 use serde::Serialize;
+use std::time::Duration;
 use utoipa::ToSchema;
 
 /// The parameters the plan ran with.
@@ -100,6 +101,27 @@ pub struct StageReport {
     pub time_ms: f64,
 }
 
+/// Wall time of each stage of the request, ms.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StageTimesReport {
+    /// Parsing and validating the request; null when the caller did not measure it.
+    #[schema(required, minimum = 0)]
+    pub validation_ms: Option<f64>,
+    /// The planner's whole run, its own shortcutting included (`stages` splits it).
+    #[schema(minimum = 0)]
+    pub planning_ms: f64,
+    /// The trajectory stage's path shortening.
+    #[schema(minimum = 0)]
+    pub shortcut_ms: f64,
+    /// The time law, the 1 ms command count and the samples asked for.
+    #[schema(minimum = 0)]
+    pub timing_ms: f64,
+    /// The final 1 ms check (also `final_check.time_ms`).
+    #[schema(minimum = 0)]
+    pub final_check_ms: f64,
+}
+
 /// How the plan ran: its planner and stages, and what it found.
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 #[serde(deny_unknown_fields)]
@@ -148,6 +170,10 @@ pub struct DiagnosticsReport {
     /// (the plan did not reach, or the path could not be timed).
     #[schema(required)]
     pub final_check: Option<FinalCheckReport>,
+    /// Where the request's time went, stage by stage. Serialising the answer comes after it
+    /// is written; the service reports it in the `Server-Timing` header.
+    #[schema(inline)]
+    pub stage_times: StageTimesReport,
 }
 
 /// The answer to a plan request that ran.
@@ -188,10 +214,11 @@ pub struct PlanResponse {
     #[schema(required)]
     pub trajectory: Option<TrajectoryReport>,
     /// Why `trajectory` is null, e.g. `no trajectory: the plan ended with status
-    /// local_minimum`, or for a reached plan whose trajectory would need more than 120000
-    /// samples: `no trajectory: sample_period = 0.001: the 150.200 s trajectory needs
-    /// 150201 samples, more than the limit of 120000; raise sample_period or the scaling
-    /// factors`. Null when there is a trajectory.
+    /// local_minimum`, or for a reached plan whose trajectory would take the robot more than
+    /// 120000 commands: `no trajectory: the 150.200 s trajectory needs 150201 commands at
+    /// 1 ms, more than the limit of 120000; raise the scaling factors` (and likewise for
+    /// more than 120000 samples at the requested `sample_period`). Null when there is a
+    /// trajectory.
     #[schema(required)]
     pub trajectory_error: Option<String>,
     #[schema(inline)]
@@ -206,8 +233,8 @@ impl PlanResponse {
         let (trajectory, trajectory_error) = match &result.trajectory {
             Ok(timed) => (
                 Some(TrajectoryReport::new(
-                    timed.trajectory.waypoints(),
-                    &timed.sampled,
+                    &timed.trajectory,
+                    timed.sampled.as_ref(),
                 )),
                 None,
             ),
@@ -261,7 +288,24 @@ impl PlanResponse {
                     .final_check
                     .as_ref()
                     .map(|run| FinalCheckReport::new(&run.check, run.time, problem)),
+                stage_times: StageTimesReport {
+                    validation_ms: None,
+                    planning_ms: ms(result.times.planning),
+                    shortcut_ms: ms(result.times.shortcut),
+                    timing_ms: ms(result.times.timing),
+                    final_check_ms: ms(result.times.final_check),
+                },
             },
         }
     }
+
+    /// This answer with the time its request took to parse and validate.
+    pub fn with_validation_time(mut self, validation: Duration) -> Self {
+        self.diagnostics.stage_times.validation_ms = Some(ms(validation));
+        self
+    }
+}
+
+fn ms(duration: Duration) -> f64 {
+    duration.as_secs_f64() * 1e3
 }

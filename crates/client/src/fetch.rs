@@ -5,7 +5,6 @@ use super::plan::ReceivedPlan;
 use panda_planner_api::PlanRequest;
 use panda_planner_api::map::MapSpec;
 use panda_planner_core::robot::JointVector;
-use panda_planner_core::trajectory::CONTROL_PERIOD;
 use serde_json::Value;
 use std::time::Duration;
 use thiserror::Error;
@@ -41,7 +40,7 @@ pub enum FetchError {
 }
 
 impl PlanQuery {
-    /// The request; the sample period is always the robot's 1 ms.
+    /// The request, without samples: the client evaluates the trajectory's segments itself.
     pub fn request(&self) -> PlanRequest {
         PlanRequest {
             map: self.map.clone(),
@@ -55,7 +54,7 @@ impl PlanQuery {
             link_radius: None,
             max_velocity_scaling_factor: self.max_velocity_scaling_factor,
             max_acceleration_scaling_factor: self.max_acceleration_scaling_factor,
-            sample_period: Some(CONTROL_PERIOD),
+            sample_period: None,
             robot: self.robot.clone(),
             floor: None,
         }

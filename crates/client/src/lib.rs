@@ -5,7 +5,8 @@
 //! tells the operator.
 //!
 //! It shares only [`panda_planner_api`] (the response's shape) and [`panda_planner_core::trajectory`] (the
-//! jerk-limited profiles of the approach and the stop) with the service.
+//! evaluation of the plan's trajectory into 1 ms commands, and the jerk-limited profiles of
+//! the approach and the stop) with the service.
 
 pub mod backend;
 pub mod fetch;

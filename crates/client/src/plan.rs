@@ -1,10 +1,19 @@
 //! The plan as the client streams it: a plan response read back (from the service or a
-//! saved file) and checked into 1 ms setpoints the robot can be given one per cycle.
+//! saved file), its trajectory rebuilt from the waypoints and segment profiles, and evaluated
+//! into 1 ms setpoints the robot can be given one per cycle.
+//!
+//! # Behaviour
+//! The setpoints are the core's command stream of that trajectory
+//! ([`Trajectory::commands`](panda_planner_core::trajectory::Trajectory::commands)), the
+//! same routine the service's final check ran over, so what is streamed is bit for bit what
+//! the final check approved. Samples the response may also carry are not used.
+//!
+//! # Cost
+//! One trajectory evaluation per millisecond of motion, before the motion starts.
 
 use panda_planner_api::PlanStatus;
 use panda_planner_api::trajectory::TrajectoryReport;
 use panda_planner_core::robot::JointVector;
-use panda_planner_core::trajectory::CONTROL_PERIOD;
 use serde::Deserialize;
 use thiserror::Error;
 
@@ -58,19 +67,16 @@ pub enum PlanError {
         message: String,
         reason: Option<String>,
     },
-    #[error(
-        "trajectory.sample_period = {0}: the robot takes a command every 0.001 s; request the plan with sample_period 0.001"
-    )]
-    SamplePeriod(f64),
-    #[error("trajectory.samples: {0}")]
-    Samples(String),
+    /// The waypoints and segments do not define a motion; the message names the field.
+    #[error("{0}")]
+    Trajectory(String),
 }
 
 impl StreamPlan {
-    /// Checks a received plan: it reached, carries 1 ms samples that are finite, evenly
-    /// timed and at rest at the end.
+    /// Checks a received plan: it reached, and its waypoints and segments define a motion
+    /// the robot can take as at most 120000 commands; evaluates it at every 1 ms.
     pub fn new(plan: &ReceivedPlan) -> Result<Self, PlanError> {
-        let trajectory = match (&plan.trajectory, plan.status) {
+        let report = match (&plan.trajectory, plan.status) {
             (Some(t), PlanStatus::Reached) => t,
             _ => {
                 return Err(PlanError::NoTrajectory {
@@ -80,45 +86,20 @@ impl StreamPlan {
                 });
             }
         };
-        if (trajectory.sample_period - CONTROL_PERIOD).abs() > 1e-12 {
-            return Err(PlanError::SamplePeriod(trajectory.sample_period));
-        }
-        if trajectory.samples.is_empty() {
-            return Err(PlanError::Samples("no samples".into()));
-        }
-        let mut setpoints = Vec::with_capacity(trajectory.samples.len());
-        for (k, sample) in trajectory.samples.iter().enumerate() {
-            let values = sample
-                .position
-                .iter()
-                .chain(&sample.velocity)
-                .chain(&sample.acceleration);
-            if !sample.t.is_finite() || values.into_iter().any(|v| !v.is_finite()) {
-                return Err(PlanError::Samples(format!(
-                    "samples[{k}] has a value that is not a finite number"
-                )));
-            }
-            if (sample.t - k as f64 * CONTROL_PERIOD).abs() > 1e-9 {
-                return Err(PlanError::Samples(format!(
-                    "samples[{k}].t = {}: expected {} (one sample per 0.001 s from 0)",
-                    sample.t,
-                    k as f64 * CONTROL_PERIOD
-                )));
-            }
-            setpoints.push(Setpoint {
-                position: sample.position.into(),
-                velocity: sample.velocity.into(),
-                acceleration: sample.acceleration.into(),
-            });
-        }
-        let last = setpoints[setpoints.len() - 1];
-        if last.velocity != JointVector::zeros() || last.acceleration != JointVector::zeros() {
-            return Err(PlanError::Samples("the last sample is not at rest".into()));
-        }
-        let waypoints = trajectory.waypoints.iter().map(|&w| w.into()).collect();
+        let trajectory = report.trajectory().map_err(PlanError::Trajectory)?;
+        let commands = trajectory
+            .commands()
+            .map_err(|e| PlanError::Trajectory(format!("trajectory.segments: {e}")))?;
+        let setpoints = commands
+            .map(|sample| Setpoint {
+                position: sample.position,
+                velocity: sample.velocity,
+                acceleration: sample.acceleration,
+            })
+            .collect();
         Ok(StreamPlan {
             setpoints,
-            waypoints,
+            waypoints: trajectory.waypoints().to_vec(),
             robot: plan.robot.clone().unwrap_or_else(|| "panda".to_string()),
         })
     }

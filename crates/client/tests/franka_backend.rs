@@ -5,7 +5,7 @@
 
 use panda_planner_api::trajectory::TrajectoryReport;
 use panda_planner_core::robot::{JointVector, RobotProfile};
-use panda_planner_core::trajectory::{CONTROL_PERIOD, MotionLimits, SampledTrajectory, Trajectory};
+use panda_planner_core::trajectory::{MotionLimits, Trajectory};
 use serde_json::{Value, json};
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -19,8 +19,7 @@ fn plan_file(name: &str) -> PathBuf {
     let path = [JointVector::from(START), JointVector::from(GOAL)];
     let limits = MotionLimits::streaming(&RobotProfile::panda().limits);
     let trajectory = Trajectory::new(&path, &limits);
-    let sampled = SampledTrajectory::new(&trajectory, CONTROL_PERIOD).unwrap();
-    let report = TrajectoryReport::new(trajectory.waypoints(), &sampled);
+    let report = TrajectoryReport::new(&trajectory, None);
     let document =
         json!({"status": "reached", "message": "made by the test", "trajectory": report});
     let dir = std::env::temp_dir().join(format!("panda-stream-franka-{}", std::process::id()));

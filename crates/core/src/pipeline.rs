@@ -9,7 +9,8 @@
 //! and turns the status into [`Status::FinalCheckFailed`]. Every stage asks the problem's one
 //! [`ValidityChecker`](crate::planner::ValidityChecker), built when the problem was. The path
 //! is thinned to at most `max_path_rows` rows for the answer, each with its distance to the
-//! goal and its clearance from the nearest box.
+//! goal and its clearance from the nearest box. Each stage's wall time is kept
+//! ([`StageTimes`]) so that where a plan's time goes is always visible.
 //!
 //! # Cost
 //! The planner's, then shortcutting (at most
@@ -21,8 +22,8 @@ use crate::collision::arm_clearance;
 use crate::planner::{Outcome, Planner, PlanningProblem, Status, Termination};
 use crate::robot::{JointVector, forward_kinematics};
 use crate::trajectory::final_check::FinalCheck;
-use crate::trajectory::{TimedPath, TrajectoryOptions, final_check};
-use std::time::Duration;
+use crate::trajectory::{TimedPath, TrajectoryError, TrajectoryOptions, final_check, simplify};
+use std::time::{Duration, Instant};
 
 /// A validated request: everything the pipeline needs.
 #[derive(Debug, Clone)]
@@ -53,6 +54,20 @@ pub struct CheckRun {
     pub time: Duration,
 }
 
+/// Wall time of each stage of one plan, from the planner on (validation happens before the
+/// pipeline); a stage that did not run took zero.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StageTimes {
+    /// The planner's whole run, its own shortcutting included.
+    pub planning: Duration,
+    /// The trajectory stage's path shortening ([`simplify`]).
+    pub shortcut: Duration,
+    /// The time law, the 1 ms command count and the samples asked for.
+    pub timing: Duration,
+    /// The final 1 ms check.
+    pub final_check: Duration,
+}
+
 /// What one plan produced.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanResult {
@@ -69,13 +84,18 @@ pub struct PlanResult {
     pub trajectory: Result<TimedPath, String>,
     /// The final check, when a trajectory was timed.
     pub final_check: Option<CheckRun>,
+    /// Where the time went.
+    pub times: StageTimes,
 }
 
 /// Runs `job` under `termination`: plans, shortens, times and checks, and thins the path to
 /// at most `max_path_rows` rows.
 pub fn run(job: &PlanJob, termination: &Termination, max_path_rows: usize) -> PlanResult {
+    let mut times = StageTimes::default();
+    let clock = Instant::now();
     let outcome = job.planner.solve(&job.problem, job.seed, termination);
-    let (trajectory, final_check) = timed_and_checked(job, &outcome, termination);
+    times.planning = clock.elapsed();
+    let (trajectory, final_check) = timed_and_checked(job, &outcome, termination, &mut times);
     let summary = outcome.summary(job.problem.checker().obstacles());
     let (status, message) = verdict(&outcome, summary, &trajectory, final_check.as_ref());
     let rows = path_rows(&job.problem, &outcome.path, max_path_rows);
@@ -86,14 +106,16 @@ pub fn run(job: &PlanJob, termination: &Termination, max_path_rows: usize) -> Pl
         rows,
         trajectory,
         final_check,
+        times,
     }
 }
 
-/// Times a reached plan and runs the final check on it.
+/// Times a reached plan and runs the final check on it, recording each stage's time.
 fn timed_and_checked(
     job: &PlanJob,
     outcome: &Outcome,
     termination: &Termination,
+    times: &mut StageTimes,
 ) -> (Result<TimedPath, String>, Option<CheckRun>) {
     if outcome.status != Status::Reached {
         let reason = format!(
@@ -103,16 +125,30 @@ fn timed_and_checked(
         return (Err(reason), None);
     }
     let problem = &job.problem;
-    let timed = TimedPath::new(
-        &outcome.path,
-        problem.checker(),
-        &problem.robot().limits,
-        &job.trajectory,
-        job.seed,
-        termination,
-    );
+    let clock = Instant::now();
+    let waypoints = job
+        .trajectory
+        .validate()
+        .map_err(TrajectoryError::from)
+        .and_then(|()| {
+            Ok(simplify(
+                &outcome.path,
+                problem.checker(),
+                job.seed,
+                termination,
+            )?)
+        });
+    times.shortcut = clock.elapsed();
+    let clock = Instant::now();
+    let timed =
+        waypoints.and_then(|w| TimedPath::time(&w, &problem.robot().limits, &job.trajectory));
+    times.timing = clock.elapsed();
     match timed {
-        Ok(timed) => checked(problem, timed, termination),
+        Ok(timed) => {
+            let (trajectory, check) = checked(problem, timed, termination);
+            times.final_check = check.as_ref().map_or(Duration::ZERO, |run| run.time);
+            (trajectory, check)
+        }
         Err(e) => (Err(format!("no trajectory: {e}")), None),
     }
 }
@@ -194,7 +230,7 @@ mod tests {
     use crate::robot::RobotProfile;
     use crate::scene::{COURSE_PAIRS, builtin_map};
     use crate::trajectory::final_check::Violation;
-    use crate::trajectory::{CONTROL_PERIOD, MotionLimits, SampledTrajectory, Trajectory};
+    use crate::trajectory::{MotionLimits, Trajectory};
 
     fn path(n: usize) -> Vec<JointVector> {
         (0..n)
@@ -255,10 +291,9 @@ mod tests {
         let problem = &job.problem;
         let limits = MotionLimits::streaming(&problem.robot().limits);
         let trajectory = Trajectory::new(&[problem.start(), problem.goal()], &limits);
-        let sampled = SampledTrajectory::new(&trajectory, CONTROL_PERIOD).unwrap();
         let straight = TimedPath {
             trajectory,
-            sampled,
+            sampled: None,
         };
         let (trajectory, check) = checked(problem, straight, &Termination::unbounded());
         let summary = result.outcome.summary(problem.checker().obstacles());
@@ -275,6 +310,21 @@ mod tests {
             "{}",
             failure.describe(problem.checker().obstacles())
         );
+    }
+
+    #[test]
+    fn each_stage_of_a_reached_plan_is_timed_within_the_whole() {
+        let job = map1_job();
+        let clock = Instant::now();
+        let result = run(&job, &Termination::unbounded(), 10);
+        let whole = clock.elapsed();
+        let times = result.times;
+        assert!(times.planning > Duration::ZERO, "{times:?}");
+        assert!(times.timing > Duration::ZERO, "{times:?}");
+        assert_eq!(times.final_check, result.final_check.unwrap().time);
+        assert!(times.final_check > Duration::ZERO);
+        let stages = times.planning + times.shortcut + times.timing + times.final_check;
+        assert!(stages <= whole, "{times:?} in {whole:?}");
     }
 
     #[test]

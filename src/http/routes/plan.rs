@@ -2,6 +2,7 @@
 //! request's deadline, and cancel the plan if the client hangs up.
 
 use crate::api::error::Problem as ProblemDocument;
+use crate::api::response::StageTimesReport;
 use crate::api::{ApiError, ErrorKind, PlanRequest, PlanResponse, parse_plan_request, plan_job};
 use crate::core::pipeline;
 use crate::core::planner::Termination;
@@ -10,10 +11,11 @@ use crate::http::state::AppState;
 use axum::body::Bytes;
 use axum::extract::State;
 use axum::extract::rejection::BytesRejection;
-use axum::http::{HeaderMap, StatusCode, header};
+use axum::http::{HeaderMap, HeaderName, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 /// Raises the cancel flag when dropped: axum drops the handler when the client disconnects.
 struct CancelOnDrop(Arc<AtomicBool>);
@@ -121,7 +123,8 @@ fn body_error(rejection: BytesRejection) -> ApiError {
     )),
     responses(
         (status = 200, description = "The planner ran; `status` says how it ended.", body = PlanResponse,
-            headers(("x-request-id" = String, description = "The request id: the caller's `x-request-id` if it sent one, a new UUID otherwise."))),
+            headers(("x-request-id" = String, description = "The request id: the caller's `x-request-id` if it sent one, a new UUID otherwise."),
+                ("Server-Timing" = String, description = "Each stage's wall time in ms, as `diagnostics.stage_times` and the serialisation of this body: `validation;dur=0.041, planning;dur=1.2, shortcut;dur=0.3, timing;dur=0.01, final_check;dur=9.8, serialisation;dur=0.05`."))),
         (status = 400, description = "Malformed body: not JSON, wrong types, unknown or missing fields.",
             body = ProblemDocument, content_type = "application/problem+json", example = json!({
                 "type": "/problems/malformed-body",
@@ -177,8 +180,10 @@ pub async fn plan(
         .into());
     }
     let body = body.map_err(|r| refuse("body", body_error(r)))?;
+    let validating = Instant::now();
     let request = parse_plan_request(&body).map_err(|e| refuse("malformed", e))?;
     let job = plan_job(request, &state.limits).map_err(|e| refuse("invalid", e))?;
+    let validation = validating.elapsed();
 
     let cancel = Arc::new(AtomicBool::new(false));
     let _guard = CancelOnDrop(Arc::clone(&cancel));
@@ -186,22 +191,51 @@ pub async fn plan(
     let max_rows = state.max_path_rows;
     let worker_state = state.clone();
     let submitted = state.pool.try_submit(move || {
-        let response = PlanResponse::new(&job, &pipeline::run(&job, &termination, max_rows));
+        let response = PlanResponse::new(&job, &pipeline::run(&job, &termination, max_rows))
+            .with_validation_time(validation);
         worker_state
             .metrics
             .record_plan(response.status, response.diagnostics.planning_time_ms / 1e3);
-        serde_json::to_vec(&response).expect("plan responses serialize")
+        let serialising = Instant::now();
+        let body = serde_json::to_vec(&response).expect("plan responses serialize");
+        let timing = server_timing(&response.diagnostics.stage_times, serialising.elapsed());
+        (body, timing)
     });
     let result = submitted.map_err(|_| {
         let detail = "every planning worker is busy and the queue is full; retry later";
         refuse("overloaded", ApiError::new(ErrorKind::Overloaded, detail))
     })?;
-    let body = result.await.map_err(|_| {
+    let (body, timing) = result.await.map_err(|_| {
         tracing::error!("a plan panicked inside the planner");
         ApiError::new(
             ErrorKind::Internal,
             "the plan failed inside the planner; this is a bug, please report it",
         )
     })?;
-    Ok(([(header::CONTENT_TYPE, "application/json")], body).into_response())
+    Ok((
+        [
+            (header::CONTENT_TYPE, "application/json".to_string()),
+            (HeaderName::from_static("server-timing"), timing),
+        ],
+        body,
+    )
+        .into_response())
+}
+
+/// The `Server-Timing` header of a plan: each stage of `diagnostics.stage_times` and the
+/// serialisation of the answer, which only the header can carry, in ms.
+fn server_timing(stages: &StageTimesReport, serialisation: Duration) -> String {
+    let entries = [
+        ("validation", stages.validation_ms.unwrap_or(0.0)),
+        ("planning", stages.planning_ms),
+        ("shortcut", stages.shortcut_ms),
+        ("timing", stages.timing_ms),
+        ("final_check", stages.final_check_ms),
+        ("serialisation", serialisation.as_secs_f64() * 1e3),
+    ];
+    entries
+        .iter()
+        .map(|(name, ms)| format!("{name};dur={ms:.3}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -26,7 +26,6 @@
 use super::CONTROL_PERIOD;
 pub use super::command_stream::Quantity;
 use super::command_stream::{CommandStream, HOLD_CYCLES, LimitBreach};
-use super::sample::sample_count;
 use super::timing::Trajectory;
 use crate::collision::{Clearance, FloorClearance, Obstacles, SelfClearance};
 use crate::planner::{Hazard, ValidityChecker};
@@ -193,13 +192,16 @@ fn keep_smaller<T: Copy>(
     }
 }
 
-/// Checks every 1 ms sample of `trajectory` with `checker` and against `limits`.
+/// Checks every 1 ms sample of `trajectory` ([`Trajectory::samples`] at the control period,
+/// the command stream the robot client streams) with `checker` and against `limits`. The
+/// caller bounds the count ([`Trajectory::commands`]).
 pub fn final_check(
     trajectory: &Trajectory,
     checker: &ValidityChecker,
     limits: &JointLimits,
 ) -> FinalCheck {
-    let samples = sample_count(trajectory.duration(), CONTROL_PERIOD);
+    let commands = trajectory.samples(CONTROL_PERIOD);
+    let samples = commands.len();
     let mut check = FinalCheck {
         samples,
         min_clearance: None,
@@ -207,37 +209,39 @@ pub fn final_check(
         min_floor_clearance: None,
         failure: None,
     };
-    let position = |k: usize| trajectory.at(k as f64 * CONTROL_PERIOD).position;
     // Before the motion the robot holds the start, at rest.
-    let mut stream = CommandStream::at_rest(position(0));
-    for sample in 0..samples + HOLD_CYCLES {
-        let q = if sample < samples {
-            position(sample)
-        } else {
-            stream.last()
-        };
-        if sample < samples {
-            let state = checker.check_state(&q);
-            keep_smaller(&mut check.min_clearance, state.clearance, sample, |c| {
-                c.distance
-            });
-            keep_smaller(
-                &mut check.min_self_clearance,
-                Some(state.self_clearance),
+    let mut stream = CommandStream::at_rest(trajectory.start());
+    for (sample, command) in commands.enumerate() {
+        let q = command.position;
+        let state = checker.check_state(&q);
+        keep_smaller(&mut check.min_clearance, state.clearance, sample, |c| {
+            c.distance
+        });
+        keep_smaller(
+            &mut check.min_self_clearance,
+            Some(state.self_clearance),
+            sample,
+            |c| c.distance,
+        );
+        keep_smaller(&mut check.min_floor_clearance, state.floor, sample, |c| {
+            c.distance
+        });
+        if let Some(contact) = state.contact() {
+            check.failure.get_or_insert(Failure {
                 sample,
-                |c| c.distance,
-            );
-            keep_smaller(&mut check.min_floor_clearance, state.floor, sample, |c| {
-                c.distance
+                violation: Violation::Collision(contact),
             });
-            if let Some(contact) = state.contact() {
-                check.failure.get_or_insert(Failure {
-                    sample,
-                    violation: Violation::Collision(contact),
-                });
-            }
         }
         if let Err(breach) = stream.command(&q, limits) {
+            check.failure.get_or_insert(Failure {
+                sample,
+                violation: breach.into(),
+            });
+        }
+    }
+    // After it the robot holds the last command.
+    for sample in samples..samples + HOLD_CYCLES {
+        if let Err(breach) = stream.command(&stream.last(), limits) {
             check.failure.get_or_insert(Failure {
                 sample,
                 violation: breach.into(),

@@ -30,6 +30,40 @@ pub struct Limits1 {
     pub jerk: f64,
 }
 
+/// One phase of constant jerk: how long it lasts (s, > 0) and its jerk. A profile's phases
+/// from rest reproduce it exactly ([`JerkProfile::unit_from_phases`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhaseSpec {
+    pub duration: f64,
+    pub jerk: f64,
+}
+
+/// Phases that do not make a rest-to-rest motion from 0 to 1.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PhaseError {
+    #[error(
+        "phases[{index}]: duration {duration} and jerk {jerk} must be finite, the duration > 0"
+    )]
+    Phase {
+        index: usize,
+        duration: f64,
+        jerk: f64,
+    },
+    #[error(
+        "phases: they end at position {position}, velocity {velocity}, acceleration \
+         {acceleration}: not at rest at 1"
+    )]
+    NotAtRest {
+        position: f64,
+        velocity: f64,
+        acceleration: f64,
+    },
+}
+
+/// How far from rest at 1 the end of a unit profile may be, relative to the profile's peaks:
+/// rounding leaves about 1e-15, a wrong phase far more.
+const UNIT_END_TOLERANCE: f64 = 1e-9;
+
 /// A phase of constant jerk, with the state it starts from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Phase {
@@ -88,6 +122,58 @@ impl JerkProfile {
             end_position: end_position.unwrap_or(state.position),
             duration: time,
         }
+    }
+
+    /// No motion: at rest at 1 from time 0 (the profile of a segment between equal
+    /// waypoints).
+    pub fn still() -> Self {
+        JerkProfile::from_phases(Kinematics1::default(), &[], Some(1.0))
+    }
+
+    /// The motion from rest at 0 made of `phases`, which must end at rest at 1 (the path
+    /// parameter of a segment); the same phases give the same profile, bit for bit.
+    pub fn unit_from_phases(phases: &[PhaseSpec]) -> Result<Self, PhaseError> {
+        let mut steps = Vec::with_capacity(phases.len());
+        for (index, phase) in phases.iter().enumerate() {
+            let PhaseSpec { duration, jerk } = *phase;
+            if !(duration.is_finite() && duration > 0.0 && jerk.is_finite()) {
+                return Err(PhaseError::Phase {
+                    index,
+                    duration,
+                    jerk,
+                });
+            }
+            steps.push((duration, jerk));
+        }
+        let profile = JerkProfile::from_phases(Kinematics1::default(), &steps, Some(1.0));
+        let end = profile
+            .phases
+            .last()
+            .map_or(Kinematics1::default(), |p| p.at(p.duration));
+        let peaks = profile.peaks();
+        let near = |value: f64, target: f64, scale: f64| {
+            (value - target).abs() <= UNIT_END_TOLERANCE * scale.max(1.0)
+        };
+        if near(end.position, 1.0, 1.0)
+            && near(end.velocity, 0.0, peaks.velocity)
+            && near(end.acceleration, 0.0, peaks.acceleration)
+        {
+            Ok(profile)
+        } else {
+            Err(PhaseError::NotAtRest {
+                position: end.position,
+                velocity: end.velocity,
+                acceleration: end.acceleration,
+            })
+        }
+    }
+
+    /// The constant-jerk phases of the motion, in order.
+    pub fn phases(&self) -> impl ExactSizeIterator<Item = PhaseSpec> + '_ {
+        self.phases.iter().map(|p| PhaseSpec {
+            duration: p.duration,
+            jerk: p.jerk,
+        })
     }
 
     /// The time-optimal motion from rest at 0 to rest at `distance` (> 0) within `limits`.
@@ -366,6 +452,55 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_unit_profile_is_rebuilt_bit_for_bit_from_its_phases() {
+        for (velocity, acceleration, jerk) in
+            [(2.1, 7.5, 3750.0), (1e3, 4e5, 7e8), (0.3, 40.0, 1e3)]
+        {
+            let limits = Limits1 {
+                velocity,
+                acceleration,
+                jerk,
+            };
+            let profile = JerkProfile::rest_to_rest(1.0, limits);
+            let phases: Vec<PhaseSpec> = profile.phases().collect();
+            assert_eq!(JerkProfile::unit_from_phases(&phases).unwrap(), profile);
+        }
+        assert_eq!(
+            JerkProfile::unit_from_phases(&[]).unwrap_err(),
+            PhaseError::NotAtRest {
+                position: 0.0,
+                velocity: 0.0,
+                acceleration: 0.0
+            }
+        );
+    }
+
+    #[test]
+    fn phases_that_do_not_end_at_rest_at_one_are_refused() {
+        let mut phases: Vec<PhaseSpec> = JerkProfile::rest_to_rest(1.0, PANDA_JOINT2)
+            .phases()
+            .collect();
+        phases[3].duration *= 1.01;
+        let error = JerkProfile::unit_from_phases(&phases).unwrap_err();
+        assert!(error.to_string().ends_with("not at rest at 1"), "{error}");
+        phases[3].duration = f64::NAN;
+        assert_eq!(
+            JerkProfile::unit_from_phases(&phases)
+                .unwrap_err()
+                .to_string(),
+            format!(
+                "phases[3]: duration NaN and jerk {} must be finite, the duration > 0",
+                phases[3].jerk
+            )
+        );
+        phases[3].duration = -1.0;
+        assert!(matches!(
+            JerkProfile::unit_from_phases(&phases),
+            Err(PhaseError::Phase { index: 3, .. })
+        ));
     }
 
     #[test]

@@ -84,15 +84,16 @@ pub const MAX_SAMPLE_PERIOD: f64 = 1.0;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrajectoryOptions {
     pub scaling: Scaling,
-    /// Time between samples, s.
-    pub sample_period: f64,
+    /// Time between the samples the caller wants, s; `None` for none (the trajectory is
+    /// defined by its waypoints and segment profiles alone).
+    pub sample_period: Option<f64>,
 }
 
 impl Default for TrajectoryOptions {
     fn default() -> Self {
         TrajectoryOptions {
             scaling: Scaling::default(),
-            sample_period: CONTROL_PERIOD,
+            sample_period: None,
         }
     }
 }
@@ -112,8 +113,9 @@ impl TrajectoryOptions {
     pub fn validate(&self) -> Result<(), OptionError> {
         scaling_factor("max_velocity_scaling_factor", self.scaling.velocity)?;
         scaling_factor("max_acceleration_scaling_factor", self.scaling.acceleration)?;
-        let period = self.sample_period;
-        if !(MIN_SAMPLE_PERIOD..=MAX_SAMPLE_PERIOD).contains(&period) {
+        if let Some(period) = self.sample_period
+            && !(MIN_SAMPLE_PERIOD..=MAX_SAMPLE_PERIOD).contains(&period)
+        {
             return Err(OptionError {
                 field: "sample_period",
                 value: period,
@@ -172,7 +174,7 @@ mod tests {
                 velocity,
                 acceleration,
             },
-            sample_period,
+            sample_period: Some(sample_period),
         };
         let cases = [
             (

@@ -1,10 +1,11 @@
 //! Trajectories the Panda accepts: a planner's path shortened into straight segments that
 //! the validity checker approved, timed under the robot's velocity, acceleration and jerk
-//! limits so the arm starts and ends at rest, and sampled at the caller's period.
+//! limits so the arm starts and ends at rest, and sampled at the caller's period on request.
 //!
 //! [`path`] post-processes, [`jerk_profile`] is the 1-D motion along a segment (and the stop
 //! the robot client brakes with), [`timing`] is the time law over the whole path,
-//! [`limits`] the envelope it is timed under, [`sample`] the fixed-period samples,
+//! [`limits`] the envelope it is timed under, [`sample`] the one evaluation at a fixed period
+//! (the 1 kHz command stream and the optional samples),
 //! [`command_stream`] the rules the robot holds a 1 kHz command stream to, and
 //! [`final_check`] the dense check of every 1 ms sample before a trajectory is returned.
 
@@ -17,11 +18,11 @@ pub mod sample;
 pub mod timing;
 
 pub use final_check::{FinalCheck, final_check};
-pub use jerk_profile::{JerkProfile, Kinematics1, Limits1};
+pub use jerk_profile::{JerkProfile, Kinematics1, Limits1, PhaseError, PhaseSpec};
 pub use limits::{CONTROL_PERIOD, MotionLimits, OptionError, Scaling, TrajectoryOptions};
 pub use path::{PathError, simplify};
-pub use sample::{MAX_SAMPLES, Sample, SampleError, SampledTrajectory};
-pub use timing::{JointMotion, Peaks, Trajectory, limits_along};
+pub use sample::{CommandCountError, MAX_SAMPLES, Sample, SampleError, SampledTrajectory};
+pub use timing::{JointMotion, Peaks, ProfileMismatch, Trajectory, limits_along};
 
 use crate::planner::{Termination, ValidityChecker};
 use crate::robot::{JointLimits, JointVector};
@@ -36,19 +37,23 @@ pub enum TrajectoryError {
     Path(#[from] PathError),
     #[error(transparent)]
     Samples(#[from] SampleError),
+    #[error(transparent)]
+    Commands(#[from] CommandCountError),
 }
 
-/// A path made into a timed, sampled trajectory.
+/// A path made into a timed trajectory, sampled when the caller asked for samples.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimedPath {
     pub trajectory: Trajectory,
-    pub sampled: SampledTrajectory,
+    pub sampled: Option<SampledTrajectory>,
 }
 
 impl TimedPath {
     /// Shortens `path` (start first, goal last) with `checker`, times it within
-    /// `robot_limits` scaled by `options`, and samples it at `options.sample_period`.
-    /// `seed` drives the random shortcuts, which stop early when `termination` does.
+    /// `robot_limits` scaled by `options`, and samples it at `options.sample_period` when
+    /// there is one. A trajectory the robot could not take as at most [`MAX_SAMPLES`] 1 ms
+    /// commands is refused whatever the sample period. `seed` drives the random shortcuts,
+    /// which stop early when `termination` does.
     pub fn new(
         path: &[JointVector],
         checker: &ValidityChecker,
@@ -59,9 +64,24 @@ impl TimedPath {
     ) -> Result<Self, TrajectoryError> {
         options.validate()?;
         let waypoints = simplify(path, checker, seed, termination)?;
+        TimedPath::time(&waypoints, robot_limits, options)
+    }
+
+    /// Times the straight segments between `waypoints` (already shortened, at least one)
+    /// within `robot_limits` scaled by `options` (already validated), and samples them at
+    /// `options.sample_period` when there is one.
+    pub fn time(
+        waypoints: &[JointVector],
+        robot_limits: &JointLimits,
+        options: &TrajectoryOptions,
+    ) -> Result<Self, TrajectoryError> {
         let limits = MotionLimits::streaming(robot_limits).scaled(options.scaling);
         let trajectory = Trajectory::new(&waypoints, &limits);
-        let sampled = SampledTrajectory::new(&trajectory, options.sample_period)?;
+        trajectory.command_count()?;
+        let sampled = options
+            .sample_period
+            .map(|period| SampledTrajectory::new(&trajectory, period))
+            .transpose()?;
         Ok(TimedPath {
             trajectory,
             sampled,

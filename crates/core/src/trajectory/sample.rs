@@ -1,7 +1,17 @@
-//! Sampling a trajectory at a fixed period, as the plan response carries it and as the robot
-//! client streams it.
+//! Evaluating a trajectory at a fixed period: the one routine behind the robot's 1 kHz
+//! command stream ([`Trajectory::commands`]), which the final check approves and the robot
+//! client streams, and behind the samples a plan response carries on request.
+//!
+//! # Behaviour
+//! Sample `k` is the trajectory at `t = k × period` ([`Trajectory::at`]), from 0 to the first
+//! multiple of the period at or after the end, where the arm is at rest at the goal. The same
+//! trajectory gives the same samples, bit for bit, wherever it is evaluated.
+//!
+//! # Cost
+//! One evaluation (a binary search over segments and phases) per sample.
 
-use super::timing::{Peaks, Trajectory};
+use super::CONTROL_PERIOD;
+use super::timing::Trajectory;
 use crate::robot::JointVector;
 use thiserror::Error;
 
@@ -22,12 +32,8 @@ pub struct Sample {
 /// the arm is at rest at the goal.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SampledTrajectory {
-    /// Time from the start to rest at the goal, s.
-    pub duration: f64,
     pub sample_period: f64,
     pub samples: Vec<Sample>,
-    /// Peaks of the time law itself; differences of the sampled positions never exceed them.
-    pub peaks: Peaks,
 }
 
 /// A trajectory too long for its sample period.
@@ -60,6 +66,59 @@ pub fn sample_count(duration: f64, period: f64) -> usize {
     }
 }
 
+/// A trajectory too long for the robot's command stream.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error(
+    "the {duration:.3} s trajectory needs {commands} commands at 1 ms, more than the limit of \
+     {limit}; raise the scaling factors"
+)]
+pub struct CommandCountError {
+    pub duration: f64,
+    pub commands: usize,
+    pub limit: usize,
+}
+
+impl Trajectory {
+    /// The trajectory every `period` seconds, from 0 to the first multiple of `period` at
+    /// or after the end (module doc). The count is [`sample_count`]; callers bound it first.
+    pub fn samples(&self, period: f64) -> impl ExactSizeIterator<Item = Sample> + '_ {
+        (0..sample_count(self.duration(), period)).map(move |k| {
+            let t = k as f64 * period;
+            let motion = self.at(t);
+            Sample {
+                t,
+                position: motion.position,
+                velocity: motion.velocity,
+                acceleration: motion.acceleration,
+            }
+        })
+    }
+
+    /// How many 1 ms commands the robot takes for this trajectory, when that is at most
+    /// [`MAX_SAMPLES`].
+    pub fn command_count(&self) -> Result<usize, CommandCountError> {
+        let duration = self.duration();
+        let commands = sample_count(duration, CONTROL_PERIOD);
+        if commands > MAX_SAMPLES {
+            return Err(CommandCountError {
+                duration,
+                commands,
+                limit: MAX_SAMPLES,
+            });
+        }
+        Ok(commands)
+    }
+
+    /// The 1 kHz command stream: [`Trajectory::samples`] at [`CONTROL_PERIOD`], when it has
+    /// at most [`MAX_SAMPLES`] commands.
+    pub fn commands(
+        &self,
+    ) -> Result<impl ExactSizeIterator<Item = Sample> + '_, CommandCountError> {
+        self.command_count()?;
+        Ok(self.samples(CONTROL_PERIOD))
+    }
+}
+
 impl SampledTrajectory {
     /// Samples `trajectory` every `sample_period` seconds.
     pub fn new(trajectory: &Trajectory, sample_period: f64) -> Result<Self, SampleError> {
@@ -73,23 +132,9 @@ impl SampledTrajectory {
                 limit: MAX_SAMPLES,
             });
         }
-        let samples = (0..count)
-            .map(|k| {
-                let t = k as f64 * sample_period;
-                let motion = trajectory.at(t);
-                Sample {
-                    t,
-                    position: motion.position,
-                    velocity: motion.velocity,
-                    acceleration: motion.acceleration,
-                }
-            })
-            .collect();
         Ok(SampledTrajectory {
-            duration,
             sample_period,
-            samples,
-            peaks: trajectory.peaks(),
+            samples: trajectory.samples(sample_period).collect(),
         })
     }
 }

@@ -7,6 +7,12 @@
 //! the profile's limits are the tightest `limit_j / |Δ_j|` over the joints: every joint stays
 //! within its own velocity, acceleration and jerk limit and the joints arrive together. The
 //! arm is at rest (zero velocity and acceleration) at every waypoint, the start and the goal.
+//! Equal consecutive waypoints make a segment with no motion ([`JerkProfile::still`]).
+//!
+//! The waypoints and each segment's constant-jerk phases define the trajectory exactly:
+//! [`Trajectory::from_profiles`] rebuilds, bit for bit, the trajectory whose
+//! [`Trajectory::profiles`] it is given, which is how the plan response carries it and how the
+//! robot client evaluates it with this same code.
 //!
 //! # Cost
 //! Building is O(segments); evaluating at a time is a binary search over the segments and
@@ -15,6 +21,7 @@
 use super::jerk_profile::{JerkProfile, Limits1};
 use super::limits::MotionLimits;
 use crate::robot::{DOF, JointVector};
+use thiserror::Error;
 
 /// Position, velocity, acceleration and jerk of every joint at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,6 +63,17 @@ impl Segment {
     }
 }
 
+/// Profiles that do not fit the waypoints they are to time.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ProfileMismatch {
+    #[error("{profiles} segment profiles for {waypoints} waypoints (one per consecutive pair)")]
+    Count { profiles: usize, waypoints: usize },
+    #[error("segment {index} joins two different waypoints but its profile does not move")]
+    Still { index: usize },
+    #[error("segment {index} joins two equal waypoints but its profile moves")]
+    Moving { index: usize },
+}
+
 /// A timed path: continuous in position, velocity and acceleration, at rest at both ends.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
@@ -94,14 +112,50 @@ impl Trajectory {
             !waypoints.is_empty(),
             "a trajectory needs at least one waypoint"
         );
-        let mut segments = Vec::with_capacity(waypoints.len().saturating_sub(1));
-        let mut time = 0.0;
-        for pair in waypoints.windows(2) {
-            let delta = pair[1] - pair[0];
-            if delta == JointVector::zeros() {
-                continue;
+        let profiles = waypoints
+            .windows(2)
+            .map(|pair| {
+                let delta = pair[1] - pair[0];
+                if delta == JointVector::zeros() {
+                    JerkProfile::still()
+                } else {
+                    JerkProfile::rest_to_rest(1.0, limits_along(&delta, limits))
+                }
+            })
+            .collect();
+        Trajectory::assemble(waypoints, profiles)
+    }
+
+    /// The trajectory through `waypoints` (at least one) whose segment `k`, from waypoint `k`
+    /// to `k + 1`, runs `profiles[k]` (from rest at 0 to rest at 1; [`JerkProfile::still`]
+    /// between equal waypoints): the inverse of [`Trajectory::profiles`].
+    pub fn from_profiles(
+        waypoints: &[JointVector],
+        profiles: Vec<JerkProfile>,
+    ) -> Result<Self, ProfileMismatch> {
+        if waypoints.is_empty() || profiles.len() != waypoints.len() - 1 {
+            return Err(ProfileMismatch::Count {
+                profiles: profiles.len(),
+                waypoints: waypoints.len(),
+            });
+        }
+        for (index, (pair, profile)) in waypoints.windows(2).zip(&profiles).enumerate() {
+            let moves = pair[1] != pair[0];
+            let still = profile.duration() == 0.0;
+            match (moves, still) {
+                (true, true) => return Err(ProfileMismatch::Still { index }),
+                (false, false) => return Err(ProfileMismatch::Moving { index }),
+                _ => {}
             }
-            let profile = JerkProfile::rest_to_rest(1.0, limits_along(&delta, limits));
+        }
+        Ok(Trajectory::assemble(waypoints, profiles))
+    }
+
+    /// Chains one profile per consecutive pair of `waypoints`.
+    fn assemble(waypoints: &[JointVector], profiles: Vec<JerkProfile>) -> Self {
+        let mut segments = Vec::with_capacity(profiles.len());
+        let mut time = 0.0;
+        for (pair, profile) in waypoints.windows(2).zip(profiles) {
             let segment = Segment {
                 from: pair[0],
                 to: pair[1],
@@ -115,6 +169,12 @@ impl Trajectory {
             waypoints: waypoints.to_vec(),
             segments,
         }
+    }
+
+    /// Each segment's profile along its path parameter, segment `k` from waypoint `k` to
+    /// `k + 1`.
+    pub fn profiles(&self) -> impl ExactSizeIterator<Item = &JerkProfile> {
+        self.segments.iter().map(|s| &s.profile)
     }
 
     /// The waypoints the arm moves between, start first and goal last.
