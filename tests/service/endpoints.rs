@@ -24,6 +24,79 @@ async fn map3_course_pair_reaches_the_goal_with_path_and_diagnostics() {
     server.stop().await;
 }
 
+/// The stage names of a `Server-Timing` header and their durations, ms.
+fn server_timing(header: &str) -> Vec<(String, f64)> {
+    header
+        .split(", ")
+        .map(|entry| {
+            let (name, dur) = entry.split_once(";dur=").expect("name;dur=ms");
+            (name.to_string(), dur.parse().expect("a number of ms"))
+        })
+        .collect()
+}
+
+#[tokio::test(flavor = "multi_thread")]
+async fn each_stage_of_a_plan_is_timed_in_diagnostics_and_the_server_timing_header() {
+    let server = TestServer::start().await;
+    let response = server.post_plan(&map3_request()).await;
+    assert_eq!(response.status(), 200);
+    let timing = server_timing(response.headers()["server-timing"].to_str().unwrap());
+    let body: Value = response.json().await.unwrap();
+    assert_eq!(body["status"], "reached", "{}", body["message"]);
+    let names: Vec<&str> = timing.iter().map(|(name, _)| name.as_str()).collect();
+    assert_eq!(
+        names,
+        ["validation", "planning", "shortcut", "timing", "final_check", "serialisation"]
+    );
+    assert!(timing.iter().all(|(_, ms)| *ms >= 0.0), "{timing:?}");
+    let times = &body["diagnostics"]["stage_times"];
+    let stage = |key: &str| times[key].as_f64().unwrap();
+    assert!(stage("validation_ms") > 0.0 && stage("planning_ms") > 0.0, "{times}");
+    assert!(stage("final_check_ms") > 0.0, "{times}");
+    assert_eq!(
+        stage("final_check_ms"),
+        body["diagnostics"]["final_check"]["time_ms"].as_f64().unwrap()
+    );
+    // The header carries the body's figures (to 1 µs) and the serialisation besides.
+    for (name, ms) in &timing[..5] {
+        assert!((stage(&format!("{name}_ms")) - ms).abs() <= 0.0005, "{name}: {times}");
+    }
+    server.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread")]
+async fn the_default_answer_carries_the_trajectory_without_samples_and_is_small() {
+    let server = TestServer::start().await;
+    let compact = server.post_plan(&map3_request()).await.bytes().await.unwrap();
+    let mut sampled_request = map3_request();
+    sampled_request["sample_period"] = json!(0.001);
+    let sampled = server.post_plan(&sampled_request).await.bytes().await.unwrap();
+    let (c, s): (Value, Value) = (
+        serde_json::from_slice(&compact).unwrap(),
+        serde_json::from_slice(&sampled).unwrap(),
+    );
+    let trajectory = &c["trajectory"];
+    assert_eq!(
+        (&trajectory["samples"], &trajectory["sample_period"]),
+        (&Value::Null, &Value::Null)
+    );
+    let waypoints = trajectory["waypoints"].as_array().unwrap().len();
+    assert_eq!(trajectory["segments"].as_array().unwrap().len(), waypoints - 1);
+    assert_eq!(trajectory["segments"], s["trajectory"]["segments"]);
+    let samples = s["trajectory"]["samples"].as_array().unwrap().len();
+    assert_eq!(
+        samples as u64,
+        s["diagnostics"]["final_check"]["samples"].as_u64().unwrap()
+    );
+    assert!(
+        compact.len() * 10 < sampled.len(),
+        "{} bytes by default, {} with 1 ms samples",
+        compact.len(),
+        sampled.len()
+    );
+    server.stop().await;
+}
+
 #[tokio::test(flavor = "multi_thread")]
 async fn inline_boxes_and_course_text_give_the_same_plan_as_the_builtin_map() {
     let server = TestServer::start().await;
