@@ -46,20 +46,35 @@ async fn each_stage_of_a_plan_is_timed_in_diagnostics_and_the_server_timing_head
     let names: Vec<&str> = timing.iter().map(|(name, _)| name.as_str()).collect();
     assert_eq!(
         names,
-        ["validation", "planning", "shortcut", "timing", "final_check", "serialisation"]
+        [
+            "validation",
+            "planning",
+            "shortcut",
+            "timing",
+            "final_check",
+            "serialisation"
+        ]
     );
     assert!(timing.iter().all(|(_, ms)| *ms >= 0.0), "{timing:?}");
     let times = &body["diagnostics"]["stage_times"];
     let stage = |key: &str| times[key].as_f64().unwrap();
-    assert!(stage("validation_ms") > 0.0 && stage("planning_ms") > 0.0, "{times}");
+    assert!(
+        stage("validation_ms") > 0.0 && stage("planning_ms") > 0.0,
+        "{times}"
+    );
     assert!(stage("final_check_ms") > 0.0, "{times}");
     assert_eq!(
         stage("final_check_ms"),
-        body["diagnostics"]["final_check"]["time_ms"].as_f64().unwrap()
+        body["diagnostics"]["final_check"]["time_ms"]
+            .as_f64()
+            .unwrap()
     );
     // The header carries the body's figures (to 1 µs) and the serialisation besides.
     for (name, ms) in &timing[..5] {
-        assert!((stage(&format!("{name}_ms")) - ms).abs() <= 0.0005, "{name}: {times}");
+        assert!(
+            (stage(&format!("{name}_ms")) - ms).abs() <= 0.0005,
+            "{name}: {times}"
+        );
     }
     server.stop().await;
 }
@@ -67,10 +82,20 @@ async fn each_stage_of_a_plan_is_timed_in_diagnostics_and_the_server_timing_head
 #[tokio::test(flavor = "multi_thread")]
 async fn the_default_answer_carries_the_trajectory_without_samples_and_is_small() {
     let server = TestServer::start().await;
-    let compact = server.post_plan(&map3_request()).await.bytes().await.unwrap();
+    let compact = server
+        .post_plan(&map3_request())
+        .await
+        .bytes()
+        .await
+        .unwrap();
     let mut sampled_request = map3_request();
     sampled_request["sample_period"] = json!(0.001);
-    let sampled = server.post_plan(&sampled_request).await.bytes().await.unwrap();
+    let sampled = server
+        .post_plan(&sampled_request)
+        .await
+        .bytes()
+        .await
+        .unwrap();
     let (c, s): (Value, Value) = (
         serde_json::from_slice(&compact).unwrap(),
         serde_json::from_slice(&sampled).unwrap(),
@@ -81,18 +106,23 @@ async fn the_default_answer_carries_the_trajectory_without_samples_and_is_small(
         (&Value::Null, &Value::Null)
     );
     let waypoints = trajectory["waypoints"].as_array().unwrap().len();
-    assert_eq!(trajectory["segments"].as_array().unwrap().len(), waypoints - 1);
+    assert_eq!(
+        trajectory["segments"].as_array().unwrap().len(),
+        waypoints - 1
+    );
     assert_eq!(trajectory["segments"], s["trajectory"]["segments"]);
     let samples = s["trajectory"]["samples"].as_array().unwrap().len();
     assert_eq!(
         samples as u64,
         s["diagnostics"]["final_check"]["samples"].as_u64().unwrap()
     );
+    // The trajectory is the size of its content: segments, not 1 ms samples (the path
+    // rows, up to the server's row limit, are the same in both).
+    let size = |v: &Value| serde_json::to_vec(v).unwrap().len();
+    let (compact_trajectory, sampled_trajectory) = (size(trajectory), size(&s["trajectory"]));
     assert!(
-        compact.len() * 10 < sampled.len(),
-        "{} bytes by default, {} with 1 ms samples",
-        compact.len(),
-        sampled.len()
+        compact_trajectory * 10 < sampled_trajectory && compact.len() < sampled.len(),
+        "trajectory {compact_trajectory} bytes by default, {sampled_trajectory} with 1 ms samples"
     );
     server.stop().await;
 }

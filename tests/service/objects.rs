@@ -87,6 +87,7 @@ fn request(map: Value) -> Value {
 fn timeless(mut body: Value) -> Value {
     let diagnostics = body["diagnostics"].as_object_mut().unwrap();
     diagnostics.remove("planning_time_ms");
+    diagnostics.remove("stage_times");
     for stage in diagnostics["stages"].as_array_mut().unwrap() {
         stage.as_object_mut().unwrap().remove("time_ms");
     }
