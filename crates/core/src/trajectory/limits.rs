@@ -80,22 +80,13 @@ pub const MIN_SAMPLE_PERIOD: f64 = 0.0001;
 /// The longest sample period accepted, s.
 pub const MAX_SAMPLE_PERIOD: f64 = 1.0;
 
-/// How a caller wants a trajectory timed and sampled.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// How a caller wants a trajectory timed and sampled (by default: full limits, no samples).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TrajectoryOptions {
     pub scaling: Scaling,
     /// Time between the samples the caller wants, s; `None` for none (the trajectory is
     /// defined by its waypoints and segment profiles alone).
     pub sample_period: Option<f64>,
-}
-
-impl Default for TrajectoryOptions {
-    fn default() -> Self {
-        TrajectoryOptions {
-            scaling: Scaling::default(),
-            sample_period: None,
-        }
-    }
 }
 
 /// A trajectory option outside its range: the field as the wire names it, its value, and

@@ -76,7 +76,7 @@ impl TimedPath {
         options: &TrajectoryOptions,
     ) -> Result<Self, TrajectoryError> {
         let limits = MotionLimits::streaming(robot_limits).scaled(options.scaling);
-        let trajectory = Trajectory::new(&waypoints, &limits);
+        let trajectory = Trajectory::new(waypoints, &limits);
         trajectory.command_count()?;
         let sampled = options
             .sample_period
