@@ -360,6 +360,9 @@ fn the_sim_enforces_the_fr3_limits_on_a_panda_timed_plan_labelled_fr3() {
     assert_eq!(sent.last(), Some(&timed.goal()));
 }
 
+/// A change that breaks a plan's trajectory.
+type Spoil = dyn Fn(&mut TrajectoryReport);
+
 /// The detail `StreamPlan::new` refuses `plan` with after `spoil` changed its trajectory.
 fn refusal(spoil: impl Fn(&mut TrajectoryReport)) -> String {
     let mut plan = plan_through(&[START, VIA, GOAL], &RobotProfile::panda().limits);
@@ -414,7 +417,7 @@ fn the_streamed_commands_are_bit_for_bit_the_ones_the_final_check_approved() {
 
 #[test]
 fn segments_that_do_not_define_a_motion_are_refused_naming_the_field() {
-    let cases: [(&str, Box<dyn Fn(&mut TrajectoryReport)>); 6] = [
+    let cases: [(&str, Box<Spoil>); 6] = [
         (
             "trajectory.segments: 1 for 3 waypoints, expected one per consecutive pair",
             Box::new(|t| {
