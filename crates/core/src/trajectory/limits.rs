@@ -80,21 +80,13 @@ pub const MIN_SAMPLE_PERIOD: f64 = 0.0001;
 /// The longest sample period accepted, s.
 pub const MAX_SAMPLE_PERIOD: f64 = 1.0;
 
-/// How a caller wants a trajectory timed and sampled.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// How a caller wants a trajectory timed and sampled (by default: full limits, no samples).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TrajectoryOptions {
     pub scaling: Scaling,
-    /// Time between samples, s.
-    pub sample_period: f64,
-}
-
-impl Default for TrajectoryOptions {
-    fn default() -> Self {
-        TrajectoryOptions {
-            scaling: Scaling::default(),
-            sample_period: CONTROL_PERIOD,
-        }
-    }
+    /// Time between the samples the caller wants, s; `None` for none (the trajectory is
+    /// defined by its waypoints and segment profiles alone).
+    pub sample_period: Option<f64>,
 }
 
 /// A trajectory option outside its range: the field as the wire names it, its value, and
@@ -112,8 +104,9 @@ impl TrajectoryOptions {
     pub fn validate(&self) -> Result<(), OptionError> {
         scaling_factor("max_velocity_scaling_factor", self.scaling.velocity)?;
         scaling_factor("max_acceleration_scaling_factor", self.scaling.acceleration)?;
-        let period = self.sample_period;
-        if !(MIN_SAMPLE_PERIOD..=MAX_SAMPLE_PERIOD).contains(&period) {
+        if let Some(period) = self.sample_period
+            && !(MIN_SAMPLE_PERIOD..=MAX_SAMPLE_PERIOD).contains(&period)
+        {
             return Err(OptionError {
                 field: "sample_period",
                 value: period,
@@ -172,7 +165,7 @@ mod tests {
                 velocity,
                 acceleration,
             },
-            sample_period,
+            sample_period: Some(sample_period),
         };
         let cases = [
             (
