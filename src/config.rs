@@ -9,6 +9,11 @@ use std::path::PathBuf;
 use std::str::FromStr;
 use std::time::Duration;
 
+mod connections;
+mod tls;
+pub use connections::ConnectionLimits;
+pub use tls::TlsFiles;
+
 /// Where `scripts/dashboard-assets.sh` installs the dashboard: `web/dist` of this crate, so
 /// `cargo run` from a checkout finds it; images set `PANDA_PLANNER_ASSETS_DIR` instead.
 pub const DEFAULT_ASSETS_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/web/dist");
@@ -74,6 +79,10 @@ pub struct ServeConfig {
     /// `/` and `/assets/`. When it is missing, `/` says how to install it.
     #[arg(long, env = "PANDA_PLANNER_ASSETS_DIR", default_value = DEFAULT_ASSETS_DIR)]
     pub assets_dir: PathBuf,
+    #[command(flatten)]
+    pub connections: ConnectionLimits,
+    #[command(flatten)]
+    pub tls: TlsFiles,
 }
 
 /// The cores this process may use (cgroup quotas included).

@@ -2,7 +2,9 @@
 //!
 //! Names (prefix `panda_planner_`): `http_requests_total{route,method,status}`,
 //! `plan_duration_seconds` (histogram of planner time, by status), `plans_total{status}`,
-//! `plan_queue_depth`, `plan_workers_busy`, `plan_workers`, `rejected_requests_total{reason}`.
+//! `plan_queue_depth`, `plan_workers_busy`, `plan_workers`, `rejected_requests_total{reason}`,
+//! `connections_open`, `connections_refused_total` (past the connection cap) and
+//! `connections_closed_stalled_total{reason}` (`head_timeout`, `idle_timeout`).
 
 use crate::api::PlanStatus;
 use prometheus_client::encoding::EncodeLabelSet;
@@ -45,6 +47,9 @@ pub struct Metrics {
     pub queue_depth: Gauge,
     pub workers_busy: Gauge,
     pub workers: Gauge,
+    pub connections_open: Gauge,
+    pub connections_refused: Counter,
+    pub connections_stalled: Family<ReasonLabel, Counter>,
 }
 
 impl Metrics {
@@ -60,6 +65,9 @@ impl Metrics {
         let queue_depth = Gauge::default();
         let workers_busy = Gauge::default();
         let workers = Gauge::default();
+        let connections_open = Gauge::default();
+        let connections_refused = Counter::default();
+        let connections_stalled = Family::<ReasonLabel, Counter>::default();
         registry.register(
             "http_requests",
             "HTTP requests by route, method and status code",
@@ -91,6 +99,21 @@ impl Metrics {
             "Planning threads in the pool",
             workers.clone(),
         );
+        registry.register(
+            "connections_open",
+            "Client connections open now",
+            connections_open.clone(),
+        );
+        registry.register(
+            "connections_refused",
+            "Connections refused at once because the connection cap was reached",
+            connections_refused.clone(),
+        );
+        registry.register(
+            "connections_closed_stalled",
+            "Connections closed for sending a head too slowly or idling too long, by reason",
+            connections_stalled.clone(),
+        );
         Metrics {
             registry,
             requests,
@@ -100,6 +123,9 @@ impl Metrics {
             queue_depth,
             workers_busy,
             workers,
+            connections_open,
+            connections_refused,
+            connections_stalled,
         }
     }
 
@@ -114,6 +140,15 @@ impl Metrics {
 
     pub fn record_rejection(&self, reason: &str) {
         self.rejected
+            .get_or_create(&ReasonLabel {
+                reason: reason.to_string(),
+            })
+            .inc();
+    }
+
+    /// Records a connection closed by its watchdog.
+    pub fn record_stalled(&self, reason: &str) {
+        self.connections_stalled
             .get_or_create(&ReasonLabel {
                 reason: reason.to_string(),
             })

@@ -3,6 +3,7 @@
 //! [`router`] builds the whole application from an [`AppState`]; [`serve`] runs it on a
 //! listener until a shutdown future resolves, then finishes the plans in flight.
 
+pub mod connections;
 pub mod error;
 pub mod metrics;
 pub mod pool;
@@ -14,35 +15,40 @@ pub use router::router;
 pub use state::AppState;
 
 use crate::config::ServeConfig;
-use axum::serve::ListenerExt;
 use std::future::Future;
 use tokio::net::TcpListener;
 use tokio::signal::unix::{Signal, SignalKind, signal};
+use tokio_rustls::TlsAcceptor;
 
 /// Serves until `shutdown` resolves: then readiness turns 503 and plans are refused, the
 /// listener closes, in-flight requests finish, and the pool's threads are joined.
 ///
-/// Accepted connections have Nagle's algorithm off: a plan answer's last partial segment
-/// goes out at once instead of waiting for the client to acknowledge the ones before it.
+/// Connections are bounded as [`connections`] describes. Accepted connections have Nagle's
+/// algorithm off: a plan answer's last partial segment goes out at once instead of waiting
+/// for the client to acknowledge the ones before it.
 pub async fn serve(
     listener: TcpListener,
     state: AppState,
     shutdown: impl Future<Output = ()> + Send + 'static,
 ) -> std::io::Result<()> {
+    serve_on(listener, None, state, shutdown).await
+}
+
+/// [`serve`], speaking HTTPS through `tls` when it is given.
+pub async fn serve_on(
+    listener: TcpListener,
+    tls: Option<TlsAcceptor>,
+    state: AppState,
+    shutdown: impl Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
     let app = router(state.clone());
     let flag = state.clone();
-    let listener = listener.tap_io(|tcp| {
-        if let Err(error) = tcp.set_nodelay(true) {
-            tracing::warn!(%error, "could not turn Nagle's algorithm off on a connection");
-        }
-    });
-    axum::serve(listener, app)
-        .with_graceful_shutdown(async move {
-            shutdown.await;
-            flag.begin_shutdown();
-            tracing::info!("shutting down: finishing plans in flight");
-        })
-        .await?;
+    connections::serve_connections(listener, tls, app, state.clone(), async move {
+        shutdown.await;
+        flag.begin_shutdown();
+        tracing::info!("shutting down: finishing plans in flight");
+    })
+    .await;
     let pool_state = state.clone();
     tokio::task::spawn_blocking(move || pool_state.pool.shutdown())
         .await
@@ -98,18 +104,21 @@ pub fn serve_blocking(config: ServeConfig) -> Result<(), String> {
         .map_err(|e| format!("cannot start the async runtime: {e}"))?;
     runtime.block_on(async {
         let signals = ShutdownSignals::install()?;
+        let tls = connections::tls::acceptor(&config.tls)?;
         let listener = TcpListener::bind(config.addr)
             .await
             .map_err(|e| format!("cannot listen on {}: {e}", config.addr))?;
         let addr = listener.local_addr().map_err(|e| e.to_string())?;
         let state = AppState::new(&config);
+        let scheme = if tls.is_some() { "https" } else { "http" };
         tracing::info!(
             %addr,
+            scheme,
             workers = state.pool.workers(),
             async_threads,
             "listening on {addr}"
         );
-        serve(listener, state, signals.received())
+        serve_on(listener, tls, state, signals.received())
             .await
             .map_err(|e| e.to_string())
     })

@@ -4,7 +4,7 @@
 use super::metrics::Metrics;
 use super::pool::PlanPool;
 use crate::api::RequestLimits;
-use crate::config::{CorsOrigins, ServeConfig};
+use crate::config::{ConnectionLimits, CorsOrigins, ServeConfig};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -17,6 +17,8 @@ pub struct Shared {
     pub cors_origins: CorsOrigins,
     /// The dashboard's installed files.
     pub assets_dir: PathBuf,
+    /// Bounds on open connections and on slow or idle clients.
+    pub connections: ConnectionLimits,
     pub pool: PlanPool,
     pub metrics: Metrics,
     shutting_down: AtomicBool,
@@ -37,6 +39,7 @@ impl AppState {
             max_body_bytes: config.max_body_bytes,
             cors_origins: config.cors_origins.clone(),
             assets_dir: config.assets_dir.clone(),
+            connections: config.connections.clone(),
             pool,
             metrics,
             shutting_down: AtomicBool::new(false),

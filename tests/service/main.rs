@@ -10,5 +10,6 @@ mod objects;
 mod process;
 mod safety;
 mod shutdown;
+mod slow_clients;
 mod threads;
 mod util;

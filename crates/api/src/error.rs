@@ -22,6 +22,8 @@ pub enum ErrorKind {
     PayloadTooLarge,
     /// The body is not `application/json`.
     UnsupportedMediaType,
+    /// The body did not arrive in full within the server's bound.
+    RequestTimeout,
     /// Every worker is busy and the admission queue is full.
     Overloaded,
     /// The service is shutting down and takes no new plans.
@@ -39,6 +41,7 @@ impl ErrorKind {
             ErrorKind::MethodNotAllowed => 405,
             ErrorKind::PayloadTooLarge => 413,
             ErrorKind::UnsupportedMediaType => 415,
+            ErrorKind::RequestTimeout => 408,
             ErrorKind::Overloaded | ErrorKind::ShuttingDown => 503,
             ErrorKind::Internal => 500,
         }
@@ -53,6 +56,7 @@ impl ErrorKind {
             ErrorKind::MethodNotAllowed => "/problems/method-not-allowed",
             ErrorKind::PayloadTooLarge => "/problems/payload-too-large",
             ErrorKind::UnsupportedMediaType => "/problems/unsupported-media-type",
+            ErrorKind::RequestTimeout => "/problems/request-timeout",
             ErrorKind::Overloaded => "/problems/overloaded",
             ErrorKind::ShuttingDown => "/problems/shutting-down",
             ErrorKind::Internal => "/problems/internal",
@@ -67,6 +71,7 @@ impl ErrorKind {
             ErrorKind::MethodNotAllowed => "Method not allowed",
             ErrorKind::PayloadTooLarge => "Request body too large",
             ErrorKind::UnsupportedMediaType => "Unsupported media type",
+            ErrorKind::RequestTimeout => "Request body too slow",
             ErrorKind::Overloaded => "Service overloaded",
             ErrorKind::ShuttingDown => "Service shutting down",
             ErrorKind::Internal => "Internal error",

@@ -5,6 +5,7 @@ use crate::api::error::Problem as ProblemDocument;
 use crate::api::{ApiError, ErrorKind, PlanRequest, PlanResponse, parse_plan_request, plan_job};
 use crate::core::pipeline;
 use crate::core::planner::Termination;
+use crate::http::connections::deadline_body::BodyTimeout;
 use crate::http::error::Problem;
 use crate::http::state::AppState;
 use axum::body::Bytes;
@@ -40,8 +41,22 @@ fn is_json(headers: &HeaderMap) -> bool {
     mime == "application/json" || (mime.starts_with("application/") && mime.ends_with("+json"))
 }
 
+/// Whether the body failed because it did not arrive within the connection's bound.
+fn timed_out(rejection: &BytesRejection) -> Option<BodyTimeout> {
+    let mut cause: Option<&(dyn std::error::Error + 'static)> = Some(rejection);
+    while let Some(error) = cause {
+        if let Some(timeout) = error.downcast_ref::<BodyTimeout>() {
+            return Some(*timeout);
+        }
+        cause = error.source();
+    }
+    None
+}
+
 fn body_error(rejection: BytesRejection) -> ApiError {
-    if rejection.status() == StatusCode::PAYLOAD_TOO_LARGE {
+    if let Some(timeout) = timed_out(&rejection) {
+        ApiError::new(ErrorKind::RequestTimeout, format!("body: {timeout}"))
+    } else if rejection.status() == StatusCode::PAYLOAD_TOO_LARGE {
         ApiError::new(
             ErrorKind::PayloadTooLarge,
             "body: larger than the configured limit (PANDA_PLANNER_MAX_BODY_BYTES)",
@@ -129,6 +144,8 @@ fn body_error(rejection: BytesRejection) -> ApiError {
                 "status": 400,
                 "detail": "start[6]: invalid type: string \"x\", expected f64 at line 1 column 52"
             })),
+        (status = 408, description = "The body did not arrive in full within the server's bound (10 s by default); the connection is closed.",
+            body = ProblemDocument, content_type = "application/problem+json"),
         (status = 413, description = "The body is larger than the server's limit (1 MiB by default).",
             body = ProblemDocument, content_type = "application/problem+json"),
         (status = 415, description = "The body is not `application/json`.",
