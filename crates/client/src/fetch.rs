@@ -1,6 +1,7 @@
 //! Getting a plan: `POST {server}/v1/plan` on the planning service, or a saved plan response
 //! (what the service or `panda-planner plan` printed).
 
+use super::link::ServerLink;
 use super::plan::ReceivedPlan;
 use panda_planner_api::PlanRequest;
 use panda_planner_api::map::MapSpec;
@@ -62,17 +63,14 @@ impl PlanQuery {
     }
 }
 
-/// Asks the service at `server` (e.g. `http://127.0.0.1:8080`) for a plan.
-pub async fn fetch_plan(server: &str, query: &PlanQuery) -> Result<ReceivedPlan, FetchError> {
-    let url = format!("{}/v1/plan", server.trim_end_matches('/'));
+/// Asks the service `link` names (e.g. `https://planner.lab:8443`) for a plan.
+pub async fn fetch_plan(link: &ServerLink, query: &PlanQuery) -> Result<ReceivedPlan, FetchError> {
+    let url = format!("{}/v1/plan", link.server.trim_end_matches('/'));
     let unreachable = |e: reqwest::Error| FetchError::Unreachable {
         url: url.clone(),
-        reason: e.to_string(),
+        reason: error_chain(&e),
     };
-    let client = reqwest::Client::builder()
-        .timeout(REQUEST_TIMEOUT)
-        .build()
-        .map_err(unreachable)?;
+    let client = link.client(REQUEST_TIMEOUT).map_err(FetchError::Input)?;
     let response = client
         .post(&url)
         .json(&query.request())
@@ -97,6 +95,19 @@ pub async fn fetch_plan(server: &str, query: &PlanQuery) -> Result<ReceivedPlan,
         });
     }
     parse_plan(&body, &url)
+}
+
+/// An error and its causes: reqwest's own message says only "error sending request", the
+/// causes say why (a certificate not trusted, a refused connection).
+fn error_chain(error: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = error.to_string();
+    let mut cause = error.source();
+    while let Some(error) = cause {
+        text.push_str(": ");
+        text.push_str(&error.to_string());
+        cause = error.source();
+    }
+    text
 }
 
 /// Reads a saved plan response.

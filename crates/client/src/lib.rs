@@ -1,4 +1,5 @@
-//! The robot-side client behind `panda-stream`: get a plan ([`fetch`]), check it into 1 ms
+//! The robot-side client behind `panda-stream`: get a plan ([`fetch`], over the checked
+//! connection of [`link`]), check it into 1 ms
 //! setpoints ([`plan`]), and stream one position command per cycle ([`playback`], [`stream`])
 //! to a [`backend`]: the simulated Panda, or the real one through `franka-rs` (feature
 //! `franka`). [`sink`] writes the command stream of a dry run; [`report`] is what the run
@@ -9,6 +10,7 @@
 
 pub mod backend;
 pub mod fetch;
+pub mod link;
 pub mod plan;
 pub mod playback;
 pub mod report;

@@ -10,6 +10,7 @@ use clap::{Parser, ValueEnum};
 use panda_planner_api::args::{joints, map_spec};
 use panda_planner_client::backend::{Backend, SimulatedPanda};
 use panda_planner_client::fetch::{PlanQuery, fetch_plan, read_plan_file};
+use panda_planner_client::link::ServerLink;
 use panda_planner_client::plan::StreamPlan;
 use panda_planner_client::report::{Outcome, StreamReport};
 use panda_planner_client::sink::{CommandLog, LogFormat};
@@ -60,9 +61,14 @@ fn start_tolerance(text: &str) -> Result<f64, String> {
     about = "Stream a planned trajectory to a Panda at 1 kHz"
 )]
 struct Args {
-    /// The planning service, e.g. http://127.0.0.1:8080 (not needed with --plan).
+    /// The planning service, e.g. http://127.0.0.1:8080 (not needed with --plan). Plain
+    /// http:// is refused beyond loopback unless --allow-plain-http.
     #[arg(long, env = "PANDA_STREAM_SERVER", required_unless_present = "plan")]
     server: Option<String>,
+    /// Allow plain http:// to a host beyond loopback: anyone on that network could send the
+    /// arm a trajectory.
+    #[arg(long, env = "PANDA_STREAM_ALLOW_PLAIN_HTTP")]
+    allow_plain_http: bool,
     /// Where the commands go.
     #[arg(long, value_enum)]
     backend: BackendChoice,
@@ -143,6 +149,10 @@ fn get_plan(args: &Args, runtime: &tokio::runtime::Runtime) -> Result<StreamPlan
                 .server
                 .as_deref()
                 .ok_or("--server is needed to ask for a plan")?;
+            let link = ServerLink {
+                server: server.to_string(),
+                allow_plain_http: args.allow_plain_http,
+            };
             let query = PlanQuery {
                 map: map_spec("--map", map).map_err(|e| e.to_string())?,
                 start,
@@ -153,7 +163,7 @@ fn get_plan(args: &Args, runtime: &tokio::runtime::Runtime) -> Result<StreamPlan
                 robot: Some(robot_profile(args).name.to_string()),
             };
             runtime
-                .block_on(fetch_plan(server, &query))
+                .block_on(fetch_plan(&link, &query))
                 .map_err(|e| e.to_string())?
         }
         _ => return Err("give --plan FILE, or --map, --start and --goal".into()),
