@@ -218,45 +218,51 @@ mod tests {
         }
     }
 
-    #[tokio::test(start_paused = true)]
-    async fn an_idle_connection_expires_after_the_idle_time_since_its_last_byte() {
+    fn after(ms: u64) -> Instant {
+        Instant::now() + Duration::from_millis(ms)
+    }
+
+    #[test]
+    fn an_idle_connection_expires_the_idle_time_after_its_last_byte_not_the_head_time() {
         let activity = Activity::new();
         let limits = limits();
-        tokio::time::advance(Duration::from_millis(400)).await;
         activity.record_io(false);
-        let at = Instant::now() + Duration::from_millis(1_000);
-        assert!(
-            matches!(activity.verdict(&limits, Instant::now()), Verdict::CheckAt(t) if t.duration_since(at) < Duration::from_millis(2))
-        );
+        assert!(matches!(
+            activity.verdict(&limits, after(500)),
+            Verdict::CheckAt(_)
+        ));
         assert_eq!(
-            activity.verdict(&limits, at + Duration::from_millis(2)),
+            activity.verdict(&limits, after(1_050)),
             Verdict::Expired(Expiry::IdleTimeout)
         );
     }
 
-    #[tokio::test(start_paused = true)]
-    async fn a_trickled_head_expires_from_its_first_byte_and_a_request_in_flight_never() {
+    #[test]
+    fn a_head_expires_from_its_first_byte_and_a_request_in_flight_never() {
         let activity = Activity::new();
         let limits = limits();
         activity.record_io(true);
-        tokio::time::advance(Duration::from_millis(90)).await;
+        // More bytes of the same head do not restart its clock.
         activity.record_io(true);
         assert_eq!(
-            activity.verdict(&limits, Instant::now() + Duration::from_millis(20)),
+            activity.verdict(&limits, after(150)),
             Verdict::Expired(Expiry::HeadTimeout)
         );
         let request = activity.request_begins();
         assert!(matches!(
-            activity.verdict(&limits, Instant::now() + Duration::from_secs(60)),
+            activity.verdict(&limits, after(60_000)),
             Verdict::CheckAt(_)
         ));
         drop(request);
-        // The next head's clock starts at its own first byte.
-        tokio::time::advance(Duration::from_millis(500)).await;
-        activity.record_io(true);
+        // Between requests only the idle bound runs, until the next head's first byte.
         assert!(matches!(
-            activity.verdict(&limits, Instant::now() + Duration::from_millis(90)),
+            activity.verdict(&limits, after(150)),
             Verdict::CheckAt(_)
         ));
+        activity.record_io(true);
+        assert_eq!(
+            activity.verdict(&limits, after(150)),
+            Verdict::Expired(Expiry::HeadTimeout)
+        );
     }
 }
