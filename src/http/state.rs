@@ -5,7 +5,7 @@ use super::metrics::Metrics;
 use super::pool::PlanPool;
 use crate::api::RequestLimits;
 use crate::api::experiment::ExperimentLimits;
-use crate::config::{CorsOrigins, ServeConfig};
+use crate::config::{ConnectionLimits, CorsOrigins, ServeConfig};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -19,6 +19,8 @@ pub struct Shared {
     pub cors_origins: CorsOrigins,
     /// The dashboard's installed files.
     pub assets_dir: PathBuf,
+    /// Bounds on open connections and on slow or idle clients.
+    pub connections: ConnectionLimits,
     pub pool: PlanPool,
     pub experiment_limits: ExperimentLimits,
     /// One permit per worker experiments may hold; a cell holds one while it runs.
@@ -42,6 +44,7 @@ impl AppState {
             max_body_bytes: config.max_body_bytes,
             cors_origins: config.cors_origins.clone(),
             assets_dir: config.assets_dir.clone(),
+            connections: config.connections.clone(),
             pool,
             experiment_limits: config.experiment_limits(),
             experiment_slots: Arc::new(Semaphore::new(config.experiment_worker_count())),
