@@ -1,4 +1,7 @@
-//! Service configuration: every setting has a flag and a `PANDA_PLANNER_*` variable.
+//! Service configuration: every setting has a flag and a `PANDA_PLANNER_*` variable (bearer
+//! tokens excepted: see [`access`]).
+
+pub mod access;
 
 use crate::api::RequestLimits;
 use crate::core::scene::Floor;
@@ -74,6 +77,9 @@ pub struct ServeConfig {
     /// `/` and `/assets/`. When it is missing, `/` says how to install it.
     #[arg(long, env = "PANDA_PLANNER_ASSETS_DIR", default_value = DEFAULT_ASSETS_DIR)]
     pub assets_dir: PathBuf,
+    /// Tokens, their scopes and rate limits.
+    #[command(flatten)]
+    pub access: access::AccessConfig,
 }
 
 /// The cores this process may use (cgroup quotas included).

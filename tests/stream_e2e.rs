@@ -408,6 +408,53 @@ fn an_unreachable_service_is_reported() {
     );
 }
 
+/// A service with tokens: panda-stream without one is refused with the service's 401, and
+/// with one, from `--token-file` or `PANDA_STREAM_TOKEN`, gets its plan and streams it.
+#[test]
+fn panda_stream_sends_its_token_to_a_service_that_asks_for_one() {
+    const TOKEN: &str = "robot-pc-token-0123456789";
+    let mut config = panda_planner::config::ServeConfig::for_tests();
+    config.access = config
+        .access
+        .with_tokens_text(&format!("{TOKEN} plan"))
+        .unwrap();
+    let service = Service::with_config(config);
+    let token_file = scratch("token");
+    std::fs::write(&token_file, format!("{TOKEN}\n")).unwrap();
+    let run = |token_file: Option<&PathBuf>, token_var: Option<&str>| {
+        let mut command = Command::new(panda_stream());
+        command
+            .args(["--server", &service.url(), "--backend", "sim", "--map", "map3", "--json"])
+            .arg("--start=-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707")
+            .arg("--goal=1.2,0.4,-0.7,-1.5,0.2,1.8,0.707")
+            .env_remove("PANDA_STREAM_TOKEN")
+            .env_remove("PANDA_STREAM_TOKEN_FILE");
+        if let Some(file) = token_file {
+            command.arg("--token-file").arg(file);
+        }
+        if let Some(token) = token_var {
+            command.env("PANDA_STREAM_TOKEN", token);
+        }
+        command.output().unwrap()
+    };
+    let refused = run(None, None);
+    assert_refused(
+        refused.status.code(),
+        &report(&refused.stdout),
+        "the planning service refused the request (401): authorization: this service needs",
+    );
+    let wrong = run(None, Some("not-the-token-0123456789"));
+    assert_refused(wrong.status.code(), &report(&wrong.stdout), "(401)");
+    for (file, var) in [(Some(&token_file), None), (None, Some(TOKEN))] {
+        let output = run(file, var);
+        let r = report(&output.stdout);
+        assert_eq!(output.status.code(), Some(0), "{r}");
+        assert_eq!(r["outcome"], "reached", "{r}");
+        assert!(!String::from_utf8_lossy(&output.stderr).contains(TOKEN));
+    }
+    std::fs::remove_file(&token_file).unwrap();
+}
+
 /// Streams a slow plan, sends `signal` once the motion is under way, and checks that the arm
 /// came to rest on its path within the limits, short of the goal.
 fn stop_mid_motion(signal: &str) {

@@ -2,7 +2,9 @@
 //!
 //! Names (prefix `panda_planner_`): `http_requests_total{route,method,status}`,
 //! `plan_duration_seconds` (histogram of planner time, by status), `plans_total{status}`,
-//! `plan_queue_depth`, `plan_workers_busy`, `plan_workers`, `rejected_requests_total{reason}`.
+//! `plan_queue_depth`, `plan_workers_busy`, `plan_workers`, `rejected_requests_total{reason}`,
+//! `access_refusals_total{reason}` (401, 403 and 429 answers: `missing_token`,
+//! `invalid_token`, `insufficient_scope`, `rate_limited_token`, `rate_limited_address`).
 
 use crate::api::PlanStatus;
 use prometheus_client::encoding::EncodeLabelSet;
@@ -42,6 +44,7 @@ pub struct Metrics {
     pub plan_duration: Family<StatusLabel, Histogram, fn() -> Histogram>,
     pub plans: Family<StatusLabel, Counter>,
     pub rejected: Family<ReasonLabel, Counter>,
+    pub access_refusals: Family<ReasonLabel, Counter>,
     pub queue_depth: Gauge,
     pub workers_busy: Gauge,
     pub workers: Gauge,
@@ -57,6 +60,7 @@ impl Metrics {
             );
         let plans = Family::<StatusLabel, Counter>::default();
         let rejected = Family::<ReasonLabel, Counter>::default();
+        let access_refusals = Family::<ReasonLabel, Counter>::default();
         let queue_depth = Gauge::default();
         let workers_busy = Gauge::default();
         let workers = Gauge::default();
@@ -75,6 +79,11 @@ impl Metrics {
             "rejected_requests",
             "Plan requests refused before planning, by reason",
             rejected.clone(),
+        );
+        registry.register(
+            "access_refusals",
+            "Requests refused for their token or their client's rate limit, by reason",
+            access_refusals.clone(),
         );
         registry.register(
             "plan_queue_depth",
@@ -97,6 +106,7 @@ impl Metrics {
             plan_duration,
             plans,
             rejected,
+            access_refusals,
             queue_depth,
             workers_busy,
             workers,
@@ -114,6 +124,14 @@ impl Metrics {
 
     pub fn record_rejection(&self, reason: &str) {
         self.rejected
+            .get_or_create(&ReasonLabel {
+                reason: reason.to_string(),
+            })
+            .inc();
+    }
+
+    pub fn record_access_refusal(&self, reason: &str) {
+        self.access_refusals
             .get_or_create(&ReasonLabel {
                 reason: reason.to_string(),
             })

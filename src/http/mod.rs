@@ -3,6 +3,7 @@
 //! [`router`] builds the whole application from an [`AppState`]; [`serve`] runs it on a
 //! listener until a shutdown future resolves, then finishes the plans in flight.
 
+pub mod access;
 pub mod error;
 pub mod metrics;
 pub mod pool;
@@ -16,6 +17,7 @@ pub use state::AppState;
 use crate::config::ServeConfig;
 use axum::serve::ListenerExt;
 use std::future::Future;
+use std::net::SocketAddr;
 use tokio::net::TcpListener;
 use tokio::signal::unix::{Signal, SignalKind, signal};
 
@@ -36,7 +38,10 @@ pub async fn serve(
             tracing::warn!(%error, "could not turn Nagle's algorithm off on a connection");
         }
     });
-    axum::serve(listener, app)
+    axum::serve(
+        listener,
+        app.into_make_service_with_connect_info::<SocketAddr>(),
+    )
         .with_graceful_shutdown(async move {
             shutdown.await;
             flag.begin_shutdown();
@@ -88,7 +93,8 @@ impl ShutdownSignals {
 }
 
 /// Runs the service from a configuration until SIGTERM or Ctrl-C.
-pub fn serve_blocking(config: ServeConfig) -> Result<(), String> {
+pub fn serve_blocking(mut config: ServeConfig) -> Result<(), String> {
+    config.access = config.access.with_env_tokens()?;
     crate::telemetry::init(config.log_format, &config.log)?;
     let async_threads = config.async_thread_count();
     let runtime = tokio::runtime::Builder::new_multi_thread()
@@ -109,6 +115,7 @@ pub fn serve_blocking(config: ServeConfig) -> Result<(), String> {
             async_threads,
             "listening on {addr}"
         );
+        access::warn_if_open(addr, &state.access);
         serve(listener, state, signals.received())
             .await
             .map_err(|e| e.to_string())

@@ -3,9 +3,10 @@
 //!
 //! Layers, outermost first: request id (accepted from or set in `x-request-id`, echoed
 //! back), a tracing span per request carrying that id, CORS, per-route request metrics,
-//! and the body-size limit. Error answers are logged at debug level only: a 503 storm under
+//! tokens and rate limits ([`access`]), and the body-size limit. Error answers are logged at debug level only: a 503 storm under
 //! overload is counted by the metrics, not written line by line.
 
+use super::access;
 use super::routes::{course_pairs, dashboard, health, maps, metrics, openapi, plan, robot};
 use super::state::AppState;
 use crate::api::{ApiError, ErrorKind};
@@ -44,6 +45,7 @@ pub fn router(state: AppState) -> Router {
         .fallback(not_found)
         .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(state.max_body_bytes))
+        .layer(middleware::from_fn_with_state(state.clone(), access::guard))
         .layer(middleware::from_fn_with_state(
             state.clone(),
             record_request,
@@ -87,8 +89,16 @@ fn cors_layer(origins: &[CorsOrigin]) -> Option<CorsLayer> {
         CorsLayer::new()
             .allow_origin(allow)
             .allow_methods([Method::GET, Method::POST])
-            .allow_headers([axum::http::header::CONTENT_TYPE, REQUEST_ID])
-            .expose_headers([REQUEST_ID, axum::http::header::RETRY_AFTER])
+            .allow_headers([
+                axum::http::header::CONTENT_TYPE,
+                axum::http::header::AUTHORIZATION,
+                REQUEST_ID,
+            ])
+            .expose_headers([
+                REQUEST_ID,
+                axum::http::header::RETRY_AFTER,
+                axum::http::header::WWW_AUTHENTICATE,
+            ])
             .max_age(std::time::Duration::from_secs(600)),
     )
 }

@@ -1,6 +1,7 @@
-//! What every handler shares: limits, the dashboard's files, the planning pool, metrics and
-//! the shutdown flag.
+//! What every handler shares: limits, the dashboard's files, the planning pool, metrics,
+//! the access policy and the shutdown flag.
 
+use super::access::AccessControl;
 use super::metrics::Metrics;
 use super::pool::PlanPool;
 use crate::api::RequestLimits;
@@ -19,6 +20,8 @@ pub struct Shared {
     pub assets_dir: PathBuf,
     pub pool: PlanPool,
     pub metrics: Metrics,
+    /// Tokens and rate limits.
+    pub access: AccessControl,
     shutting_down: AtomicBool,
 }
 
@@ -39,6 +42,7 @@ impl AppState {
             assets_dir: config.assets_dir.clone(),
             pool,
             metrics,
+            access: AccessControl::new(&config.access),
             shutting_down: AtomicBool::new(false),
         }))
     }

@@ -15,6 +15,10 @@ pub struct Service {
 
 impl Service {
     pub fn start() -> Self {
+        Self::with_config(ServeConfig::for_tests())
+    }
+
+    pub fn with_config(config: ServeConfig) -> Self {
         let (addr_tx, addr_rx) = std::sync::mpsc::channel();
         let (stop_tx, stop_rx) = tokio::sync::oneshot::channel::<()>();
         let thread = std::thread::spawn(move || {
@@ -24,7 +28,6 @@ impl Service {
                 .build()
                 .unwrap();
             runtime.block_on(async move {
-                let config = ServeConfig::for_tests();
                 let listener = tokio::net::TcpListener::bind(config.addr).await.unwrap();
                 addr_tx.send(listener.local_addr().unwrap()).unwrap();
                 let shutdown = async {

@@ -1,6 +1,7 @@
 //! The HTTP service over a real TCP listener on an ephemeral loopback port, driven by a
 //! real HTTP client (reqwest), plus the real binary for signal handling.
 
+mod access;
 mod concurrency;
 mod dashboard;
 mod endpoints;

@@ -1,5 +1,23 @@
 // The service's HTTP API as the page uses it: one function per endpoint, and refusals
 // turned into ProblemError carrying the RFC 9457 document, so the form can show its detail.
+// A service with tokens gets the one the user gave (kept in this tab's sessionStorage, so it
+// is gone when the tab closes) as `Authorization: Bearer`.
+
+const TOKEN_KEY = 'panda-planner-token';
+
+/** The access token the user gave in this tab, or ''. */
+export const storedToken = () => sessionStorage.getItem(TOKEN_KEY) || '';
+
+/** Keeps `token` for this tab's requests; an empty one forgets it. */
+export function storeToken(token) {
+  if (token) sessionStorage.setItem(TOKEN_KEY, token);
+  else sessionStorage.removeItem(TOKEN_KEY);
+}
+
+function withToken(headers) {
+  const token = storedToken();
+  return token ? { ...headers, authorization: `Bearer ${token}` } : headers;
+}
 
 /** A refused request: the HTTP status and the problem document the service answered. */
 export class ProblemError extends Error {
@@ -18,7 +36,7 @@ async function answer(response) {
 }
 
 async function getJson(path) {
-  return answer(await fetch(path, { headers: { accept: 'application/json' } }));
+  return answer(await fetch(path, { headers: withToken({ accept: 'application/json' }) }));
 }
 
 export const getMaps = () => getJson('/v1/maps');
@@ -30,7 +48,7 @@ export const getCoursePairs = () => getJson('/v1/course-pairs');
 export async function postPlan(request) {
   return answer(await fetch('/v1/plan', {
     method: 'POST',
-    headers: { 'content-type': 'application/json', accept: 'application/json' },
+    headers: withToken({ 'content-type': 'application/json', accept: 'application/json' }),
     body: JSON.stringify(request),
   }));
 }

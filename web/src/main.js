@@ -2,7 +2,7 @@
 // the arm, wires the form to the scene, posts plans and shows their results: the status,
 // the diagnostics, the plots, the end-effector traces and the arm moving in real time.
 
-import { getCoursePairs, getMaps, getRobot, postPlan, ProblemError } from './api.js';
+import { getCoursePairs, getMaps, getRobot, postPlan, ProblemError, storedToken, storeToken } from './api.js';
 import { showDiagnostics, showStatus } from './diagnostics.js';
 import { FormError, PlanForm } from './form.js';
 import { jointLimits, profileNames } from './limits.js';
@@ -200,7 +200,20 @@ function showPose(panda, q) {
     + `(${x.toFixed(3)}, ${y.toFixed(3)}, ${z.toFixed(3)}) m`;
 }
 
+/** The access-token form: a new token is kept for this tab and the page reloads with it. */
+function watchTokenForm() {
+  $('token').value = storedToken();
+  $('token-form').addEventListener('submit', (event) => {
+    event.preventDefault();
+    storeToken($('token').value.trim());
+    window.location.reload();
+  });
+}
+
+watchTokenForm();
 start().catch((error) => {
-  $('load-state').textContent = `could not start: ${error.message}`;
+  const needsToken = error instanceof ProblemError && (error.status === 401 || error.status === 403);
+  $('load-state').textContent = `could not start: ${error.message}`
+    + (needsToken ? ' (give an access token with the read and plan scopes above)' : '');
   throw error;
 });

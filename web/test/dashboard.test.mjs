@@ -22,11 +22,11 @@ const SCREENSHOT = process.env.DASHBOARD_SCREENSHOT || 'target/dashboard/page.pn
 const PAGE_BUDGET_BYTES = 3_000_000;
 const MAP3_DEMO = { start: [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707], goal: [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707] };
 
-/** Starts `panda-planner serve` on 127.0.0.1:0; resolves with its URL once it listens. */
-function startService() {
+/** Starts `panda-planner serve` on 127.0.0.1:0 with `env` added; resolves with its URL once it listens. */
+function startService(env = {}) {
   assert.ok(BINARY, 'PANDA_PLANNER_BIN names the service binary');
   const child = spawn(BINARY, ['serve'], {
-    env: { ...process.env, PANDA_PLANNER_ADDR: '127.0.0.1:0', PANDA_PLANNER_LOG: 'info', PANDA_PLANNER_LOG_FORMAT: 'text' },
+    env: { ...process.env, PANDA_PLANNER_ADDR: '127.0.0.1:0', PANDA_PLANNER_LOG: 'info', PANDA_PLANNER_LOG_FORMAT: 'text', ...env },
     stdio: ['ignore', 'ignore', 'pipe'],
   });
   let log = '';
@@ -66,14 +66,52 @@ async function recordNetwork(page) {
   return responses;
 }
 
+const launchChromium = () => chromium.launch({
+  executablePath: CHROMIUM,
+  headless: true,
+  args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-gpu-sandbox',
+    '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'],
+});
+
+test('a service with tokens: the page says so, and plans with the token the user gives', { timeout: 60_000 }, async () => {
+  const TOKEN = 'dashboard-token-0123456789';
+  const { url, child } = await startService({ PANDA_PLANNER_TOKENS: `${TOKEN} plan,read` });
+  const browser = await launchChromium();
+  try {
+    const page = await browser.newPage();
+    const sent = [];
+    page.on('request', (request) => {
+      if (new URL(request.url()).pathname.startsWith('/v1/')) sent.push(request.headers().authorization || '');
+    });
+    await page.goto(`${url}/`);
+    await page.waitForFunction(() => document.getElementById('load-state').textContent.startsWith('could not start'), null, { timeout: 30_000 });
+    assert.match(await page.textContent('#load-state'), /authorization: this service needs .*give an access token/);
+    assert.ok(sent.length > 0 && sent.every((h) => h === ''), 'no token is sent before the user gives one');
+
+    await page.fill('#token', TOKEN);
+    await Promise.all([page.waitForEvent('load'), page.click('#token-form button')]);
+    await page.waitForFunction(() => document.getElementById('load-state').textContent.startsWith('ready'), null, { timeout: 30_000 });
+    assert.equal(await page.evaluate(() => sessionStorage.getItem('panda-planner-token')), TOKEN);
+    assert.equal(await page.inputValue('#token'), TOKEN, 'the form shows the token in use (masked)');
+    assert.equal(await page.getAttribute('#token', 'type'), 'password');
+    const answered = page.waitForResponse((r) => r.url().endsWith('/v1/plan'));
+    await page.click('#plan-button');
+    assert.equal((await answered).status(), 200);
+    assert.equal(sent.at(-1), `Bearer ${TOKEN}`, 'the plan request carries the token');
+
+    // Another tab (a new session) starts without it.
+    const other = await browser.newPage();
+    await other.goto(`${url}/`);
+    await other.waitForFunction(() => document.getElementById('load-state').textContent.startsWith('could not start'), null, { timeout: 30_000 });
+  } finally {
+    await browser.close();
+    await stopService(child);
+  }
+});
+
 test('the dashboard plans the map3 course pair and shows it, then shows a refusal inline', { timeout: 110_000 }, async () => {
   const { url, child } = await startService();
-  const browser = await chromium.launch({
-    executablePath: CHROMIUM,
-    headless: true,
-    args: ['--no-sandbox', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-gpu-sandbox',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic'],
-  });
+  const browser = await launchChromium();
   try {
     const page = await browser.newPage({ viewport: { width: 1440, height: 1000 } });
     const consoleErrors = [];

@@ -20,6 +20,13 @@ pub enum ErrorKind {
     MethodNotAllowed,
     /// The body is larger than the configured limit.
     PayloadTooLarge,
+    /// The service requires a bearer token and the request has none it accepts (missing,
+    /// malformed or unknown: the answer does not say which of the last two).
+    Unauthorized,
+    /// The bearer token is accepted but lacks the scope the route needs.
+    Forbidden,
+    /// The client has used up its rate limit.
+    RateLimited,
     /// The body is not `application/json`.
     UnsupportedMediaType,
     /// Every worker is busy and the admission queue is full.
@@ -38,6 +45,9 @@ impl ErrorKind {
             ErrorKind::NotFound => 404,
             ErrorKind::MethodNotAllowed => 405,
             ErrorKind::PayloadTooLarge => 413,
+            ErrorKind::Unauthorized => 401,
+            ErrorKind::Forbidden => 403,
+            ErrorKind::RateLimited => 429,
             ErrorKind::UnsupportedMediaType => 415,
             ErrorKind::Overloaded | ErrorKind::ShuttingDown => 503,
             ErrorKind::Internal => 500,
@@ -52,6 +62,9 @@ impl ErrorKind {
             ErrorKind::NotFound => "/problems/not-found",
             ErrorKind::MethodNotAllowed => "/problems/method-not-allowed",
             ErrorKind::PayloadTooLarge => "/problems/payload-too-large",
+            ErrorKind::Unauthorized => "/problems/unauthorized",
+            ErrorKind::Forbidden => "/problems/forbidden",
+            ErrorKind::RateLimited => "/problems/rate-limited",
             ErrorKind::UnsupportedMediaType => "/problems/unsupported-media-type",
             ErrorKind::Overloaded => "/problems/overloaded",
             ErrorKind::ShuttingDown => "/problems/shutting-down",
@@ -66,6 +79,9 @@ impl ErrorKind {
             ErrorKind::NotFound => "Not found",
             ErrorKind::MethodNotAllowed => "Method not allowed",
             ErrorKind::PayloadTooLarge => "Request body too large",
+            ErrorKind::Unauthorized => "Authentication required",
+            ErrorKind::Forbidden => "Insufficient scope",
+            ErrorKind::RateLimited => "Too many requests",
             ErrorKind::UnsupportedMediaType => "Unsupported media type",
             ErrorKind::Overloaded => "Service overloaded",
             ErrorKind::ShuttingDown => "Service shutting down",

@@ -2,6 +2,7 @@
 //! (what the service or `panda-planner plan` printed).
 
 use super::plan::ReceivedPlan;
+use super::token::BearerToken;
 use panda_planner_api::PlanRequest;
 use panda_planner_api::map::MapSpec;
 use panda_planner_core::robot::JointVector;
@@ -62,8 +63,13 @@ impl PlanQuery {
     }
 }
 
-/// Asks the service at `server` (e.g. `http://127.0.0.1:8080`) for a plan.
-pub async fn fetch_plan(server: &str, query: &PlanQuery) -> Result<ReceivedPlan, FetchError> {
+/// Asks the service at `server` (e.g. `http://127.0.0.1:8080`) for a plan, sending `token`
+/// as `Authorization: Bearer` when given.
+pub async fn fetch_plan(
+    server: &str,
+    query: &PlanQuery,
+    token: Option<&BearerToken>,
+) -> Result<ReceivedPlan, FetchError> {
     let url = format!("{}/v1/plan", server.trim_end_matches('/'));
     let unreachable = |e: reqwest::Error| FetchError::Unreachable {
         url: url.clone(),
@@ -73,9 +79,11 @@ pub async fn fetch_plan(server: &str, query: &PlanQuery) -> Result<ReceivedPlan,
         .timeout(REQUEST_TIMEOUT)
         .build()
         .map_err(unreachable)?;
-    let response = client
-        .post(&url)
-        .json(&query.request())
+    let mut request = client.post(&url).json(&query.request());
+    if let Some(token) = token {
+        request = request.header(reqwest::header::AUTHORIZATION, token.authorization());
+    }
+    let response = request
         .send()
         .await
         .map_err(unreachable)?;

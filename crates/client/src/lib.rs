@@ -1,7 +1,7 @@
 //! The robot-side client behind `panda-stream`: get a plan ([`fetch`]), check it into 1 ms
 //! setpoints ([`plan`]), and stream one position command per cycle ([`playback`], [`stream`])
 //! to a [`backend`]: the simulated Panda, or the real one through `franka-rs` (feature
-//! `franka`). [`sink`] writes the command stream of a dry run; [`report`] is what the run
+//! `franka`). [`token`] is the bearer token sent to a service that asks for one. [`sink`] writes the command stream of a dry run; [`report`] is what the run
 //! tells the operator.
 //!
 //! It shares only [`panda_planner_api`] (the response's shape) and [`panda_planner_core::trajectory`] (the
@@ -14,3 +14,4 @@ pub mod playback;
 pub mod report;
 pub mod sink;
 pub mod stream;
+pub mod token;

@@ -43,6 +43,7 @@ pub fn document() -> utoipa::openapi::OpenApi {
         ))
         .build();
     doc.servers = Some(vec![Server::new("http://127.0.0.1:8080")]);
+    crate::http::access::openapi::describe(&mut doc);
     doc
 }
 

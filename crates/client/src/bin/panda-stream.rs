@@ -10,6 +10,7 @@ use clap::{Parser, ValueEnum};
 use panda_planner_api::args::{joints, map_spec};
 use panda_planner_client::backend::{Backend, SimulatedPanda};
 use panda_planner_client::fetch::{PlanQuery, fetch_plan, read_plan_file};
+use panda_planner_client::token::BearerToken;
 use panda_planner_client::plan::StreamPlan;
 use panda_planner_client::report::{Outcome, StreamReport};
 use panda_planner_client::sink::{CommandLog, LogFormat};
@@ -63,6 +64,10 @@ struct Args {
     /// The planning service, e.g. http://127.0.0.1:8080 (not needed with --plan).
     #[arg(long, env = "PANDA_STREAM_SERVER", required_unless_present = "plan")]
     server: Option<String>,
+    /// A file holding the bearer token to send to the service (else PANDA_STREAM_TOKEN, if
+    /// set, holds the token itself).
+    #[arg(long, env = "PANDA_STREAM_TOKEN_FILE", value_name = "FILE")]
+    token_file: Option<String>,
     /// Where the commands go.
     #[arg(long, value_enum)]
     backend: BackendChoice,
@@ -152,8 +157,12 @@ fn get_plan(args: &Args, runtime: &tokio::runtime::Runtime) -> Result<StreamPlan
                 max_acceleration_scaling_factor: args.max_acceleration_scaling_factor,
                 robot: Some(robot_profile(args).name.to_string()),
             };
+            let token = match &args.token_file {
+                Some(file) => Some(BearerToken::read_file(file)?),
+                None => BearerToken::from_env()?,
+            };
             runtime
-                .block_on(fetch_plan(server, &query))
+                .block_on(fetch_plan(server, &query, token.as_ref()))
                 .map_err(|e| e.to_string())?
         }
         _ => return Err("give --plan FILE, or --map, --start and --goal".into()),
