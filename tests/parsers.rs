@@ -41,9 +41,14 @@ fn map_word() -> impl Strategy<Value = String> {
 /// Lines like a map file's, broken in every way: words joined by spaces, tabs or nothing.
 fn map_text() -> impl Strategy<Value = String> {
     let line = prop::collection::vec(map_word(), 0..9).prop_flat_map(|words| {
-        prop_oneof![Just(" "), Just("\t"), Just("  ")]
-            .prop_map(move |gap| words.join(gap))
+        prop_oneof![Just(" "), Just("\t"), Just("  ")].prop_map(move |gap| words.join(gap))
     });
+    // Blocks of six numbers in any order: some boxes, some with a min above its max.
+    let block = prop::collection::vec(-2.0..2.0f64, 6).prop_map(|v| {
+        let words: Vec<String> = v.iter().map(f64::to_string).collect();
+        format!("block {}", words.join(" "))
+    });
+    let line = prop_oneof![3 => line, 1 => block];
     prop::collection::vec(line, 0..12).prop_map(|lines| lines.join("\n"))
 }
 
@@ -101,11 +106,20 @@ fn json_value() -> impl Strategy<Value = Value> {
         any::<bool>().prop_map(Value::from),
         any::<i64>().prop_map(Value::from),
         any::<u64>().prop_map(Value::from),
-        any::<f64>().prop_map(|x| serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)),
+        any::<f64>()
+            .prop_map(|x| serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number)),
         (-3.0..3.0f64).prop_map(Value::from),
         "\\PC{0,12}".prop_map(Value::from),
-        prop_oneof![Just("box"), Just("cylinder"), Just("sphere"), Just("BOX"), Just("map1"), Just("fr3"), Just("apf")]
-            .prop_map(Value::from),
+        prop_oneof![
+            Just("box"),
+            Just("cylinder"),
+            Just("sphere"),
+            Just("BOX"),
+            Just("map1"),
+            Just("fr3"),
+            Just("apf")
+        ]
+        .prop_map(Value::from),
     ];
     leaf.prop_recursive(4, 48, 8, |inner| {
         prop_oneof![
@@ -120,9 +134,11 @@ fn json_value() -> impl Strategy<Value = Value> {
 fn valid_requests() -> Vec<Value> {
     let start = [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707];
     let goal = [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707];
-    let pose = |x: f64, y: f64, z: f64| json!({
-        "position": {"x": x, "y": y, "z": z}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
-    });
+    let pose = |x: f64, y: f64, z: f64| {
+        json!({
+            "position": {"x": x, "y": y, "z": z}, "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
+        })
+    };
     [
         json!("map3"),
         json!({"boxes": [[0.2, -0.1, 0.05, 0.6, 0.1, 0.45]]}),
@@ -158,8 +174,13 @@ fn valid_requests() -> Vec<Value> {
 fn pointers(value: &Value, at: String, out: &mut Vec<String>) {
     out.push(at.clone());
     match value {
-        Value::Object(map) => map.iter().for_each(|(k, v)| pointers(v, format!("{at}/{k}"), out)),
-        Value::Array(items) => items.iter().enumerate().for_each(|(i, v)| pointers(v, format!("{at}/{i}"), out)),
+        Value::Object(map) => map
+            .iter()
+            .for_each(|(k, v)| pointers(v, format!("{at}/{k}"), out)),
+        Value::Array(items) => items
+            .iter()
+            .enumerate()
+            .for_each(|(i, v)| pointers(v, format!("{at}/{i}"), out)),
         _ => {}
     }
 }
@@ -257,7 +278,8 @@ proptest! {
 #[test]
 fn every_valid_request_converts() {
     for document in valid_requests() {
-        convert(&serde_json::to_vec(&document).unwrap()).unwrap_or_else(|e| panic!("{document}: {e}"));
+        convert(&serde_json::to_vec(&document).unwrap())
+            .unwrap_or_else(|e| panic!("{document}: {e}"));
     }
 }
 
@@ -277,7 +299,10 @@ static RUNTIME: LazyLock<tokio::runtime::Runtime> = LazyLock::new(|| {
 /// The application, with tokens and CORS on so that every header reader is in the path.
 static APP: LazyLock<axum::Router> = LazyLock::new(|| {
     let mut config = ServeConfig::for_tests();
-    config.access = config.access.with_tokens_text(&format!("{TOKEN} plan,read")).unwrap();
+    config.access = config
+        .access
+        .with_tokens_text(&format!("{TOKEN} plan,read"))
+        .unwrap();
     config.cors_origins = "https://lab.example".parse().unwrap();
     let _runtime = RUNTIME.enter();
     router(AppState::new(&config))
@@ -301,7 +326,13 @@ fn header_value() -> impl Strategy<Value = HeaderValue> {
 
 /// Sends a request with `name: value` (and an accepted token unless `name` is the
 /// authorization header): its status, headers and body.
-fn send(method: &str, path: &str, name: HeaderName, value: HeaderValue, body: Vec<u8>) -> (u16, axum::http::HeaderMap, Value) {
+fn send(
+    method: &str,
+    path: &str,
+    name: HeaderName,
+    value: HeaderValue,
+    body: Vec<u8>,
+) -> (u16, axum::http::HeaderMap, Value) {
     let mut request = Request::builder().method(method).uri(path);
     if name != header::AUTHORIZATION {
         request = request.header(header::AUTHORIZATION, format!("Bearer {TOKEN}"));
@@ -311,13 +342,18 @@ fn send(method: &str, path: &str, name: HeaderName, value: HeaderValue, body: Ve
     }
     let request = request.header(name, value).body(Body::from(body)).unwrap();
     RUNTIME.block_on(async {
-        let response = tokio::time::timeout(std::time::Duration::from_secs(10), APP.clone().oneshot(request))
-            .await
-            .expect("answered within 10 s")
-            .unwrap();
+        let response = tokio::time::timeout(
+            std::time::Duration::from_secs(10),
+            APP.clone().oneshot(request),
+        )
+        .await
+        .expect("answered within 10 s")
+        .unwrap();
         let status = response.status().as_u16();
         let headers = response.headers().clone();
-        let bytes = axum::body::to_bytes(response.into_body(), 1 << 22).await.unwrap();
+        let bytes = axum::body::to_bytes(response.into_body(), 1 << 22)
+            .await
+            .unwrap();
         let body = serde_json::from_slice(&bytes).unwrap_or(Value::Null);
         (status, headers, body)
     })
@@ -326,7 +362,10 @@ fn send(method: &str, path: &str, name: HeaderName, value: HeaderValue, body: Ve
 /// A plan request that is refused after its headers have been read (the goal has 6
 /// values), so no case plans.
 fn refused_plan() -> Vec<u8> {
-    serde_json::to_vec(&json!({"map": "map1", "start": [0, 0, 0, -1.5, 0, 1.5, 0], "goal": [0, 0, 0, 0, 0, 0]})).unwrap()
+    serde_json::to_vec(
+        &json!({"map": "map1", "start": [0, 0, 0, -1.5, 0, 1.5, 0], "goal": [0, 0, 0, 0, 0, 0]}),
+    )
+    .unwrap()
 }
 
 proptest! {
@@ -381,9 +420,10 @@ proptest! {
 fn the_map_strategy_reaches_every_error_kind() {
     // The generator is worth its cases only if it reaches each branch of the parser.
     let mut runner = proptest::test_runner::TestRunner::deterministic();
-    let mut kinds = std::collections::BTreeSet::new();
+    let mut kinds = std::collections::HashSet::new();
     for _ in 0..2000 {
-        let text = map_text().new_tree(&mut runner).unwrap().current();
+        let text =
+            proptest::strategy::ValueTree::current(&map_text().new_tree(&mut runner).unwrap());
         if let Err(error) = parse_map_file(&text) {
             kinds.insert(std::mem::discriminant(&error));
         }

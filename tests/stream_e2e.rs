@@ -424,7 +424,15 @@ fn panda_stream_sends_its_token_to_a_service_that_asks_for_one() {
     let run = |token_file: Option<&PathBuf>, token_var: Option<&str>| {
         let mut command = Command::new(panda_stream());
         command
-            .args(["--server", &service.url(), "--backend", "sim", "--map", "map3", "--json"])
+            .args([
+                "--server",
+                &service.url(),
+                "--backend",
+                "sim",
+                "--map",
+                "map3",
+                "--json",
+            ])
             .arg("--start=-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707")
             .arg("--goal=1.2,0.4,-0.7,-1.5,0.2,1.8,0.707")
             .env_remove("PANDA_STREAM_TOKEN")

@@ -42,12 +42,12 @@ pub async fn serve(
         listener,
         app.into_make_service_with_connect_info::<SocketAddr>(),
     )
-        .with_graceful_shutdown(async move {
-            shutdown.await;
-            flag.begin_shutdown();
-            tracing::info!("shutting down: finishing plans in flight");
-        })
-        .await?;
+    .with_graceful_shutdown(async move {
+        shutdown.await;
+        flag.begin_shutdown();
+        tracing::info!("shutting down: finishing plans in flight");
+    })
+    .await?;
     let pool_state = state.clone();
     tokio::task::spawn_blocking(move || pool_state.pool.shutdown())
         .await

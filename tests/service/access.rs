@@ -21,7 +21,11 @@ fn config_with_tokens() -> ServeConfig {
     config
 }
 
-async fn get_with(server: &TestServer, path: &str, authorization: Option<&str>) -> reqwest::Response {
+async fn get_with(
+    server: &TestServer,
+    path: &str,
+    authorization: Option<&str>,
+) -> reqwest::Response {
     let mut request = server.client.get(server.url(path));
     if let Some(value) = authorization {
         request = request.header("authorization", value);
@@ -56,7 +60,13 @@ async fn without_an_accepted_token_the_api_answers_401_alike_for_unknown_and_mal
     let (status, body) = problem(missing).await;
     assert_eq!(status, 401);
     assert_eq!(body["type"], "/problems/unauthorized");
-    assert!(body["detail"].as_str().unwrap().starts_with("authorization: "), "{body}");
+    assert!(
+        body["detail"]
+            .as_str()
+            .unwrap()
+            .starts_with("authorization: "),
+        "{body}"
+    );
 
     let mut refusals = Vec::new();
     for sent in [
@@ -82,7 +92,10 @@ async fn without_an_accepted_token_the_api_answers_401_alike_for_unknown_and_mal
         "unknown and malformed tokens must be answered alike: {refusals:?}"
     );
     // An unknown path tells a caller without a token nothing either.
-    assert_eq!(get_with(&server, "/v1/nothing-here", None).await.status(), 401);
+    assert_eq!(
+        get_with(&server, "/v1/nothing-here", None).await.status(),
+        401
+    );
     server.stop().await;
 }
 
@@ -107,11 +120,18 @@ async fn a_token_is_served_within_its_scopes_and_refused_403_beyond_them() {
     let (status, body) = problem(refused).await;
     assert_eq!(status, 403);
     assert_eq!(body["type"], "/problems/forbidden");
-    assert!(body["detail"].as_str().unwrap().contains("`plan` scope"), "{body}");
+    assert!(
+        body["detail"].as_str().unwrap().contains("`plan` scope"),
+        "{body}"
+    );
 
-    let (status, body) = problem(get_with(&server, "/openapi.json", Some(&bearer(SCRAPER))).await).await;
+    let (status, body) =
+        problem(get_with(&server, "/openapi.json", Some(&bearer(SCRAPER))).await).await;
     assert_eq!(status, 403);
-    assert!(body["detail"].as_str().unwrap().contains("`read` scope"), "{body}");
+    assert!(
+        body["detail"].as_str().unwrap().contains("`read` scope"),
+        "{body}"
+    );
     server.stop().await;
 }
 
@@ -124,13 +144,19 @@ async fn probes_and_the_dashboard_stay_open_and_refusals_are_counted() {
     get_with(&server, "/v1/maps", None).await;
     get_with(&server, "/v1/maps", Some("Bearer nobody-0123456789abc")).await;
     plan_with(&server, &format!("Bearer {VIEWER}")).await;
-    let metrics = get_with(&server, "/metrics", None).await.text().await.unwrap();
+    let metrics = get_with(&server, "/metrics", None)
+        .await
+        .text()
+        .await
+        .unwrap();
     for reason in ["missing_token", "invalid_token", "insufficient_scope"] {
         let line = format!("panda_planner_access_refusals_total{{reason=\"{reason}\"}} 1");
         assert!(metrics.contains(&line), "{line} missing from\n{metrics}");
     }
     assert!(
-        metrics.contains("panda_planner_http_requests_total{route=\"/v1/plan\",method=\"POST\",status=\"403\"} 1"),
+        metrics.contains(
+            "panda_planner_http_requests_total{route=\"/v1/plan\",method=\"POST\",status=\"403\"} 1"
+        ),
         "{metrics}"
     );
     server.stop().await;
@@ -186,19 +212,37 @@ async fn past_its_rate_a_client_address_gets_429_with_retry_after_and_others_do_
 
     assert_eq!(first.get(&maps).send().await.unwrap().status(), 200);
     let limited = first.get(&maps).send().await.unwrap();
-    let retry_after: u64 = limited.headers()["retry-after"].to_str().unwrap().parse().unwrap();
+    let retry_after: u64 = limited.headers()["retry-after"]
+        .to_str()
+        .unwrap()
+        .parse()
+        .unwrap();
     assert!((1..=5).contains(&retry_after), "Retry-After {retry_after}");
     let (status, body) = problem(limited).await;
     assert_eq!(status, 429);
     assert_eq!(body["type"], "/problems/rate-limited");
-    assert!(body["detail"].as_str().unwrap().starts_with("rate limit: "), "{body}");
+    assert!(
+        body["detail"].as_str().unwrap().starts_with("rate limit: "),
+        "{body}"
+    );
 
-    assert_eq!(second.get(&maps).send().await.unwrap().status(), 200, "another address has its own bucket");
+    assert_eq!(
+        second.get(&maps).send().await.unwrap().status(),
+        200,
+        "another address has its own bucket"
+    );
     for path in ["/healthz", "/readyz", "/"] {
         let response = first.get(server.url(path)).send().await.unwrap();
         assert_eq!(response.status(), 200, "{path} is never rate limited");
     }
-    let metrics = first.get(server.url("/metrics")).send().await.unwrap().text().await.unwrap();
+    let metrics = first
+        .get(server.url("/metrics"))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
     assert!(
         metrics.contains("panda_planner_access_refusals_total{reason=\"rate_limited_address\"} 1"),
         "{metrics}"
@@ -212,9 +256,18 @@ async fn with_tokens_each_token_has_its_own_bucket_and_bad_tokens_share_their_ad
     let viewer = format!("Bearer {VIEWER}");
     let planner = format!("Bearer {PLANNER}");
 
-    assert_eq!(get_with(&server, "/v1/maps", Some(&viewer)).await.status(), 200);
-    assert_eq!(get_with(&server, "/v1/maps", Some(&viewer)).await.status(), 429);
-    assert_eq!(get_with(&server, "/v1/maps", Some(&planner)).await.status(), 200);
+    assert_eq!(
+        get_with(&server, "/v1/maps", Some(&viewer)).await.status(),
+        200
+    );
+    assert_eq!(
+        get_with(&server, "/v1/maps", Some(&viewer)).await.status(),
+        429
+    );
+    assert_eq!(
+        get_with(&server, "/v1/maps", Some(&planner)).await.status(),
+        200
+    );
 
     // Guessing tokens from one address: the first guess is refused for the token, the
     // next ones for the rate.
@@ -227,13 +280,16 @@ async fn with_tokens_each_token_has_its_own_bucket_and_bad_tokens_share_their_ad
 
 /// The real binary with `args` and `envs`: the child, the address it logged, and every log
 /// line up to that one.
-fn serve_process(args: &[&str], envs: &[(&str, &str)]) -> (Child, String, Vec<String>, Lines<BufReader<ChildStderr>>) {
+fn serve_process(
+    args: &[&str],
+    envs: &[(&str, &str)],
+) -> (Child, String, Vec<String>, Lines<BufReader<ChildStderr>>) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_panda-planner"))
         .arg("serve")
         .args(args)
-        .envs(envs.iter().copied())
         .env_remove("PANDA_PLANNER_TOKENS")
         .env_remove("PANDA_PLANNER_TOKENS_FILE")
+        .envs(envs.iter().copied())
         .stderr(Stdio::piped())
         .stdout(Stdio::null())
         .spawn()
@@ -241,7 +297,10 @@ fn serve_process(args: &[&str], envs: &[(&str, &str)]) -> (Child, String, Vec<St
     let mut lines = BufReader::new(child.stderr.take().unwrap()).lines();
     let mut seen = Vec::new();
     let addr = loop {
-        let line = lines.next().expect("the server logs before exiting").unwrap();
+        let line = lines
+            .next()
+            .expect("the server logs before exiting")
+            .unwrap();
         seen.push(line.clone());
         if let Some(rest) = line.split("listening on ").nth(1) {
             break rest.split_whitespace().next().unwrap().to_string();
@@ -255,7 +314,14 @@ async fn tokens_never_reach_the_logs_even_at_trace_level() {
     let file = std::env::temp_dir().join(format!("panda-planner-tokens-{}", std::process::id()));
     std::fs::write(&file, format!("# lab tokens\n{VIEWER} read\n")).unwrap();
     let (mut child, addr, mut logs, lines) = serve_process(
-        &["--addr", "127.0.0.1:0", "--log", "trace", "--tokens-file", file.to_str().unwrap()],
+        &[
+            "--addr",
+            "127.0.0.1:0",
+            "--log",
+            "trace",
+            "--tokens-file",
+            file.to_str().unwrap(),
+        ],
         &[("PANDA_PLANNER_TOKENS", &format!("{PLANNER} plan,read"))],
     );
     let client = reqwest::Client::new();
@@ -284,49 +350,69 @@ async fn tokens_never_reach_the_logs_even_at_trace_level() {
         .await
         .unwrap();
     assert_eq!(refused.status(), 401);
-    Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap();
+    Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
     assert!(child.wait().unwrap().success());
     logs.extend(lines.map_while(Result::ok));
     std::fs::remove_file(&file).unwrap();
     let logs = logs.join("\n");
     assert!(logs.contains("API requests need a bearer token"), "{logs}");
-    assert!(logs.contains("/v1/robot"), "trace logs show the requests: {logs}");
+    assert!(
+        logs.contains("/v1/robot"),
+        "trace logs show the requests: {logs}"
+    );
     for secret in [PLANNER, VIEWER, wrong] {
         assert!(!logs.contains(secret), "{secret} is in the logs:\n{logs}");
     }
 }
 
+/// Everything the binary at `addr` logs from its start until SIGTERM ends it.
+fn logs_until_stopped(addr: &str) -> String {
+    let (mut child, _, mut logs, lines) = serve_process(&["--addr", addr, "--log", "info"], &[]);
+    Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    logs.extend(lines.map_while(Result::ok));
+    assert!(child.wait().unwrap().success());
+    logs.join("\n")
+}
+
 #[test]
 fn listening_beyond_loopback_without_tokens_warns_at_start() {
-    let (mut child, _, mut logs, mut lines) = serve_process(&["--addr", "0.0.0.0:0", "--log", "info"], &[]);
-    logs.extend(lines.next().map(Result::unwrap));
-    let _ = child.kill();
-    let _ = child.wait();
-    let logs = logs.join("\n");
+    let beyond = logs_until_stopped("0.0.0.0:0");
     assert!(
-        logs.contains("listening beyond loopback without bearer tokens"),
-        "{logs}"
+        beyond.contains("listening beyond loopback without bearer tokens"),
+        "{beyond}"
     );
-
-    let (mut child, _, mut logs, mut lines) = serve_process(&["--addr", "127.0.0.1:0", "--log", "info"], &[]);
-    logs.extend(lines.next().map(Result::unwrap));
-    let _ = child.kill();
-    let _ = child.wait();
-    assert!(!logs.join("\n").contains("beyond loopback"), "{logs:?}");
+    let loopback = logs_until_stopped("127.0.0.1:0");
+    assert!(!loopback.contains("beyond loopback"), "{loopback}");
 }
 
 #[test]
 fn a_bad_tokens_file_stops_the_start_naming_the_line_and_the_rule() {
-    let file = std::env::temp_dir().join(format!("panda-planner-bad-tokens-{}", std::process::id()));
+    let file =
+        std::env::temp_dir().join(format!("panda-planner-bad-tokens-{}", std::process::id()));
     std::fs::write(&file, format!("{VIEWER} read\n{PLANNER} plan,write\n")).unwrap();
     let output = Command::new(env!("CARGO_BIN_EXE_panda-planner"))
-        .args(["serve", "--addr", "127.0.0.1:0", "--tokens-file", file.to_str().unwrap()])
+        .args([
+            "serve",
+            "--addr",
+            "127.0.0.1:0",
+            "--tokens-file",
+            file.to_str().unwrap(),
+        ])
         .env_remove("PANDA_PLANNER_TOKENS")
         .output()
         .unwrap();
     std::fs::remove_file(&file).unwrap();
     assert!(!output.status.success());
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains("line 2: unknown scope \"write\""), "{stderr}");
+    assert!(
+        stderr.contains("line 2: unknown scope \"write\""),
+        "{stderr}"
+    );
     assert!(!stderr.contains(PLANNER), "{stderr}");
 }

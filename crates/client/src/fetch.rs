@@ -83,10 +83,7 @@ pub async fn fetch_plan(
     if let Some(token) = token {
         request = request.header(reqwest::header::AUTHORIZATION, token.authorization());
     }
-    let response = request
-        .send()
-        .await
-        .map_err(unreachable)?;
+    let response = request.send().await.map_err(unreachable)?;
     let status = response.status();
     let body = response.bytes().await.map_err(unreachable)?;
     if !status.is_success() {

@@ -53,7 +53,9 @@ impl BearerToken {
         match std::env::var(TOKEN_VAR) {
             Ok(text) => Self::new(&text, TOKEN_VAR).map(Some),
             Err(std::env::VarError::NotPresent) => Ok(None),
-            Err(std::env::VarError::NotUnicode(_)) => Err(format!("{TOKEN_VAR} is not valid UTF-8")),
+            Err(std::env::VarError::NotUnicode(_)) => {
+                Err(format!("{TOKEN_VAR} is not valid UTF-8"))
+            }
         }
     }
 
@@ -78,7 +80,10 @@ mod tests {
     fn a_token_that_is_not_one_b64token_is_refused_without_showing_it() {
         for text in ["", "two words", "secret!value", "a=b"] {
             let error = BearerToken::new(text, "--token-file \"t\"").unwrap_err();
-            assert!(error.starts_with("--token-file \"t\": a bearer token is one word"), "{error}");
+            assert!(
+                error.starts_with("--token-file \"t\": a bearer token is one word"),
+                "{error}"
+            );
             if !text.is_empty() {
                 assert!(!error.contains(text), "{error}");
             }

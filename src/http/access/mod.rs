@@ -145,7 +145,9 @@ fn presented(headers: &HeaderMap) -> Presented<'_> {
 enum Caller {
     Known(TokenId, Scopes),
     /// No accepted token; `sent` when an `Authorization` header was there.
-    Anonymous { sent: bool },
+    Anonymous {
+        sent: bool,
+    },
 }
 
 fn caller(table: &TokenTable, headers: &HeaderMap) -> Caller {
@@ -231,7 +233,12 @@ impl Refusal {
 
 impl AccessControl {
     /// The refusal of a request, if it is refused.
-    fn check(&self, class: RouteClass, headers: &HeaderMap, peer: Option<SocketAddr>) -> Option<Refusal> {
+    fn check(
+        &self,
+        class: RouteClass,
+        headers: &HeaderMap,
+        peer: Option<SocketAddr>,
+    ) -> Option<Refusal> {
         let need = match class {
             RouteClass::Dashboard => return None,
             RouteClass::Probe if !self.protect_probes => return None,
@@ -294,14 +301,35 @@ mod tests {
     fn routes_fall_in_their_classes() {
         let get = Method::GET;
         assert_eq!(route_class(&get, "/", "/"), RouteClass::Dashboard);
-        assert_eq!(route_class(&get, "/assets/app/main.js", "/assets/app/main.js"), RouteClass::Dashboard);
+        assert_eq!(
+            route_class(&get, "/assets/app/main.js", "/assets/app/main.js"),
+            RouteClass::Dashboard
+        );
         assert_eq!(route_class(&get, "/metrics", "/metrics"), RouteClass::Probe);
-        assert_eq!(route_class(&Method::POST, "/v1/plan", "/v1/plan"), RouteClass::Api(Scope::Plan));
-        assert_eq!(route_class(&Method::POST, "/", "/"), RouteClass::Api(Scope::Plan));
-        assert_eq!(route_class(&get, "/v1/maps/{name}", "/v1/maps/{name}"), RouteClass::Api(Scope::Read));
-        assert_eq!(route_class(&get, "/openapi.json", "/openapi.json"), RouteClass::Api(Scope::Read));
-        assert_eq!(route_class(&get, "/assets/nothing", "/assets/nothing"), RouteClass::Api(Scope::Read));
-        assert_eq!(route_class(&get, "/no/such/path", "/no/such/path"), RouteClass::Api(Scope::Read));
+        assert_eq!(
+            route_class(&Method::POST, "/v1/plan", "/v1/plan"),
+            RouteClass::Api(Scope::Plan)
+        );
+        assert_eq!(
+            route_class(&Method::POST, "/", "/"),
+            RouteClass::Api(Scope::Plan)
+        );
+        assert_eq!(
+            route_class(&get, "/v1/maps/{name}", "/v1/maps/{name}"),
+            RouteClass::Api(Scope::Read)
+        );
+        assert_eq!(
+            route_class(&get, "/openapi.json", "/openapi.json"),
+            RouteClass::Api(Scope::Read)
+        );
+        assert_eq!(
+            route_class(&get, "/assets/nothing", "/assets/nothing"),
+            RouteClass::Api(Scope::Read)
+        );
+        assert_eq!(
+            route_class(&get, "/no/such/path", "/no/such/path"),
+            RouteClass::Api(Scope::Read)
+        );
     }
 
     #[test]
@@ -317,7 +345,10 @@ mod tests {
             Presented::Token(t) => Some(t.to_string()),
             Presented::Nothing | Presented::Malformed => None,
         };
-        assert_eq!(token(&["Bearer abc.DEF-123=="]).as_deref(), Some("abc.DEF-123=="));
+        assert_eq!(
+            token(&["Bearer abc.DEF-123=="]).as_deref(),
+            Some("abc.DEF-123==")
+        );
         assert_eq!(token(&["bearer   abc"]).as_deref(), Some("abc"));
         for bad in [
             &["Basic YWxhZGRpbjpvcGVu"][..],

@@ -57,22 +57,44 @@ pub fn describe(doc: &mut OpenApi) {
                 .build(),
         ),
     );
-    let challenge = || header(Type::String, "`Bearer realm=\"panda-planner\"`, with `error` and `scope` as RFC 6750 describes.");
+    let challenge = || {
+        header(
+            Type::String,
+            "`Bearer realm=\"panda-planner\"`, with `error` and `scope` as RFC 6750 describes.",
+        )
+    };
     for (name, response) in [
-        (UNAUTHORIZED, problem_response(
-            "The service needs a bearer token and none it accepts was sent (missing, malformed or unknown: the answer does not say which).",
-            ("WWW-Authenticate", challenge()),
-        )),
-        (FORBIDDEN, problem_response(
-            "The bearer token is accepted but lacks the scope this operation needs.",
-            ("WWW-Authenticate", challenge()),
-        )),
-        (RATE_LIMITED, problem_response(
-            "This client (its token, or else its address) has used up its `--rate-limit`.",
-            ("Retry-After", header(Type::Integer, "Seconds until the client's bucket admits a request.")),
-        )),
+        (
+            UNAUTHORIZED,
+            problem_response(
+                "The service needs a bearer token and none it accepts was sent (missing, malformed or unknown: the answer does not say which).",
+                ("WWW-Authenticate", challenge()),
+            ),
+        ),
+        (
+            FORBIDDEN,
+            problem_response(
+                "The bearer token is accepted but lacks the scope this operation needs.",
+                ("WWW-Authenticate", challenge()),
+            ),
+        ),
+        (
+            RATE_LIMITED,
+            problem_response(
+                "This client (its token, or else its address) has used up its `--rate-limit`.",
+                (
+                    "Retry-After",
+                    header(
+                        Type::Integer,
+                        "Seconds until the client's bucket admits a request.",
+                    ),
+                ),
+            ),
+        ),
     ] {
-        components.responses.insert(name.to_string(), RefOr::T(response));
+        components
+            .responses
+            .insert(name.to_string(), RefOr::T(response));
     }
 
     for (path, item) in doc.paths.paths.iter_mut() {
@@ -96,7 +118,11 @@ pub fn describe(doc: &mut OpenApi) {
                 SecurityRequirement::default(),
                 SecurityRequirement::new(SCHEME, [scope.as_str()]),
             ]);
-            for (status, name) in ["401", "403", "429"].into_iter().zip([UNAUTHORIZED, FORBIDDEN, RATE_LIMITED]) {
+            for (status, name) in
+                ["401", "403", "429"]
+                    .into_iter()
+                    .zip([UNAUTHORIZED, FORBIDDEN, RATE_LIMITED])
+            {
                 if refusals.contains(&name) {
                     operation.responses.responses.insert(
                         status.to_string(),

@@ -106,7 +106,6 @@ impl ClientBuckets {
             .check_key(&key)
             .map_err(|refused| refused.wait_time_from(self.buckets.clock().now()))
     }
-
 }
 
 /// `Retry-After` for a wait: whole seconds, rounded up, at least 1.
@@ -125,7 +124,10 @@ mod tests {
             assert!(error.contains("above 0 and at most"), "{text}: {error}");
         }
         let error = "ten".parse::<RequestsPerSecond>().unwrap_err();
-        assert!(error.contains("not a number of requests per second"), "{error}");
+        assert!(
+            error.contains("not a number of requests per second"),
+            "{error}"
+        );
     }
 
     #[test]
@@ -136,9 +138,15 @@ mod tests {
         assert!(limiter.check(a).is_ok());
         assert!(limiter.check(a).is_ok());
         let wait = limiter.check(a).unwrap_err();
-        assert!(wait > Duration::ZERO && wait <= Duration::from_millis(500), "{wait:?}");
+        assert!(
+            wait > Duration::ZERO && wait <= Duration::from_millis(500),
+            "{wait:?}"
+        );
         assert_eq!(retry_after_seconds(wait), 1);
-        assert!(limiter.check(b).is_ok(), "another client has its own bucket");
+        assert!(
+            limiter.check(b).is_ok(),
+            "another client has its own bucket"
+        );
     }
 
     #[test]

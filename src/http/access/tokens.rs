@@ -167,7 +167,9 @@ impl TokenTable {
                     .into_iter()
                     .find(|s| s.as_str() == name)
                     .ok_or_else(|| {
-                        format!("{at}: unknown scope {name:?}; the scopes are plan, read and probes")
+                        format!(
+                            "{at}: unknown scope {name:?}; the scopes are plan, read and probes"
+                        )
                     })?;
                 scopes.insert(scope);
             }
@@ -258,7 +260,10 @@ mod tests {
         for (text, rule) in [
             (format!("{PLANNER}"), "found no scopes"),
             (format!("{PLANNER} plan read"), "more than two words"),
-            ("short-token plan".to_string(), "16 to 256 characters, this one has 11"),
+            (
+                "short-token plan".to_string(),
+                "16 to 256 characters, this one has 11",
+            ),
             (format!("{PLANNER}! plan"), "may hold only letters"),
             (format!("{PLANNER} plan,write"), "unknown scope \"write\""),
             (format!("{PLANNER} plan\n{PLANNER} read"), "listed twice"),
@@ -266,7 +271,10 @@ mod tests {
             let error = TokenTable::parse(&text, "tokens file t", false).unwrap_err();
             assert!(error.starts_with("tokens file t, line "), "{error}");
             assert!(error.contains(rule), "{text}: {error}");
-            assert!(!error.contains(PLANNER), "the error shows the token: {error}");
+            assert!(
+                !error.contains(PLANNER),
+                "the error shows the token: {error}"
+            );
         }
     }
 
