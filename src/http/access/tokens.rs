@@ -258,7 +258,7 @@ mod tests {
     #[test]
     fn bad_entries_are_refused_naming_the_entry_and_the_rule_but_never_the_token() {
         for (text, rule) in [
-            (format!("{PLANNER}"), "found no scopes"),
+            (PLANNER.to_string(), "found no scopes"),
             (format!("{PLANNER} plan read"), "more than two words"),
             (
                 "short-token plan".to_string(),
