@@ -1,4 +1,7 @@
-//! Service configuration: every setting has a flag and a `PANDA_PLANNER_*` variable.
+//! Service configuration: every setting has a flag and a `PANDA_PLANNER_*` variable (bearer
+//! tokens excepted: see [`access`]).
+
+pub mod access;
 
 use crate::api::RequestLimits;
 use crate::api::experiment::ExperimentLimits;
@@ -95,6 +98,9 @@ pub struct ServeConfig {
     pub connections: ConnectionLimits,
     #[command(flatten)]
     pub tls: TlsFiles,
+    /// Tokens, their scopes and rate limits.
+    #[command(flatten)]
+    pub access: access::AccessConfig,
 }
 
 /// The cores this process may use (cgroup quotas included).

@@ -9,6 +9,7 @@
 pub use panda_planner_api as api;
 pub use panda_planner_core as core;
 
+pub mod access;
 pub mod config;
 pub mod http;
 pub mod robot_meshes;

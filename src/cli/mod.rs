@@ -24,7 +24,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Serve the HTTP/JSON API (the default when no subcommand is given).
-    Serve(ServeConfig),
+    Serve(Box<ServeConfig>),
     /// Plan once and print the same JSON document `POST /v1/plan` answers.
     Plan(Box<plan::PlanArgs>),
     /// Run an experiment document locally or on a service, printing its summary table.
@@ -42,7 +42,7 @@ enum Command {
 pub fn run(cli: Cli) -> ExitCode {
     match cli.command {
         None => serve(ServeConfig::from_env_and_defaults()),
-        Some(Command::Serve(config)) => serve(config),
+        Some(Command::Serve(config)) => serve(*config),
         Some(Command::Plan(args)) => plan::run(*args),
         Some(Command::Experiment(args)) => experiment::run(args),
         Some(Command::Fk(args)) => fk::run(args),

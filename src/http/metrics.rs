@@ -4,7 +4,9 @@
 //! `plan_duration_seconds` (histogram of planner time, by status), `plans_total{status}`,
 //! `plan_queue_depth`, `plan_workers_busy`, `plan_workers`, `rejected_requests_total{reason}`,
 //! `connections_open`, `connections_refused_total` (past the connection cap) and
-//! `connections_closed_stalled_total{reason}` (`head_timeout`, `idle_timeout`).
+//! `connections_closed_stalled_total{reason}` (`head_timeout`, `idle_timeout`),
+//! and `access_refusals_total{reason}` (401, 403 and 429 answers: `missing_token`,
+//! `invalid_token`, `insufficient_scope`, `rate_limited_token`, `rate_limited_address`).
 
 use crate::api::PlanStatus;
 use prometheus_client::encoding::EncodeLabelSet;
@@ -44,6 +46,7 @@ pub struct Metrics {
     pub plan_duration: Family<StatusLabel, Histogram, fn() -> Histogram>,
     pub plans: Family<StatusLabel, Counter>,
     pub rejected: Family<ReasonLabel, Counter>,
+    pub access_refusals: Family<ReasonLabel, Counter>,
     pub queue_depth: Gauge,
     pub workers_busy: Gauge,
     pub workers: Gauge,
@@ -62,6 +65,7 @@ impl Metrics {
             );
         let plans = Family::<StatusLabel, Counter>::default();
         let rejected = Family::<ReasonLabel, Counter>::default();
+        let access_refusals = Family::<ReasonLabel, Counter>::default();
         let queue_depth = Gauge::default();
         let workers_busy = Gauge::default();
         let workers = Gauge::default();
@@ -83,6 +87,11 @@ impl Metrics {
             "rejected_requests",
             "Plan requests refused before planning, by reason",
             rejected.clone(),
+        );
+        registry.register(
+            "access_refusals",
+            "Requests refused for their token or their client's rate limit, by reason",
+            access_refusals.clone(),
         );
         registry.register(
             "plan_queue_depth",
@@ -120,6 +129,7 @@ impl Metrics {
             plan_duration,
             plans,
             rejected,
+            access_refusals,
             queue_depth,
             workers_busy,
             workers,
@@ -149,6 +159,14 @@ impl Metrics {
     /// Records a connection closed by its watchdog.
     pub fn record_stalled(&self, reason: &str) {
         self.connections_stalled
+            .get_or_create(&ReasonLabel {
+                reason: reason.to_string(),
+            })
+            .inc();
+    }
+
+    pub fn record_access_refusal(&self, reason: &str) {
+        self.access_refusals
             .get_or_create(&ReasonLabel {
                 reason: reason.to_string(),
             })

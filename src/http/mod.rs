@@ -3,6 +3,8 @@
 //! [`router`] builds the whole application from an [`AppState`]; [`serve`] runs it on a
 //! listener until a shutdown future resolves, then finishes the plans in flight.
 
+pub mod access;
+pub mod asset_dirs;
 pub mod connections;
 pub mod error;
 pub mod metrics;
@@ -94,7 +96,8 @@ impl ShutdownSignals {
 }
 
 /// Runs the service from a configuration until SIGTERM or Ctrl-C.
-pub fn serve_blocking(config: ServeConfig) -> Result<(), String> {
+pub fn serve_blocking(mut config: ServeConfig) -> Result<(), String> {
+    config.access = config.access.with_env_tokens()?;
     crate::telemetry::init(config.log_format, &config.log)?;
     let async_threads = config.async_thread_count();
     let runtime = tokio::runtime::Builder::new_multi_thread()
@@ -118,6 +121,7 @@ pub fn serve_blocking(config: ServeConfig) -> Result<(), String> {
             async_threads,
             "listening on {addr}"
         );
+        access::warn_if_open(addr, &state.access);
         serve_on(listener, tls, state, signals.received())
             .await
             .map_err(|e| e.to_string())

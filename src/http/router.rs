@@ -3,9 +3,10 @@
 //!
 //! Layers, outermost first: request id (accepted from or set in `x-request-id`, echoed
 //! back), a tracing span per request carrying that id, CORS, per-route request metrics,
-//! and the body-size limit. Error answers are logged at debug level only: a 503 storm under
+//! tokens and rate limits ([`access`]), and the body-size limit. Error answers are logged at debug level only: a 503 storm under
 //! overload is counted by the metrics, not written line by line.
 
+use super::access;
 use super::routes::{
     course_pairs, dashboard, experiments, health, maps, metrics, openapi, plan, robot,
 };
@@ -15,11 +16,12 @@ use crate::config::CorsOrigin;
 use crate::http::error::Problem;
 use crate::http::metrics::RequestLabels;
 use axum::Router;
-use axum::extract::{DefaultBodyLimit, MatchedPath, Request, State};
+use axum::extract::{ConnectInfo, DefaultBodyLimit, MatchedPath, Request, State};
 use axum::http::{HeaderName, Method};
 use axum::middleware::{self, Next};
 use axum::response::Response;
 use axum::routing::{get, post};
+use std::net::SocketAddr;
 use tower::ServiceBuilder;
 use tower_http::cors::{AllowOrigin, Any, CorsLayer};
 use tower_http::request_id::{
@@ -47,6 +49,7 @@ pub fn router(state: AppState) -> Router {
         .fallback(not_found)
         .method_not_allowed_fallback(method_not_allowed)
         .layer(DefaultBodyLimit::max(state.max_body_bytes))
+        .layer(middleware::from_fn_with_state(state.clone(), access_guard))
         .layer(middleware::from_fn_with_state(
             state.clone(),
             record_request,
@@ -90,8 +93,16 @@ fn cors_layer(origins: &[CorsOrigin]) -> Option<CorsLayer> {
         CorsLayer::new()
             .allow_origin(allow)
             .allow_methods([Method::GET, Method::POST])
-            .allow_headers([axum::http::header::CONTENT_TYPE, REQUEST_ID])
-            .expose_headers([REQUEST_ID, axum::http::header::RETRY_AFTER])
+            .allow_headers([
+                axum::http::header::CONTENT_TYPE,
+                axum::http::header::AUTHORIZATION,
+                REQUEST_ID,
+            ])
+            .expose_headers([
+                REQUEST_ID,
+                axum::http::header::RETRY_AFTER,
+                axum::http::header::WWW_AUTHENTICATE,
+            ])
             .max_age(std::time::Duration::from_secs(600)),
     )
 }
@@ -101,7 +112,7 @@ async fn record_request(State(state): State<AppState>, request: Request, next: N
         .extensions()
         .get::<MatchedPath>()
         .map(|p| p.as_str())
-        .or_else(|| dashboard::asset_route(request.uri().path()))
+        .or_else(|| super::asset_dirs::asset_route(request.uri().path()))
         .unwrap_or("unmatched")
         .to_string();
     let method = request.method().to_string();
@@ -131,4 +142,25 @@ async fn method_not_allowed(request: Request) -> Problem {
             request.uri().path()
         ),
     ))
+}
+
+/// The access middleware ([`access`]): refuses the request, or passes it on untouched.
+async fn access_guard(State(state): State<AppState>, request: Request, next: Next) -> Response {
+    let path = request.uri().path();
+    let route = request
+        .extensions()
+        .get::<MatchedPath>()
+        .map_or(path, |p| p.as_str());
+    let class = access::route_class(request.method(), path, route);
+    let peer = request
+        .extensions()
+        .get::<ConnectInfo<SocketAddr>>()
+        .map(|info| info.0);
+    match state.access.check(class, request.headers(), peer) {
+        None => next.run(request).await,
+        Some(refusal) => {
+            state.metrics.record_access_refusal(refusal.reason());
+            refusal.response()
+        }
+    }
 }

@@ -1,6 +1,7 @@
-//! What every handler shares: limits, the dashboard's files, the planning pool, metrics and
-//! the shutdown flag.
+//! What every handler shares: limits, the dashboard's files, the planning pool, metrics,
+//! the access policy and the shutdown flag.
 
+use super::access::AccessControl;
 use super::metrics::Metrics;
 use super::pool::PlanPool;
 use crate::api::RequestLimits;
@@ -26,6 +27,8 @@ pub struct Shared {
     /// One permit per worker experiments may hold; a cell holds one while it runs.
     pub experiment_slots: Arc<Semaphore>,
     pub metrics: Metrics,
+    /// Tokens and rate limits.
+    pub access: AccessControl,
     shutting_down: AtomicBool,
 }
 
@@ -49,6 +52,7 @@ impl AppState {
             experiment_limits: config.experiment_limits(),
             experiment_slots: Arc::new(Semaphore::new(config.experiment_worker_count())),
             metrics,
+            access: AccessControl::new(&config.access),
             shutting_down: AtomicBool::new(false),
         }))
     }

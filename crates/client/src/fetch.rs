@@ -3,6 +3,7 @@
 
 use super::link::ServerLink;
 use super::plan::ReceivedPlan;
+use super::token::BearerToken;
 use panda_planner_api::PlanRequest;
 use panda_planner_api::map::MapSpec;
 use panda_planner_core::robot::JointVector;
@@ -62,20 +63,24 @@ impl PlanQuery {
     }
 }
 
-/// Asks the service `link` names (e.g. `https://planner.lab:8443`) for a plan.
-pub async fn fetch_plan(link: &ServerLink, query: &PlanQuery) -> Result<ReceivedPlan, FetchError> {
+/// Asks the service `link` names (e.g. `https://planner.lab:8443`) for a plan, sending
+/// `token` as `Authorization: Bearer` when given.
+pub async fn fetch_plan(
+    link: &ServerLink,
+    query: &PlanQuery,
+    token: Option<&BearerToken>,
+) -> Result<ReceivedPlan, FetchError> {
     let url = format!("{}/v1/plan", link.server.trim_end_matches('/'));
     let unreachable = |e: reqwest::Error| FetchError::Unreachable {
         url: url.clone(),
         reason: error_chain(&e),
     };
     let client = link.client(REQUEST_TIMEOUT).map_err(FetchError::Input)?;
-    let response = client
-        .post(&url)
-        .json(&query.request())
-        .send()
-        .await
-        .map_err(unreachable)?;
+    let mut request = client.post(&url).json(&query.request());
+    if let Some(token) = token {
+        request = request.header(reqwest::header::AUTHORIZATION, token.authorization());
+    }
+    let response = request.send().await.map_err(unreachable)?;
     let status = response.status();
     let body = response.bytes().await.map_err(unreachable)?;
     if !status.is_success() {

@@ -6,8 +6,8 @@
 //! shortening, timing and final check of [`trajectory`], all on one validity checker.
 
 pub mod collision;
-pub mod lab;
 pub mod experiment;
+pub mod lab;
 pub mod pipeline;
 pub mod planner;
 pub mod robot;

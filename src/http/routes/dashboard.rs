@@ -12,6 +12,7 @@
 use crate::api::error::Problem as ProblemDocument;
 use crate::api::{ApiError, ErrorKind};
 use crate::http::AppState;
+use crate::http::asset_dirs::{ASSET_DIRS, REVALIDATE};
 use crate::http::error::Problem;
 use axum::Router;
 use axum::body::Body;
@@ -26,39 +27,8 @@ use tower_http::set_header::SetResponseHeader;
 
 /// The page, at the top of the asset directory.
 pub const INDEX_FILE: &str = "index.html";
-/// Cache policy of files whose path names their version.
-pub const IMMUTABLE: &str = "public, max-age=31536000, immutable";
-/// Cache policy of the page's own files: store, but revalidate (ETag) before each use.
-pub const REVALIDATE: &str = "no-cache";
 /// The command that installs the asset directory, as the fallback page names it.
 pub const INSTALL_COMMAND: &str = "bash scripts/dashboard-assets.sh";
-
-/// One subdirectory of the asset directory, served under `/assets/<name>/`.
-struct AssetDir {
-    name: &'static str,
-    /// Its label in the request metrics.
-    route: &'static str,
-    cache_policy: &'static str,
-}
-
-/// Our page modules, the third-party packages and the robot description.
-const ASSET_DIRS: [AssetDir; 3] = [
-    AssetDir {
-        name: "app",
-        route: "/assets/app/{path}",
-        cache_policy: REVALIDATE,
-    },
-    AssetDir {
-        name: "vendor",
-        route: "/assets/vendor/{path}",
-        cache_policy: IMMUTABLE,
-    },
-    AssetDir {
-        name: "robot",
-        route: "/assets/robot/{path}",
-        cache_policy: IMMUTABLE,
-    },
-];
 
 /// The asset routes, one per [`ASSET_DIRS`] entry; the contract documents them as one path.
 #[utoipa::path(
@@ -88,18 +58,6 @@ pub fn asset_routes(dir: &Path) -> Router<AppState> {
             files(dir.join(asset.name), asset.cache_policy),
         )
     })
-}
-
-/// The metrics label of a request for an asset (nested services carry no `MatchedPath`).
-pub fn asset_route(path: &str) -> Option<&'static str> {
-    let rest = path.strip_prefix("/assets/")?;
-    ASSET_DIRS
-        .iter()
-        .find(|asset| {
-            rest.strip_prefix(asset.name)
-                .is_some_and(|tail| tail.starts_with('/'))
-        })
-        .map(|asset| asset.route)
 }
 
 /// The lab dashboard: the scene, the plan form and the result
@@ -224,21 +182,6 @@ fn escape_html(text: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn asset_requests_are_labelled_by_directory() {
-        assert_eq!(
-            asset_route("/assets/vendor/three@1/a.js"),
-            Some("/assets/vendor/{path}")
-        );
-        assert_eq!(
-            asset_route("/assets/app/main.js"),
-            Some("/assets/app/{path}")
-        );
-        assert_eq!(asset_route("/assets/application/x"), None);
-        assert_eq!(asset_route("/assets/robot"), None);
-        assert_eq!(asset_route("/v1/robot"), None);
-    }
 
     #[test]
     fn the_install_page_escapes_the_directory_name() {

@@ -15,6 +15,7 @@ use panda_planner_client::plan::StreamPlan;
 use panda_planner_client::report::{Outcome, StreamReport};
 use panda_planner_client::sink::{CommandLog, LogFormat};
 use panda_planner_client::stream::{MAX_START_TOLERANCE, START_TOLERANCE, StreamOptions, stream};
+use panda_planner_client::token::BearerToken;
 use panda_planner_core::robot::{JointVector, RobotProfile};
 use panda_planner_core::trajectory::CONTROL_PERIOD;
 use std::process::ExitCode;
@@ -69,6 +70,10 @@ struct Args {
     /// arm a trajectory.
     #[arg(long, env = "PANDA_STREAM_ALLOW_PLAIN_HTTP")]
     allow_plain_http: bool,
+    /// A file holding the bearer token to send to the service (else PANDA_STREAM_TOKEN, if
+    /// set, holds the token itself).
+    #[arg(long, env = "PANDA_STREAM_TOKEN_FILE", value_name = "FILE")]
+    token_file: Option<String>,
     /// Where the commands go.
     #[arg(long, value_enum)]
     backend: BackendChoice,
@@ -162,8 +167,12 @@ fn get_plan(args: &Args, runtime: &tokio::runtime::Runtime) -> Result<StreamPlan
                 max_acceleration_scaling_factor: args.max_acceleration_scaling_factor,
                 robot: Some(robot_profile(args).name.to_string()),
             };
+            let token = match &args.token_file {
+                Some(file) => Some(BearerToken::read_file(file)?),
+                None => BearerToken::from_env()?,
+            };
             runtime
-                .block_on(fetch_plan(&link, &query))
+                .block_on(fetch_plan(&link, &query, token.as_ref()))
                 .map_err(|e| e.to_string())?
         }
         _ => return Err("give --plan FILE, or --map, --start and --goal".into()),
