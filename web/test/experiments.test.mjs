@@ -63,14 +63,23 @@ test('the Experiments view runs a study, shows its summary and plots, and loads 
     assert.deepEqual(JSON.parse(await page.inputValue('#exp-document')), STUDY);
 
     // Run it: the stream is read as it comes, and the progress bar reaches the total.
+    // A small study can finish before the test looks, so the page records each change of
+    // its running state, with whether Stop was enabled at that moment.
+    await page.evaluate(() => {
+      const view = document.getElementById('experiments');
+      const stop = document.getElementById('exp-stop');
+      window.runningStates = [];
+      new MutationObserver(() => window.runningStates.push([view.dataset.running, !stop.disabled]))
+        .observe(view, { attributes: true, attributeFilter: ['data-running'] });
+    });
     const streamed = page.waitForResponse((r) => r.url().endsWith('/v1/experiments'));
     await page.click('#exp-run');
     const response = await streamed;
     assert.equal(response.status(), 200);
     assert.match(response.headers()['content-type'], /^text\/event-stream/);
-    assert.equal(await page.getAttribute('#experiments', 'data-running'), 'true');
-    assert.equal(await page.isEnabled('#exp-stop'), true);
     await page.waitForSelector('#experiments[data-running="false"]', { timeout: 90_000 });
+    assert.deepEqual(await page.evaluate(() => window.runningStates), [['true', true], ['false', false]],
+      'the view ran with Stop enabled, then stopped with it disabled');
     const events = await eventsOf(await response.text());
     const experiment = events.find((e) => e.event === 'experiment').data;
     const cells = events.filter((e) => e.event === 'cell').map((e) => e.data);
@@ -130,10 +139,12 @@ test('the Experiments view runs a study, shows its summary and plots, and loads 
     assert.equal(await page.inputValue('#seed'), String(chosen.seed));
     assert.equal(await page.inputValue('#param-step_size'), String(chosen.request.params.step_size));
     assert.equal(await page.evaluate(() => window.dashboard.view.boxes.children.length > 0), true, 'map3 is drawn');
-    // (The form always names a robot profile: the default one when the cell gives none.)
+    // (The form always names a robot profile: the default one when the cell gives none; and
+    // with its sample period field empty it asks for 10 ms samples to animate, which do not
+    // change the plan.)
     const defaultProfile = await page.$eval('#robot option', (o) => o.value);
     const [again] = await Promise.all([page.waitForRequest((r) => r.url().endsWith('/v1/plan')), page.click('#plan-button')]);
-    assert.deepEqual(again.postDataJSON(), { robot: defaultProfile, ...sent });
+    assert.deepEqual(again.postDataJSON(), { robot: defaultProfile, sample_period: 0.01, ...sent });
     assert.equal((await (await again.response()).json()).status, chosen.status);
     mkdirSync(dirname(SCREENSHOT), { recursive: true });
     await page.locator('#experiments').screenshot({ path: SCREENSHOT });
