@@ -43,8 +43,14 @@ impl Default for RequestLimits {
     }
 }
 
-/// Parses a JSON body; errors name the JSON path of the offending value.
+/// Parses a plan request's JSON body; errors name the JSON path of the offending value.
 pub fn parse_plan_request(body: &[u8]) -> Result<PlanRequest, ApiError> {
+    parse_json_body(body)
+}
+
+/// Parses any request's JSON body into `T`; a refusal is a malformed body naming the JSON
+/// path of the offending value.
+pub(crate) fn parse_json_body<T: serde::de::DeserializeOwned>(body: &[u8]) -> Result<T, ApiError> {
     let deserializer = &mut serde_json::Deserializer::from_slice(body);
     serde_path_to_error::deserialize(deserializer).map_err(|err| {
         let path = err.path().to_string();

@@ -115,18 +115,10 @@ pub struct Experiment {
     limits: RequestLimits,
 }
 
-/// Parses a JSON body; errors name the JSON path of the offending value.
+/// Parses an experiment document's JSON body; errors name the JSON path of the offending
+/// value, as for plans.
 pub fn parse_experiment_request(body: &[u8]) -> Result<ExperimentRequest, ApiError> {
-    let deserializer = &mut serde_json::Deserializer::from_slice(body);
-    serde_path_to_error::deserialize(deserializer).map_err(|err| {
-        let path = err.path().to_string();
-        let detail = if path == "." {
-            err.inner().to_string()
-        } else {
-            format!("{path}: {}", err.inner())
-        };
-        ApiError::new(ErrorKind::MalformedBody, detail)
-    })
+    crate::convert::parse_json_body(body)
 }
 
 fn seeds(spec: Option<&SeedsSpec>) -> Result<Vec<u64>, ApiError> {
