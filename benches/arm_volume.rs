@@ -22,19 +22,22 @@
 use nalgebra::Vector3;
 use panda_planner::core::collision::arm_boxes::arm_clearance_exhaustive;
 use panda_planner::core::collision::arm_meshes::{ArmMeshes, FINGER_TRAVEL};
+use panda_planner::core::collision::link_box::ArmVolumes;
 use panda_planner::core::collision::stl::{Triangle, parse_stl};
 use panda_planner::core::collision::{LinkModel, Obstacles};
 use panda_planner::core::robot::link_frames::FRANKA_LINK_NAMES;
-use panda_planner::core::robot::{JointVector, LINKS, RobotProfile, forward_kinematics};
+use panda_planner::core::robot::{JointVector, RobotProfile, forward_kinematics};
 use panda_planner::core::scene::{BoxObstacle, Scene};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::PathBuf;
 
-/// The models compared: the course's segments and today's capsules.
-const MODELS: [(&str, LinkModel); 2] = [
+/// The models compared: the course's segments, the capsules around them and the spheres
+/// fitted to the meshes.
+const MODELS: [(&str, LinkModel); 3] = [
     ("segments", LinkModel::SEGMENTS),
     ("capsules", LinkModel::CAPSULES),
+    ("spheres", LinkModel::SPHERES),
 ];
 
 /// How near a box the hand must be for a pose to count as a pick pose, metres.
@@ -73,12 +76,12 @@ fn excess(
     model: LinkModel,
     point: &Vector3<f64>,
 ) -> f64 {
-    (0..LINKS.len())
-        .map(|i| {
-            let (a, b) = (&arm.points[LINKS[i].from], &arm.points[LINKS[i].to]);
+    ArmVolumes::new(arm, model)
+        .map(|volume| {
+            let (a, b) = (&volume.a, &volume.b);
             let ab = b - a;
             let t = ((point - a).dot(&ab) / ab.norm_squared().max(1e-18)).clamp(0.0, 1.0);
-            (point - (a + ab * t)).norm() - model.radius(i)
+            (point - (a + ab * t)).norm() - volume.radius
         })
         .fold(f64::INFINITY, f64::min)
 }
@@ -335,6 +338,55 @@ fn acceptance(arm_meshes: &ArmMeshes, scenes: u64, poses_per_scene: usize) {
     }
 }
 
+/// Five seeded boxes of 5–15 cm scattered in front of and around the arm.
+fn five_boxes(rng: &mut ChaCha8Rng) -> Scene {
+    let boxes = (0..5)
+        .map(|_| {
+            let c = [
+                rng.random_range(-0.8..0.8),
+                rng.random_range(-0.8..0.8),
+                rng.random_range(0.0..1.0),
+            ];
+            let h: f64 = rng.random_range(0.025..0.075);
+            BoxObstacle::from_bounds([c[0] - h, c[1] - h, c[2] - h, c[0] + h, c[1] + h, c[2] + h])
+                .unwrap()
+        })
+        .collect();
+    Scene::new(boxes)
+}
+
+/// How many of `problems` seeded 5-box problems (uniformly random start and goal inside the
+/// Panda's limits) each model refuses, a start or goal touching a box, and the meshes.
+fn refusals(arm_meshes: &ArmMeshes, problems: u64) {
+    let mut refused = [0usize; MODELS.len()];
+    let mut mesh_refused = 0;
+    for seed in 0..problems {
+        let mut rng = ChaCha8Rng::seed_from_u64(5000 + seed);
+        let scene = five_boxes(&mut rng);
+        let obstacles = Obstacles::new(&scene);
+        let ends = [random_q(&mut rng), random_q(&mut rng)].map(|q| forward_kinematics(&q));
+        let mesh_touches = ends.iter().any(|arm| {
+            arm_meshes
+                .clearance(&arm.franka_frames(), &obstacles)
+                .is_some_and(|c| c.distance <= 0.0)
+        });
+        mesh_refused += usize::from(mesh_touches);
+        for (m, (_, model)) in MODELS.iter().enumerate() {
+            let touches = ends.iter().any(|arm| {
+                arm_clearance_exhaustive(arm, &obstacles, *model).is_some_and(|c| c.distance <= 0.0)
+            });
+            refused[m] += usize::from(touches);
+        }
+    }
+    println!(
+        "| problems | meshes refuse | {} |",
+        MODELS.map(|(n, _)| format!("{n} refuse")).join(" | ")
+    );
+    println!("|---|---|{}", "---|".repeat(MODELS.len()));
+    let counts: Vec<String> = refused.iter().map(usize::to_string).collect();
+    println!("| {problems} | {mesh_refused} | {} |", counts.join(" | "));
+}
+
 fn main() {
     let smoke = !std::env::args().any(|arg| arg == "--bench");
     let Some(dir) = mesh_dir() else {
@@ -359,4 +411,9 @@ fn main() {
         "\nAcceptance of mesh-free pick poses (hand within {NEAR} m of a box; {scenes} scenes per kind, {poses} poses per scene):\n"
     );
     acceptance(&arm_meshes, scenes, poses);
+    let problems = if smoke { 5 } else { 200 };
+    println!(
+        "\nSeeded 5-box problems refused (a start or goal touching a box; boxes of 5-15 cm in [-0.8, 0.8]² x [0, 1] m, fingers open):\n"
+    );
+    refusals(&arm_meshes, problems);
 }

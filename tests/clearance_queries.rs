@@ -1,10 +1,15 @@
 //! The clearance and field queries give exactly the brute-force answers, with and without
-//! the broad phase, on random scenes of 1 to 1000 boxes and both link models.
+//! the broad phase, on random scenes of 1 to 1000 boxes and every link model.
 
 use nalgebra::Vector3;
 use panda_planner::core::collision::arm_boxes::{
     arm_clearance_broad_phase, arm_clearance_exhaustive,
 };
+use panda_planner::core::collision::link_model::LINK_NAMES;
+use panda_planner::core::collision::link_spheres::{
+    SPHERE_COUNT, sphere_centre, sphere_part, sphere_radius,
+};
+use panda_planner::core::collision::point_obstacle::closest_point;
 use panda_planner::core::collision::segment_obstacle::segment_distance;
 use panda_planner::core::collision::{Clearance, LinkModel, LinkShape, Obstacles};
 use panda_planner::core::planner::apf::{ApfParams, total_forces};
@@ -47,12 +52,31 @@ fn reference_clearance(
     model: LinkModel,
 ) -> Option<Clearance> {
     let mut all = Vec::new();
+    if model.shape() == LinkShape::Spheres {
+        let frames = arm.franka_frames();
+        for sphere in 0..SPHERE_COUNT {
+            let centre = sphere_centre(&frames, sphere);
+            let radius = sphere_radius(sphere) + model.margin();
+            for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
+                all.push(Clearance {
+                    distance: closest_point(&centre, shape).1 - radius,
+                    link: sphere,
+                    part: sphere_part(sphere),
+                    obstacle,
+                });
+            }
+        }
+    }
     for (link, segment) in LINKS.iter().enumerate() {
+        if model.shape() == LinkShape::Spheres {
+            break;
+        }
         let (a, b) = (&arm.points[segment.from], &arm.points[segment.to]);
         for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
             all.push(Clearance {
                 distance: segment_distance(a, b, shape) - model.radius(link),
                 link,
+                part: LINK_NAMES[link],
                 obstacle,
             });
         }
@@ -64,11 +88,13 @@ fn reference_clearance(
     })
 }
 
-fn models() -> [LinkModel; 3] {
+fn models() -> [LinkModel; 5] {
     [
         LinkModel::SEGMENTS,
         LinkModel::CAPSULES,
         LinkModel::new(LinkShape::Segments, 0.03).unwrap(),
+        LinkModel::SPHERES,
+        LinkModel::new(LinkShape::Spheres, 0.01).unwrap(),
     ]
 }
 
@@ -119,17 +145,16 @@ fn ties_go_to_the_lower_link_and_box_with_and_without_the_broad_phase() {
     let obstacles = Obstacles::with_broad_phase(&scene, true);
     for _ in 0..200 {
         let arm = forward_kinematics(&random_configuration(&mut rng));
-        let expected = reference_clearance(&arm, &obstacles, LinkModel::CAPSULES);
-        assert_eq!(expected.map(|c| c.obstacle), Some(0));
-        assert_eq!(
-            arm_clearance_exhaustive(&arm, &obstacles, LinkModel::CAPSULES),
-            expected
-        );
-        let broad_phase = obstacles.broad_phase().unwrap();
-        assert_eq!(
-            arm_clearance_broad_phase(&arm, &obstacles, broad_phase, LinkModel::CAPSULES),
-            expected
-        );
+        for model in [LinkModel::CAPSULES, LinkModel::SPHERES] {
+            let expected = reference_clearance(&arm, &obstacles, model);
+            assert_eq!(expected.map(|c| c.obstacle), Some(0));
+            assert_eq!(arm_clearance_exhaustive(&arm, &obstacles, model), expected);
+            let broad_phase = obstacles.broad_phase().unwrap();
+            assert_eq!(
+                arm_clearance_broad_phase(&arm, &obstacles, broad_phase, model),
+                expected
+            );
+        }
     }
 }
 

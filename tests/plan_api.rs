@@ -47,7 +47,7 @@ fn stage_names(diagnostics: &Value) -> Vec<&str> {
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn plans_default_to_auto_with_capsules_and_report_the_stages() {
+async fn plans_default_to_auto_with_the_sphere_model_and_report_the_stages() {
     let (base, _stop) = start_service().await;
     let body = json!({"map": "map2", "start": MAP2_START, "goal": MAP2_GOAL, "seed": 3});
     let (status, plan) = post_plan(&base, &body).await;
@@ -55,7 +55,7 @@ async fn plans_default_to_auto_with_capsules_and_report_the_stages() {
     assert_eq!(plan["status"], "reached", "{plan}");
     let diagnostics = &plan["diagnostics"];
     assert_eq!(diagnostics["planner"], "rrt_connect");
-    assert_eq!(diagnostics["link_model"], "capsules");
+    assert_eq!(diagnostics["link_model"], "spheres");
     assert_eq!(stage_names(diagnostics), ["apf", "rrt_connect", "shortcut"]);
     assert!(diagnostics["min_clearance"]["distance"].as_f64().unwrap() > 0.0);
 

@@ -109,18 +109,18 @@ fn assert_reaches(problem: &PlanningProblem, outcome: &Outcome, what: &str) {
 }
 
 #[test]
-fn the_pairs_are_inside_the_limits_and_collision_free_with_both_link_models() {
+fn the_pairs_are_inside_the_limits_and_collision_free_with_every_link_model() {
     for (map, start, goal) in pairs() {
-        for model in [LinkModel::SEGMENTS, LinkModel::CAPSULES] {
+        for model in [LinkModel::SEGMENTS, LinkModel::CAPSULES, LinkModel::SPHERES] {
             problem(map, start, goal, model);
         }
     }
 }
 
 #[test]
-fn auto_solves_every_pair_with_both_link_models_on_collision_free_paths() {
+fn auto_solves_every_pair_with_every_link_model_on_collision_free_paths() {
     for (map, start, goal) in pairs() {
-        for model in [LinkModel::SEGMENTS, LinkModel::CAPSULES] {
+        for model in [LinkModel::SEGMENTS, LinkModel::CAPSULES, LinkModel::SPHERES] {
             let problem = problem(map, start, goal, model);
             let outcome = plan(PlannerChoice::Auto, &problem, 1);
             let what = format!("auto on {map} with {:?}", model.shape());
@@ -137,7 +137,7 @@ fn auto_solves_every_pair_with_both_link_models_on_collision_free_paths() {
 #[test]
 fn rrt_connect_solves_every_pair_on_collision_free_paths() {
     for (map, start, goal) in pairs() {
-        let problem = problem(map, start, goal, LinkModel::CAPSULES);
+        let problem = problem(map, start, goal, LinkModel::SPHERES);
         let outcome = plan(PlannerChoice::RrtConnect, &problem, 3);
         assert_reaches(&problem, &outcome, &format!("rrt_connect on {map}"));
         assert_eq!(outcome.diagnostics.planner, Method::RrtConnect);

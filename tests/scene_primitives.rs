@@ -168,7 +168,7 @@ fn the_broad_phase_gives_the_exhaustive_clearance_on_primitive_scenes() {
     let scene = Scene::objects(objects);
     let obstacles = Obstacles::with_broad_phase(&scene, true);
     let broad_phase = obstacles.broad_phase().unwrap();
-    for model in [LinkModel::SEGMENTS, LinkModel::CAPSULES] {
+    for model in [LinkModel::SEGMENTS, LinkModel::CAPSULES, LinkModel::SPHERES] {
         for _ in 0..300 {
             let arm = forward_kinematics(&random_configuration(&mut rng));
             let exhaustive = arm_clearance_exhaustive(&arm, &obstacles, model);
@@ -189,9 +189,12 @@ fn thin_turned_obstacles_cannot_be_skipped_by_the_motion_check() {
     let at = pose([0.3, 0.0, 0.5], [tilt.i, tilt.j, tilt.k, tilt.w]).unwrap();
     let plate = Obstacle::OrientedBox(OrientedBox::new([0.3, 0.6, 0.001], at).unwrap());
     let disc = Obstacle::Cylinder(Cylinder::new(0.001, 0.3, at).unwrap());
-    for (name, obstacle) in [("plate", plate), ("disc", disc)] {
+    for ((name, obstacle), model) in [("plate", plate), ("disc", disc)]
+        .into_iter()
+        .flat_map(|o| [LinkModel::SEGMENTS, LinkModel::SPHERES].map(|m| (o.clone(), m)))
+    {
         let scene = Scene::objects(vec![(Some(name.to_string()), obstacle)]);
-        let checker = ValidityChecker::new(&scene, LinkModel::SEGMENTS);
+        let checker = ValidityChecker::new(&scene, model);
         let start = checker.check_state(&JointVector::from(pair.start));
         assert!(start.is_free(), "{name}: the start is free");
         assert!(checker.check_state(&JointVector::from(pair.goal)).is_free());
@@ -244,6 +247,20 @@ fn a_start_or_goal_in_contact_names_the_link_and_the_object() {
     assert_eq!(
         error.to_string(),
         "start is in collision with object 0 (link joint7-end_effector)"
+    );
+    // The sphere model names the Franka link whose spheres touch it: the ball sits between
+    // the fingertips, which the hand's spheres hold at every opening.
+    let error = PlanningProblem::new(
+        RobotProfile::panda(),
+        scene,
+        LinkModel::SPHERES,
+        JointVector::from(pair.start),
+        JointVector::from(pair.goal),
+    )
+    .unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "goal is in collision with object \"ball\" (link hand)"
     );
 }
 

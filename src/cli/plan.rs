@@ -31,7 +31,7 @@ pub struct PlanArgs {
     /// Planner: apf, rrt_connect or auto (the default).
     #[arg(long)]
     planner: Option<String>,
-    /// Link model: segments (default for apf) or capsules (default otherwise).
+    /// Link model: segments (default for apf), capsules or spheres (default otherwise).
     #[arg(long)]
     link_model: Option<String>,
     /// Metres added to the radius of every link of the link model.

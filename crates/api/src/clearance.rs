@@ -3,7 +3,6 @@
 
 use panda_planner_core::collision::{Clearance, FloorClearance, SelfClearance};
 use panda_planner_core::planner::{ClearanceAt, Hazard};
-use panda_planner_core::robot::LINKS;
 use panda_planner_core::scene::Scene;
 use serde::Serialize;
 use utoipa::ToSchema;
@@ -59,7 +58,7 @@ impl ClearanceReport {
         ClearanceReport {
             kind: "box",
             distance: c.distance,
-            link: LINKS[c.link].name(),
+            link: c.part.to_string(),
             obstacle: Some(c.obstacle),
             id: scene.id(c.obstacle).map(str::to_string),
             other_link: None,
@@ -86,7 +85,7 @@ impl ClearanceReport {
         ClearanceReport {
             kind: "floor",
             distance: c.distance,
-            link: LINKS[c.link].name(),
+            link: c.part.to_string(),
             obstacle: None,
             id: None,
             other_link: None,

@@ -59,16 +59,19 @@ pub struct PlanRequest {
     /// The arm's collision volumes. `segments`: the course's zero-thickness link segments
     /// (the default for `apf`). `capsules`: capsules around the segments sized from
     /// Franka's collision capsules in franka_description: 0.06 m on links 1 to 5, 0.05 m at
-    /// the wrist, 0.04 m at the flange and across the hand (the default for `rrt_connect`
-    /// and `auto`). Collision checks and every clearance in `diagnostics` use it. Unknown
-    /// names: 422, detail `link_model: unknown link model "capsule" (expected one of
-    /// segments, capsules)`. `null` is the same as leaving it out.
+    /// the wrist, 0.04 m at the flange and across the hand. `spheres`: spheres in Franka's
+    /// link frames fitted to the Panda's collision meshes, which they contain (the default
+    /// for `rrt_connect` and `auto`). Collision checks and every clearance in `diagnostics`
+    /// use it; a clearance names a course link (`joint4-joint5`) with `segments` and
+    /// `capsules`, a Franka link (`link4`, `hand`) with `spheres`. Unknown names: 422,
+    /// detail `link_model: unknown link model "capsule" (expected one of segments,
+    /// capsules, spheres)`. `null` is the same as leaving it out.
     #[schema(value_type = Option<crate::schema::LinkModelName>, inline)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub link_model: Option<String>,
-    /// Metres added to the radius of every link of `link_model` (a safety margin, like
-    /// franka_description's `safety_distance`); with `segments` it is the capsule radius of
-    /// every link. Default 0. Out of range: 422, detail `link_radius = 0.6: must be >= 0
+    /// Metres added to the radius of every link (or sphere) of `link_model` (a safety
+    /// margin, like franka_description's `safety_distance`); with `segments` it is the
+    /// capsule radius of every link. Default 0. Out of range: 422, detail `link_radius = 0.6: must be >= 0
     /// and <= 0.5`. `null` is the same as leaving it out.
     #[schema(minimum = 0, maximum = 0.5)]
     #[serde(skip_serializing_if = "Option::is_none")]

@@ -2,13 +2,15 @@
 //! box where it is smallest.
 //!
 //! # Behaviour
-//! Link `i` is the segment of [`LINKS`]`[i]` widened by the model's radius for it. The
-//! clearance is the smallest GJK `segment distance − radius` over every link and box, ties
-//! going to the lower link and then the lower box index, so every way of computing it
+//! The arm is the model's volumes ([`ArmVolumes`]): link `i` is the segment of
+//! [`crate::robot::LINKS`]`[i]` widened by the model's radius for it, or, in the sphere
+//! model, sphere `i` of its table. The clearance is the smallest GJK `segment distance −
+//! radius` (a sphere's: its centre's distance − radius) over every volume and box, ties
+//! going to the lower volume and then the lower box index, so every way of computing it
 //! returns the same value and the same pair.
 //!
 //! # Cost
-//! Contact is `links × boxes` slab tests and stops at the first hit. Clearance finds the
+//! Contact is `volumes × boxes` tests and stops at the first hit. Clearance finds the
 //! smallest closed-form clearance, skipping every pair whose bounding boxes are already
 //! farther apart, and remembers the pairs that came within [`gjk_margin`](super::link_box::gjk_margin) of it
 //! ([`NearPairs`],
@@ -19,10 +21,10 @@
 //! ([`arm_clearance_broad_phase`]), or all of them otherwise ([`arm_clearance_exhaustive`]).
 
 use super::broad_phase::BroadPhase;
-use super::link_box::{Clearance, LinkVolume, NearPairs};
-use super::segment_obstacle::{segment_distance, segment_touches};
+use super::link_box::{ArmVolumes, Clearance, NearPairs};
+use super::segment_obstacle::segment_touches;
 use super::{LinkModel, Obstacles};
-use crate::robot::{ArmState, LINKS};
+use crate::robot::ArmState;
 
 /// A link (index into [`LINKS`]) in contact with a box (index into the scene).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -31,25 +33,19 @@ pub struct Contact {
     pub obstacle: usize,
 }
 
-/// The links from the hand back to the base: the hand is most often nearest a box, and an
-/// early small bound lets the search skip more pairs (the answer does not depend on order).
-const SEARCH_ORDER: [usize; LINKS.len()] = [6, 7, 5, 4, 3, 2, 1, 0];
-
-fn links(arm: &ArmState, model: LinkModel) -> impl Iterator<Item = LinkVolume<'_>> {
-    SEARCH_ORDER
-        .into_iter()
-        .map(move |index| LinkVolume::new(arm, index, model))
+fn links(arm: &ArmState, model: LinkModel) -> ArmVolumes<'_> {
+    ArmVolumes::new(arm, model)
 }
 
-/// The first link–box contact in link-then-box order, or `None` if the arm is free.
+/// A link–box contact, or `None` if the arm is free: the first in box order of the first
+/// volume in contact, volumes visited hand first.
 pub fn first_contact(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) -> Option<Contact> {
-    for index in 0..LINKS.len() {
-        let link = LinkVolume::new(arm, index, model);
+    for link in links(arm, model) {
         for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
             let hit = if link.radius > 0.0 {
-                segment_distance(link.a, link.b, shape) <= link.radius
+                link.clearance(shape, obstacle).distance <= 0.0
             } else {
-                segment_touches(link.a, link.b, shape)
+                segment_touches(&link.a, &link.b, shape)
             };
             if hit {
                 return Some(Contact {

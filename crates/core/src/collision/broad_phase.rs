@@ -62,7 +62,7 @@ impl BroadPhase {
     pub fn offer_near_pairs(
         &self,
         shapes: &[ObstacleShape],
-        link: &LinkVolume<'_>,
+        link: &LinkVolume,
         near: &mut NearPairs,
     ) {
         let shared = RefCell::new(*near);
@@ -88,7 +88,7 @@ impl BroadPhase {
 
     /// Calls `visit` with the index of every box whose bounding box lies within `reach` of
     /// `link`'s surface (the gap between bounding boxes minus the radius), in tree order.
-    pub fn for_each_within(&self, link: &LinkVolume<'_>, reach: f64, visit: impl FnMut(usize)) {
+    pub fn for_each_within(&self, link: &LinkVolume, reach: f64, visit: impl FnMut(usize)) {
         self.bvh
             .leaves(|node: &BvhNode| node_gap(node, &link.min, &link.max) - link.radius <= reach)
             .map(|leaf| leaf as usize)

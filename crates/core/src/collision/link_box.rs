@@ -1,10 +1,22 @@
-//! One link against one obstacle (a course box or a posed primitive): the link's volume (its segment, bounding box and radius), the
-//! clearance between them, and the record of the link–box pairs whose closed-form clearance
-//! came near the smallest one ([`NearPairs`]). The whole-arm queries ([`super::arm_boxes`])
-//! and the broad phase ([`super::broad_phase`]) are both built on these.
+//! One arm volume against one obstacle (a course box or a posed primitive): the volume (a
+//! segment widened by a radius: a course link's capsule, or one of the sphere model's spheres
+//! as a segment of zero length), the clearance between them, and the record of the
+//! volume–box pairs whose closed-form clearance came near the smallest one ([`NearPairs`]).
+//! The whole-arm queries ([`super::arm_boxes`]) and the broad phase ([`super::broad_phase`])
+//! are both built on these.
+//!
+//! # Behaviour
+//! [`ArmVolumes`] places a model's volumes at one arm state: the course's link segments for
+//! [`LinkShape::Segments`] and [`LinkShape::Capsules`], the spheres of
+//! [`super::link_spheres`] in Franka's link frames for [`LinkShape::Spheres`]. A sphere's
+//! distance from an obstacle is its centre's (exact point projection, [`closest_point`]).
 
+use super::link_model::{LINK_NAMES, LinkShape};
+use super::link_spheres::{SPHERE_COUNT, sphere_centre, sphere_part, sphere_radius};
+use super::point_obstacle::closest_point;
 use super::segment_obstacle::{segment_distance, segment_distance_bound};
 use super::{LinkModel, ObstacleShape, Obstacles};
+use crate::robot::link_frames::LinkFrames;
 use crate::robot::{ArmState, LINKS};
 use nalgebra::Vector3;
 
@@ -13,7 +25,11 @@ use nalgebra::Vector3;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Clearance {
     pub distance: f64,
+    /// The volume's index in its model: a [`LINKS`] index, or a sphere's.
     pub link: usize,
+    /// The part of the arm the volume covers, as messages name it: a course link
+    /// (`joint4-joint5`) or a Franka link (`link4`).
+    pub part: &'static str,
     pub obstacle: usize,
 }
 
@@ -33,28 +49,57 @@ pub fn gjk_margin(bound: f64) -> f64 {
     1e-6 * (1.0 + bound.abs())
 }
 
-/// One link as its segment, its bounding box and its radius.
+/// One volume as its segment (`a` = `b` for a sphere), its bounding box and its radius.
 #[derive(Debug, Clone, Copy)]
-pub struct LinkVolume<'a> {
+pub struct LinkVolume {
     pub index: usize,
-    pub a: &'a Vector3<f64>,
-    pub b: &'a Vector3<f64>,
+    pub part: &'static str,
+    pub a: Vector3<f64>,
+    pub b: Vector3<f64>,
     pub min: Vector3<f64>,
     pub max: Vector3<f64>,
     pub radius: f64,
 }
 
-impl<'a> LinkVolume<'a> {
-    pub fn new(arm: &'a ArmState, index: usize, model: LinkModel) -> Self {
-        let (a, b) = (&arm.points[LINKS[index].from], &arm.points[LINKS[index].to]);
+impl LinkVolume {
+    /// Course link `index` of a segment or capsule model.
+    pub fn segment(arm: &ArmState, index: usize, model: LinkModel) -> Self {
+        let (a, b) = (arm.points[LINKS[index].from], arm.points[LINKS[index].to]);
         LinkVolume {
             index,
+            part: LINK_NAMES[index],
             a,
             b,
-            min: a.inf(b),
-            max: a.sup(b),
+            min: a.inf(&b),
+            max: a.sup(&b),
             radius: model.radius(index),
         }
+    }
+
+    /// Sphere `index` of the sphere model at the link frames `frames`, widened by `margin`.
+    pub fn sphere(frames: &LinkFrames, index: usize, margin: f64) -> Self {
+        let centre = sphere_centre(frames, index);
+        LinkVolume {
+            index,
+            part: sphere_part(index),
+            a: centre,
+            b: centre,
+            min: centre,
+            max: centre,
+            radius: sphere_radius(index) + margin,
+        }
+    }
+
+    /// Volume `index` of `model` at `arm` (computing the link frames for a sphere).
+    pub fn of(arm: &ArmState, index: usize, model: LinkModel) -> Self {
+        match model.shape() {
+            LinkShape::Spheres => Self::sphere(&arm.franka_frames(), index, model.margin()),
+            _ => Self::segment(arm, index, model),
+        }
+    }
+
+    fn is_sphere(&self) -> bool {
+        self.a == self.b && self.radius > 0.0
     }
 
     /// Whether the gap between the link's and the box's bounding boxes, less the radius (a
@@ -79,20 +124,70 @@ impl<'a> LinkVolume<'a> {
     }
 
     /// The cheap clearance from `shape` (the closed form of a box; see
-    /// [`segment_distance_bound`]).
+    /// [`segment_distance_bound`]; a sphere's exact one).
     #[inline]
     pub fn closed_form(&self, shape: &ObstacleShape) -> f64 {
-        segment_distance_bound(self.a, self.b, shape) - self.radius
+        if self.is_sphere() {
+            return closest_point(&self.a, shape).1 - self.radius;
+        }
+        segment_distance_bound(&self.a, &self.b, shape) - self.radius
     }
 
-    /// The clearance from `shape`, the value reported (GJK for boxes and cylinders).
+    /// The clearance from `shape`, the value reported (GJK for a segment against boxes and
+    /// cylinders, the point projection for a sphere).
     #[inline]
     pub fn clearance(&self, shape: &ObstacleShape, obstacle: usize) -> Clearance {
-        let distance = segment_distance(self.a, self.b, shape) - self.radius;
+        let distance = if self.is_sphere() {
+            closest_point(&self.a, shape).1
+        } else {
+            segment_distance(&self.a, &self.b, shape)
+        } - self.radius;
         Clearance {
             distance,
             link: self.index,
+            part: self.part,
             obstacle,
+        }
+    }
+}
+
+/// The links from the hand back to the base: the hand is most often nearest a box, and an
+/// early small bound lets the search skip more pairs (the answer does not depend on order).
+const SEARCH_ORDER: [usize; LINKS.len()] = [6, 7, 5, 4, 3, 2, 1, 0];
+
+/// A model's volumes at one arm state, hand first (the sphere table lists the hand last).
+pub struct ArmVolumes<'a> {
+    arm: &'a ArmState,
+    model: LinkModel,
+    frames: Option<LinkFrames>,
+    next: usize,
+}
+
+impl<'a> ArmVolumes<'a> {
+    pub fn new(arm: &'a ArmState, model: LinkModel) -> Self {
+        let frames = (model.shape() == LinkShape::Spheres).then(|| arm.franka_frames());
+        ArmVolumes {
+            arm,
+            model,
+            frames,
+            next: 0,
+        }
+    }
+}
+
+impl Iterator for ArmVolumes<'_> {
+    type Item = LinkVolume;
+
+    #[inline]
+    fn next(&mut self) -> Option<LinkVolume> {
+        let k = self.next;
+        self.next += 1;
+        match &self.frames {
+            None => SEARCH_ORDER
+                .get(k)
+                .map(|&index| LinkVolume::segment(self.arm, index, self.model)),
+            Some(frames) => (k < SPHERE_COUNT)
+                .then(|| LinkVolume::sphere(frames, SPHERE_COUNT - 1 - k, self.model.margin())),
         }
     }
 }
@@ -155,7 +250,7 @@ impl NearPairs {
         let mut best: Option<Clearance> = None;
         for &(link, obstacle, closed_form) in &self.pairs[..self.len] {
             if closed_form <= reach {
-                let candidate = LinkVolume::new(arm, link, model)
+                let candidate = LinkVolume::of(arm, link, model)
                     .clearance(&obstacles.shapes[obstacle], obstacle);
                 if best.is_none_or(|b| candidate.beats(&b)) {
                     best = Some(candidate);

@@ -1,5 +1,6 @@
-//! How thick the arm's links are: the course's zero-thickness segments, or capsules sized
-//! from the real Panda, either widened by a safety margin.
+//! How thick the arm's links are: the course's zero-thickness segments, capsules sized
+//! from the real Panda around them, or spheres fitted to the Panda's collision meshes in
+//! Franka's own link frames, each widened by a safety margin.
 //!
 //! # Behaviour
 //! Every model keeps the link segments of [`LINKS`] and widens link `i` into a capsule of
@@ -36,8 +37,13 @@
 //!   segments stay the capsule axes, so the volumes follow the course geometry, not Franka's
 //!   exact link frames.
 //!
+//! - [`LinkShape::Spheres`] is the default of the planners that do not reproduce the report:
+//!   the spheres of [`super::link_spheres`], fixed in Franka's link frames and fitted to the
+//!   Panda's collision meshes so that they contain them (see that module for the procedure
+//!   and the figures that chose it over capsules).
+//!
 //! The margin plays the part of franka_description's `safety_distance`, by which Franka
-//! widens all those capsules at once.
+//! widens all those capsules at once; in the sphere model it widens every sphere.
 
 use crate::robot::LINKS;
 use thiserror::Error;
@@ -50,6 +56,18 @@ pub const PANDA_CAPSULE_RADII: [f64; LINK_COUNT] = [0.06, 0.06, 0.06, 0.06, 0.06
 
 const SEGMENT_RADII: [f64; LINK_COUNT] = [0.0; LINK_COUNT];
 
+/// The course links' names in [`LINKS`] order, as [`crate::robot::Link::name`] spells them.
+pub const LINK_NAMES: [&str; LINK_COUNT] = [
+    "joint1-joint2",
+    "joint2-joint3",
+    "joint3-joint4",
+    "joint4-joint5",
+    "joint5-joint6",
+    "joint6-joint7",
+    "joint7-end_effector",
+    "hand_left-hand_right",
+];
+
 /// The largest margin a model may add to every link, metres.
 pub const MAX_MARGIN: f64 = 0.5;
 
@@ -61,17 +79,20 @@ pub enum LinkShape {
     Segments,
     /// Capsules around the segments, sized from Franka's collision capsules.
     Capsules,
+    /// Spheres fitted to the collision meshes, in Franka's link frames.
+    Spheres,
 }
 
 impl LinkShape {
     /// Every shape, in the order the wire contract lists them.
-    pub const ALL: [LinkShape; 2] = [LinkShape::Segments, LinkShape::Capsules];
+    pub const ALL: [LinkShape; 3] = [LinkShape::Segments, LinkShape::Capsules, LinkShape::Spheres];
 
-    /// The shape's name on the wire: `segments` or `capsules`.
+    /// The shape's name on the wire: `segments`, `capsules` or `spheres`.
     pub fn as_str(self) -> &'static str {
         match self {
             LinkShape::Segments => "segments",
             LinkShape::Capsules => "capsules",
+            LinkShape::Spheres => "spheres",
         }
     }
 
@@ -80,11 +101,12 @@ impl LinkShape {
         Self::ALL.into_iter().find(|shape| shape.as_str() == name)
     }
 
-    /// Every link's radius, metres, in [`LINKS`] order.
+    /// Every course link's radius, metres, in [`LINKS`] order; zero for the sphere model,
+    /// which has no volume on the course's links (its volumes are [`super::link_spheres`]).
     #[inline]
     pub fn radii(self) -> &'static [f64; LINK_COUNT] {
         match self {
-            LinkShape::Segments => &SEGMENT_RADII,
+            LinkShape::Segments | LinkShape::Spheres => &SEGMENT_RADII,
             LinkShape::Capsules => &PANDA_CAPSULE_RADII,
         }
     }
@@ -115,6 +137,11 @@ impl LinkModel {
         shape: LinkShape::Capsules,
         margin: 0.0,
     };
+    /// The spheres fitted to the meshes, with no margin.
+    pub const SPHERES: LinkModel = LinkModel {
+        shape: LinkShape::Spheres,
+        margin: 0.0,
+    };
 
     /// `shape` widened by `margin` metres, refusing a margin outside `[0, MAX_MARGIN]`.
     pub fn new(shape: LinkShape, margin: f64) -> Result<Self, MarginError> {
@@ -133,7 +160,7 @@ impl LinkModel {
         self.margin
     }
 
-    /// The capsule radius of one link, metres.
+    /// The capsule radius of one course link, metres (the margin alone in the sphere model).
     #[inline]
     pub fn radius(self, link: usize) -> f64 {
         self.shape.radii()[link] + self.margin
@@ -151,6 +178,13 @@ mod tests {
         }
         assert_eq!(LinkShape::from_name("capsule"), None);
         assert_eq!(LinkModel::default(), LinkModel::SEGMENTS);
+    }
+
+    #[test]
+    fn link_names_are_the_course_links_names() {
+        for (link, name) in LINKS.iter().zip(LINK_NAMES) {
+            assert_eq!(link.name(), name);
+        }
     }
 
     #[test]

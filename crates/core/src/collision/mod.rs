@@ -13,9 +13,11 @@
 //! (parry's BVH over the obstacles' bounding boxes), which the arm queries and the repulsive
 //! field use instead of visiting every obstacle, with identical results.
 //!
-//! The arm's links are the segments of [`crate::robot::LINKS`], widened into capsules
-//! by the [`LinkModel`]. The course's segment model (radius zero) reproduces the course
-//! checker: zero-thickness segments, and touching a face, edge or corner counts as contact.
+//! The arm's volumes are the [`LinkModel`]'s: the segments of [`crate::robot::LINKS`],
+//! widened into capsules, or the spheres of [`link_spheres`] fitted to the Panda's collision
+//! meshes ([`arm_meshes`] is those meshes as exact solids, the reference). The course's
+//! segment model (radius zero) reproduces the course checker: zero-thickness segments, and
+//! touching a face, edge or corner counts as contact.
 //!
 //! nalgebra is the core's vector and pose type; the conversion to parry's glam types happens
 //! only in [`to_parry`], [`from_parry`] and [`to_parry_pose`].
@@ -27,6 +29,7 @@ pub mod broad_phase;
 pub mod link_box;
 pub mod link_floor;
 pub mod link_model;
+pub mod link_spheres;
 pub mod point_box;
 pub mod point_obstacle;
 pub mod segment_box;
@@ -37,6 +40,7 @@ pub mod segment_segment;
 pub mod segment_sphere;
 pub mod self_capsules;
 pub mod shape_obstacle;
+pub mod sphere_table;
 pub mod stl;
 
 pub use arm_arm::{

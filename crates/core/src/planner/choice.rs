@@ -44,12 +44,12 @@ impl PlannerChoice {
     }
 
     /// The link shape used when a request names none: the course's segments for `apf`, which
-    /// reproduces the report, and the real arm's capsules for the planners meant to give a
-    /// path the robot can follow.
+    /// reproduces the report, and the spheres fitted to the real arm's meshes for the
+    /// planners meant to give a path the robot can follow.
     pub fn default_link_shape(self) -> LinkShape {
         match self {
             PlannerChoice::Apf => LinkShape::Segments,
-            PlannerChoice::RrtConnect | PlannerChoice::Auto => LinkShape::Capsules,
+            PlannerChoice::RrtConnect | PlannerChoice::Auto => LinkShape::Spheres,
         }
     }
 }

@@ -7,8 +7,9 @@
 //! one, and when no checked pair of Franka's self-collision capsules touches
 //! ([`self_clearance_in`], margin [`SELF_COLLISION_MARGIN`]). A motion is checked by
 //! conservative advancement: from a configuration with clearance `c` from a box or the
-//! floor, no arm point can reach it before it has moved `c`, and [`sweep_radii`] bounds how
-//! far the arm moves per radian; the two links of a checked pair with clearance `s` cannot
+//! floor, no arm point can reach it before it has moved `c`, and [`sweep_radii`] (in the
+//! sphere model [`sphere_sweep_radii`], how far a sphere centre moves) bounds how far the
+//! arm moves per radian; the two links of a checked pair with clearance `s` cannot
 //! touch before the far one has moved `s` relative to the base-side one, which only the
 //! joints between them do, by at most [`pair_sweep_radii`] per radian. The check jumps ahead
 //! by the least of those steps over the boxes, the floor and every pair, never by more than
@@ -27,13 +28,14 @@
 //! pair; near them one of each per `MOTION_RESOLUTION` of displacement.
 
 use crate::collision::arm_arm::pair_sweep_radii;
+use crate::collision::link_spheres::sphere_sweep_radii;
 use crate::collision::self_capsules::{SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS};
 use crate::collision::{
-    Clearance, FloorClearance, LinkModel, Obstacles, SelfClearance, SelfClearances, arm_clearance,
-    floor_clearance, self_clearance_in, self_clearances_in,
+    Clearance, FloorClearance, LinkModel, LinkShape, Obstacles, SelfClearance, SelfClearances,
+    arm_clearance, floor_clearance, self_clearance_in, self_clearances_in,
 };
 use crate::robot::kinematics::sweep_radii;
-use crate::robot::{ArmState, DOF, JointVector, LINKS, forward_kinematics};
+use crate::robot::{ArmState, DOF, JointVector, forward_kinematics};
 use crate::scene::{Floor, Scene};
 
 /// The largest arm displacement (metres) a motion check steps over without looking.
@@ -83,12 +85,7 @@ pub struct Described<'a> {
 impl std::fmt::Display for Described<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self.hazard {
-            Hazard::Box(c) => write!(
-                f,
-                "{} (link {})",
-                self.obstacles.label(c.obstacle),
-                LINKS[c.link].name()
-            ),
+            Hazard::Box(c) => write!(f, "{} (link {})", self.obstacles.label(c.obstacle), c.part),
             Hazard::SelfCollision(c) => {
                 let (first, second) = c.names();
                 write!(
@@ -101,9 +98,7 @@ impl std::fmt::Display for Described<'_> {
             Hazard::Floor(c) => write!(
                 f,
                 "the floor at z = {} m (link {}, {:.4} m above it)",
-                c.floor_height,
-                LINKS[c.link].name(),
-                c.distance
+                c.floor_height, c.part, c.distance
             ),
         }
     }
@@ -236,7 +231,10 @@ impl ValidityChecker {
             obstacles: Obstacles::new(scene),
             floor: scene.floor,
             model,
-            sweep_radii: sweep_radii(),
+            sweep_radii: match model.shape() {
+                LinkShape::Spheres => sphere_sweep_radii(),
+                LinkShape::Segments | LinkShape::Capsules => sweep_radii(),
+            },
             pair_sweep_radii: pair_sweep_radii(),
         }
     }
