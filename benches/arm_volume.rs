@@ -1,7 +1,7 @@
 //! `cargo bench --bench arm_volume`: how well the link models cover the Panda's collision
 //! meshes, measured against the meshes themselves (`core` `collision::arm_meshes`).
 //!
-//! Two figures per link model:
+//! Three figures per link model (the course's segments, the capsules, the spheres):
 //!
 //! 1. **Containment**: points sampled uniformly on every collision mesh's surface (and the
 //!    finger boxes' corners, fingers fully open) at uniformly random configurations inside
@@ -14,6 +14,9 @@
 //!    configurations whose meshes are free of every box (fingers fully open) and whose hand
 //!    (link 7, hand, fingers) is within 5 cm of a box. Prints the share of those poses each
 //!    model accepts (clearance > 0 from every box).
+//! 3. **Refusals** on 200 seeded 5-box problems (boxes of 5–15 cm around the arm, start and
+//!    goal uniform in the limits): how many problems each model and the meshes refuse, a
+//!    start or goal touching a box.
 //!
 //! The meshes are example-robot-data's, which `scripts/dashboard-assets.sh` installs under
 //! `web/dist/robot/`; without them the bench says so and exits. Run without `--bench` (as
