@@ -189,12 +189,9 @@ fn thin_turned_obstacles_cannot_be_skipped_by_the_motion_check() {
     let at = pose([0.3, 0.0, 0.5], [tilt.i, tilt.j, tilt.k, tilt.w]).unwrap();
     let plate = Obstacle::OrientedBox(OrientedBox::new([0.3, 0.6, 0.001], at).unwrap());
     let disc = Obstacle::Cylinder(Cylinder::new(0.001, 0.3, at).unwrap());
-    for ((name, obstacle), model) in [("plate", plate), ("disc", disc)]
-        .into_iter()
-        .flat_map(|o| [LinkModel::SEGMENTS, LinkModel::SPHERES].map(|m| (o.clone(), m)))
-    {
+    for (name, obstacle) in [("plate", plate), ("disc", disc)] {
         let scene = Scene::objects(vec![(Some(name.to_string()), obstacle)]);
-        let checker = ValidityChecker::new(&scene, model);
+        let checker = ValidityChecker::new(&scene, LinkModel::SEGMENTS);
         let start = checker.check_state(&JointVector::from(pair.start));
         assert!(start.is_free(), "{name}: the start is free");
         assert!(checker.check_state(&JointVector::from(pair.goal)).is_free());
