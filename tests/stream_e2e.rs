@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::panda_stream::{joints, panda_stream};
 use common::service::Service;
 use common::{
     GOAL, START, VIA, assert_within_robot_limits, distance_to_polyline, panda_with, plan_through,
@@ -20,23 +21,6 @@ use serde_json::{Value, json};
 use std::io::{BufRead, BufReader};
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
-
-/// The `panda-stream` binary of this build. It belongs to the client crate, whose binaries
-/// Cargo builds beside this package's when the whole workspace is built (the default).
-fn panda_stream() -> PathBuf {
-    let path = std::path::Path::new(env!("CARGO_BIN_EXE_panda-planner"))
-        .with_file_name(format!("panda-stream{}", std::env::consts::EXE_SUFFIX));
-    assert!(
-        path.exists(),
-        "{} is missing: build the workspace (`cargo build --workspace`)",
-        path.display()
-    );
-    path
-}
-
-fn joints(q: &[f64]) -> String {
-    q.iter().map(f64::to_string).collect::<Vec<_>>().join(",")
-}
 
 /// A file in this test run's own temporary folder; each test removes its files once its
 /// checks pass, and leaves them for a look when they fail.
@@ -66,6 +50,37 @@ fn reaches(
     let (status, body) =
         service.plan(&json!({"map": map, "start": start, "goal": goal, "seed": seed}));
     status == 200 && body["status"] == "reached"
+}
+
+/// `panda-stream --json` fetching `pair` from `service` (with its seed) and streaming it to
+/// the simulator in dry-run mode, logging every command to `log` as NDJSON.
+fn stream_to_simulator(
+    service: &Service,
+    pair: &Reached,
+    log: &std::path::Path,
+) -> std::process::Output {
+    Command::new(panda_stream())
+        .args([
+            "--server",
+            &service.url(),
+            "--backend",
+            "sim",
+            "--map",
+            pair.map,
+            "--json",
+        ])
+        .arg(format!("--start={}", joints(&pair.start)))
+        .arg(format!("--goal={}", joints(&pair.goal)))
+        .args([
+            "--seed",
+            &pair.seed.to_string(),
+            "--format",
+            "ndjson",
+            "--dry-run",
+        ])
+        .arg(log)
+        .output()
+        .unwrap()
 }
 
 /// The course pairs the service reaches (a few seeds each); while fewer than `wanted` do,
@@ -164,28 +179,7 @@ fn panda_stream_takes_the_services_plans_to_the_goal_in_the_simulator() {
     let limits = RobotProfile::panda().limits;
     for pair in pairs.iter().take(4) {
         let log = scratch(&format!("{}.ndjson", pair.label.replace(' ', "-")));
-        let output = Command::new(panda_stream())
-            .args([
-                "--server",
-                &service.url(),
-                "--backend",
-                "sim",
-                "--map",
-                pair.map,
-                "--json",
-            ])
-            .arg(format!("--start={}", joints(&pair.start)))
-            .arg(format!("--goal={}", joints(&pair.goal)))
-            .args([
-                "--seed",
-                &pair.seed.to_string(),
-                "--format",
-                "ndjson",
-                "--dry-run",
-            ])
-            .arg(&log)
-            .output()
-            .unwrap();
+        let output = stream_to_simulator(&service, pair, &log);
         let r = report(&output.stdout);
         assert_eq!(output.status.code(), Some(0), "{}: {r}", pair.label);
         assert_eq!(r["outcome"], "reached", "{}", pair.label);
@@ -235,28 +229,7 @@ fn panda_stream_sends_bit_for_bit_the_commands_the_final_check_approved() {
         .next()
         .expect("a pair reaches");
     let log = scratch("bit-for-bit.ndjson");
-    let output = Command::new(panda_stream())
-        .args([
-            "--server",
-            &service.url(),
-            "--backend",
-            "sim",
-            "--map",
-            pair.map,
-            "--json",
-        ])
-        .arg(format!("--start={}", joints(&pair.start)))
-        .arg(format!("--goal={}", joints(&pair.goal)))
-        .args([
-            "--seed",
-            &pair.seed.to_string(),
-            "--format",
-            "ndjson",
-            "--dry-run",
-        ])
-        .arg(&log)
-        .output()
-        .unwrap();
+    let output = stream_to_simulator(&service, &pair, &log);
     let r = report(&output.stdout);
     assert_eq!(r["outcome"], "reached", "{}: {r}", pair.label);
     let sent = logged_positions(&log);

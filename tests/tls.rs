@@ -2,9 +2,12 @@
 //! real TLS clients (tokio-rustls) that trust its CA or another one; plus `panda-stream`'s
 //! refusal of plain HTTP beyond loopback.
 
+#[path = "common/panda_stream.rs"]
+mod panda_stream;
 #[path = "common/process.rs"]
 mod process;
 
+use panda_stream::{joints, panda_stream};
 use process::ServeProcess;
 use rcgen::{BasicConstraints, CertificateParams, DnType, IsCa, Issuer, KeyPair};
 use serde_json::{Value, json};
@@ -150,21 +153,6 @@ async fn https_answers_a_plan_to_a_client_trusting_the_ca_and_refuses_one_that_d
         "plain HTTP was answered on the HTTPS port"
     );
     drop(server);
-}
-
-fn panda_stream() -> PathBuf {
-    let path = std::path::Path::new(env!("CARGO_BIN_EXE_panda-planner"))
-        .with_file_name(format!("panda-stream{}", std::env::consts::EXE_SUFFIX));
-    assert!(
-        path.exists(),
-        "{} is missing: build the workspace (`cargo build --workspace`)",
-        path.display()
-    );
-    path
-}
-
-fn joints(q: &[f64]) -> String {
-    q.iter().map(f64::to_string).collect::<Vec<_>>().join(",")
 }
 
 /// `panda-stream --json` against `server` with `extra` arguments: exit code and report.

@@ -4,6 +4,7 @@
 #![allow(dead_code)] // each test crate uses its own subset
 
 pub mod detours;
+pub mod panda_stream;
 pub mod service;
 
 use panda_planner::api::PlanStatus;
