@@ -220,15 +220,45 @@ fn path_rows(problem: &PlanningProblem, path: &[JointVector], max_rows: usize) -
         .collect()
 }
 
+/// The map1 course pair with the defaults of a request (`auto`, capsules, seed 1): the job
+/// the pipeline's and the experiment cells' tests run.
+#[cfg(test)]
+pub(crate) fn map1_job() -> PlanJob {
+    use crate::collision::LinkModel;
+    use crate::planner::PlannerChoice;
+    use crate::planner::apf::ApfParams;
+    use crate::planner::rrt::RrtParams;
+    use crate::robot::RobotProfile;
+    use crate::scene::{COURSE_PAIRS, builtin_map};
+
+    let pair = COURSE_PAIRS.iter().find(|p| p.name == "map1-demo").unwrap();
+    let problem = PlanningProblem::new(
+        RobotProfile::panda(),
+        builtin_map("map1").unwrap().scene(),
+        LinkModel::CAPSULES,
+        JointVector::from(pair.start),
+        JointVector::from(pair.goal),
+    )
+    .unwrap();
+    let planner = Planner::new(
+        PlannerChoice::Auto,
+        ApfParams::default(),
+        RrtParams::default(),
+    )
+    .unwrap();
+    PlanJob {
+        problem,
+        planner,
+        seed: 1,
+        timeout: Duration::from_secs(5),
+        trajectory: TrajectoryOptions::default(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::collision::LinkModel;
-    use crate::planner::apf::ApfParams;
-    use crate::planner::rrt::RrtParams;
-    use crate::planner::{Hazard, PlannerChoice};
-    use crate::robot::RobotProfile;
-    use crate::scene::{COURSE_PAIRS, builtin_map};
+    use crate::planner::Hazard;
     use crate::trajectory::final_check::Violation;
     use crate::trajectory::{MotionLimits, Trajectory};
 
@@ -251,32 +281,6 @@ mod tests {
         assert_eq!(thinned[0][0], 0.0);
         assert_eq!(thinned[10][0], 1000.0);
         assert_eq!(thinned[5][0], 500.0);
-    }
-
-    /// The map1 course pair with the defaults of a request (`auto`, capsules, seed 1).
-    fn map1_job() -> PlanJob {
-        let pair = COURSE_PAIRS.iter().find(|p| p.name == "map1-demo").unwrap();
-        let problem = PlanningProblem::new(
-            RobotProfile::panda(),
-            builtin_map("map1").unwrap().scene(),
-            LinkModel::CAPSULES,
-            JointVector::from(pair.start),
-            JointVector::from(pair.goal),
-        )
-        .unwrap();
-        let planner = Planner::new(
-            PlannerChoice::Auto,
-            ApfParams::default(),
-            RrtParams::default(),
-        )
-        .unwrap();
-        PlanJob {
-            problem,
-            planner,
-            seed: 1,
-            timeout: Duration::from_secs(5),
-            trajectory: TrajectoryOptions::default(),
-        }
     }
 
     #[test]

@@ -67,13 +67,6 @@ pub fn downsampled_rows(len: usize, points: usize) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::collision::LinkModel;
-    use crate::planner::apf::ApfParams;
-    use crate::planner::rrt::RrtParams;
-    use crate::planner::{Planner, PlannerChoice, PlanningProblem};
-    use crate::robot::{JointVector, RobotProfile};
-    use crate::scene::{COURSE_PAIRS, builtin_map};
-    use crate::trajectory::TrajectoryOptions;
 
     #[test]
     fn downsampling_keeps_short_curves_whole_and_the_ends_of_long_ones() {
@@ -86,28 +79,7 @@ mod tests {
 
     #[test]
     fn a_reached_cell_converges_to_the_goal_and_repeats_exactly() {
-        let pair = COURSE_PAIRS.iter().find(|p| p.name == "map1-demo").unwrap();
-        let problem = PlanningProblem::new(
-            RobotProfile::panda(),
-            builtin_map("map1").unwrap().scene(),
-            LinkModel::CAPSULES,
-            JointVector::from(pair.start),
-            JointVector::from(pair.goal),
-        )
-        .unwrap();
-        let planner = Planner::new(
-            PlannerChoice::Auto,
-            ApfParams::default(),
-            RrtParams::default(),
-        )
-        .unwrap();
-        let job = PlanJob {
-            problem,
-            planner,
-            seed: 1,
-            timeout: Duration::from_secs(30),
-            trajectory: TrajectoryOptions::default(),
-        };
+        let job = crate::pipeline::map1_job();
         let first = run_cell(&job, &Termination::unbounded());
         assert_eq!(first.status, Status::Reached);
         let (last_row, last_error) = *first.convergence.last().unwrap();
