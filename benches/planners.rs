@@ -194,11 +194,22 @@ fn generated_problems(
     model: LinkModel,
     seed: u64,
 ) -> Vec<PlanningProblem> {
+    blocked_problems(problems, model, seed, |rng| generated_scene(rng, count))
+}
+
+/// `problems` problems in scenes `scene` draws: up to 100 random pairs a scene until one has
+/// its start and goal free and the straight line between them blocked.
+fn blocked_problems(
+    problems: usize,
+    model: LinkModel,
+    seed: u64,
+    mut scene: impl FnMut(&mut ChaCha8Rng) -> Scene,
+) -> Vec<PlanningProblem> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let limits = RobotProfile::panda().limits;
     let mut found = Vec::with_capacity(problems);
     while found.len() < problems {
-        let scene = generated_scene(&mut rng, count);
+        let scene = scene(&mut rng);
         for _ in 0..100 {
             let mut sample =
                 || JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]));
@@ -287,35 +298,9 @@ fn primitive_scene(rng: &mut ChaCha8Rng, primitive: Primitive, count: usize) -> 
 
 /// Problems among 5 posed primitives: start and goal free, the straight line blocked.
 fn primitive_problems(primitive: Primitive, problems: usize, seed: u64) -> Vec<PlanningProblem> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let limits = RobotProfile::panda().limits;
-    let mut found = Vec::with_capacity(problems);
-    while found.len() < problems {
-        let scene = primitive_scene(&mut rng, primitive, 5);
-        for _ in 0..100 {
-            let mut sample =
-                || JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]));
-            let (start, goal) = (sample(), sample());
-            let Ok(problem) = PlanningProblem::new(
-                RobotProfile::panda(),
-                scene.clone(),
-                LinkModel::CAPSULES,
-                start,
-                goal,
-            ) else {
-                continue;
-            };
-            let checker = problem.checker();
-            if checker
-                .check_motion(&checker.check_state(&start), &goal)
-                .is_err()
-            {
-                found.push(problem);
-                break;
-            }
-        }
-    }
-    found
+    blocked_problems(problems, LinkModel::CAPSULES, seed, |rng| {
+        primitive_scene(rng, primitive, 5)
+    })
 }
 
 /// Prints one row per planner over `problems`, one seed each.
