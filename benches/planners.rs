@@ -19,8 +19,11 @@
 //! says how many of the drawn problems were accepted.
 //!
 //! `PLANNERS_QUICK=1` runs a tenth of the problems. Arguments after `--` pick sections by
-//! key (`course`, `generated`, `lab`, `query`): `cargo bench --bench planners -- lab`. Run without `--bench` (as
+//! key (`course`, `generated`, `pipeline`, `lab`, `query`): `cargo bench --bench planners -- lab`. Run without `--bench` (as
 //! `cargo test --all-targets` does), it only smoke-tests itself on a handful of problems.
+
+#[path = "common/seeded_problems.rs"]
+mod seeded_problems;
 
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
 use panda_planner::core::collision::arm_boxes::{
@@ -30,18 +33,20 @@ use panda_planner::core::collision::arm_meshes::ArmMeshes;
 use panda_planner::core::collision::segment_obstacle::segment_distance;
 use panda_planner::core::collision::{Clearance, LinkModel, Obstacles};
 use panda_planner::core::lab::{PickPoses, SceneKind};
+use panda_planner::core::pipeline::{self, PlanJob};
 use panda_planner::core::planner::apf::ApfParams;
+use panda_planner::core::planner::outcome::path_length;
 use panda_planner::core::planner::rrt::RrtParams;
 use panda_planner::core::planner::{
     Outcome, Planner, PlannerChoice, PlanningProblem, StageKind, Status, Termination,
 };
 use panda_planner::core::robot::{JointVector, LINKS, RobotProfile, forward_kinematics};
-use panda_planner::core::scene::{
-    BUILTIN_MAPS, BoxObstacle, COURSE_PAIRS, Cylinder, Obstacle, Pose, Scene,
-};
+use panda_planner::core::scene::{BUILTIN_MAPS, COURSE_PAIRS, Cylinder, Obstacle, Pose, Scene};
+use panda_planner::core::trajectory::TrajectoryOptions;
 use panda_planner::robot_meshes::{installed_mesh_dir, load_arm_meshes};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use seeded_problems::{blocked_problems, generated_problems, generated_scene};
 use std::hint::black_box;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -63,6 +68,8 @@ struct Tally {
     apf_ms: Vec<f64>,
     sampling_ms: Vec<f64>,
     shortcut_ms: Vec<f64>,
+    /// Plans the potential field's stage brought to the goal (for `auto`: without RRT-Connect).
+    field_reached: usize,
 }
 
 impl Tally {
@@ -72,6 +79,10 @@ impl Tally {
         if outcome.status == Status::Reached {
             self.solved += 1;
             self.lengths.push(outcome.diagnostics.path_length);
+        }
+        let field_stage = outcome.diagnostics.stages.first();
+        if field_stage.is_some_and(|s| s.kind == StageKind::Apf && s.status == Status::Reached) {
+            self.field_reached += 1;
         }
         for (kind, times) in [
             (StageKind::Apf, &mut self.apf_ms),
@@ -86,10 +97,11 @@ impl Tally {
     fn row(&mut self, label: &str, choice: PlannerChoice) -> String {
         let success = 100.0 * self.solved as f64 / self.runs.max(1) as f64;
         format!(
-            "| {label} | {} | {}/{} ({success:.1}%) | {:.3} | {:.3} | {} | {} / {} / {} |",
+            "| {label} | {} | {}/{} ({success:.1}%) | {} | {:.3} | {:.3} | {} | {} / {} / {} |",
             choice.as_str(),
             self.solved,
             self.runs,
+            self.field_reached,
             quantile(&mut self.times_ms, 0.5),
             quantile(&mut self.times_ms, 0.95),
             median_or_dash(&mut self.lengths, 2),
@@ -119,9 +131,9 @@ fn quantile(values: &mut [f64], q: f64) -> f64 {
 
 fn header() {
     println!(
-        "| problems | planner | solved | median ms | p95 ms | median path length (rad) | median ms of each stage that ran: apf / rrt_connect / shortcut |"
+        "| problems | planner | solved | reached by the field | median ms | p95 ms | median path length (rad) | median ms of each stage that ran: apf / rrt_connect / shortcut |"
     );
-    println!("|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|");
 }
 
 fn run(choice: PlannerChoice, problem: &PlanningProblem, seed: u64, tally: &mut Tally) {
@@ -158,80 +170,6 @@ fn course_pairs(model: LinkModel, seeds: u64) {
     }
 }
 
-/// `count` boxes around the arm, sides scaled so that any count fills about the same volume.
-fn generated_scene(rng: &mut ChaCha8Rng, count: usize) -> Scene {
-    let side = 0.2 * (5.0 / count as f64).cbrt();
-    let boxes = (0..count)
-        .map(|_| {
-            let (radius, angle) = (
-                rng.random_range(0.3..0.8f64),
-                rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
-            );
-            let centre = [
-                radius * angle.cos(),
-                radius * angle.sin(),
-                rng.random_range(0.0..1.0),
-            ];
-            let half: [f64; 3] =
-                std::array::from_fn(|_| rng.random_range(0.25 * side..0.75 * side));
-            BoxObstacle::from_bounds(std::array::from_fn(|i| {
-                if i < 3 {
-                    centre[i] - half[i]
-                } else {
-                    centre[i - 3] + half[i - 3]
-                }
-            }))
-            .unwrap()
-        })
-        .collect();
-    Scene::new(boxes)
-}
-
-/// `problems` problems with `count` boxes: start and goal free, the straight line blocked.
-fn generated_problems(
-    count: usize,
-    problems: usize,
-    model: LinkModel,
-    seed: u64,
-) -> Vec<PlanningProblem> {
-    blocked_problems(problems, model, seed, |rng| generated_scene(rng, count))
-}
-
-/// `problems` problems in scenes `scene` draws: up to 100 random pairs a scene until one has
-/// its start and goal free and the straight line between them blocked.
-fn blocked_problems(
-    problems: usize,
-    model: LinkModel,
-    seed: u64,
-    mut scene: impl FnMut(&mut ChaCha8Rng) -> Scene,
-) -> Vec<PlanningProblem> {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let limits = RobotProfile::panda().limits;
-    let mut found = Vec::with_capacity(problems);
-    while found.len() < problems {
-        let scene = scene(&mut rng);
-        for _ in 0..100 {
-            let mut sample =
-                || JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]));
-            let (start, goal) = (sample(), sample());
-            let Ok(problem) =
-                PlanningProblem::new(RobotProfile::panda(), scene.clone(), model, start, goal)
-            else {
-                continue;
-            };
-            let checker = problem.checker();
-            if checker
-                .check_motion(&checker.check_state(&start), &goal)
-                .is_err()
-            {
-                found.push(problem);
-                break;
-            }
-        }
-    }
-    found
-}
-
 fn generated(model: LinkModel, sizes: &[(usize, usize)]) {
     for &(count, problems) in sizes {
         let set = generated_problems(count, problems, model, count as u64);
@@ -246,6 +184,69 @@ fn generated(model: LinkModel, sizes: &[(usize, usize)]) {
             );
         }
     }
+}
+
+/// The whole pipeline as `POST /v1/plan` runs it (`core::pipeline::run`: plan, shorten,
+/// time, final check) with `auto` and capsules on the generated 5-box problems: each stage's
+/// median, and how much the trajectory stage's shortening takes off the path the planner
+/// (RRT-Connect with its own shortcuts, or the field) returned.
+fn pipeline_stages(problems: usize) {
+    let set = generated_problems(5, problems, LinkModel::CAPSULES, 5);
+    let mut stage_ms: [Vec<f64>; 5] = Default::default();
+    let (mut planned, mut shortened, mut gain_percent) = (Vec::new(), Vec::new(), Vec::new());
+    let mut reached = 0;
+    for (seed, problem) in set.into_iter().enumerate() {
+        let job = PlanJob {
+            problem,
+            planner: Planner::new(
+                PlannerChoice::Auto,
+                ApfParams::default(),
+                RrtParams::default(),
+            )
+            .unwrap(),
+            seed: seed as u64,
+            timeout: DEADLINE,
+            trajectory: TrajectoryOptions::default(),
+        };
+        let started = Instant::now();
+        let result = pipeline::run(&job, &Termination::with_timeout(DEADLINE), 100);
+        let whole = started.elapsed();
+        let Ok(timed) = &result.trajectory else {
+            continue;
+        };
+        reached += 1;
+        let times = result.times;
+        for (into, time) in stage_ms.iter_mut().zip([
+            times.planning,
+            times.shortcut,
+            times.timing,
+            times.final_check,
+            whole,
+        ]) {
+            into.push(time.as_secs_f64() * 1e3);
+        }
+        let before = result.outcome.diagnostics.path_length;
+        let after = path_length(timed.trajectory.waypoints());
+        planned.push(before);
+        shortened.push(after);
+        gain_percent.push(100.0 * (before - after) / before);
+    }
+    println!(
+        "| problems | reached with a trajectory | planning ms | shortening ms | timing ms | final check ms | whole ms | planner's path (rad) | after shortening (rad) | shortening takes off (%) |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|---|");
+    let [planning, shortcut, timing, check, whole] = &mut stage_ms;
+    println!(
+        "| 5 boxes: {problems} problems | {reached}/{problems} | {} | {} | {} | {} | {} | {} | {} | {} |",
+        median_or_dash(planning, 3),
+        median_or_dash(shortcut, 3),
+        median_or_dash(timing, 3),
+        median_or_dash(check, 3),
+        median_or_dash(whole, 3),
+        median_or_dash(&mut planned, 2),
+        median_or_dash(&mut shortened, 2),
+        median_or_dash(&mut gain_percent, 1),
+    );
 }
 
 /// The planners that the lab rows compare: the field alone rarely gets out of a shelf, but
@@ -494,6 +495,13 @@ fn main() {
             LinkModel::CAPSULES,
             &[(5, scale(300)), (10, scale(100)), (100, scale(50))],
         );
+    }
+
+    if wanted("pipeline") {
+        println!(
+            "\n## The whole pipeline, auto, capsule model: stage medians and what the trajectory stage's shortening takes off\n"
+        );
+        pipeline_stages(scale(300));
     }
 
     if wanted("lab") {

@@ -1,17 +1,23 @@
 //! `cargo bench --bench request`: where the time of one `POST /v1/plan` goes.
 //!
-//! A real `panda-planner serve` process (one planning worker) on a loopback port answers the
-//! course pairs of map3 and map1, one request at a time over one kept-alive connection, in
-//! the default answer (waypoints and segment profiles) and with `sample_period` 0.001 (the
-//! 1 ms samples that were the default before). Printed per body: the median round trip as the
-//! client sees it, the answer's size, and the median of each stage the service reports in its
-//! `Server-Timing` header (validation, planning, shortcutting, timing, final check,
-//! serialisation); what the round trip spends beyond them is HTTP, the async side and the
-//! client. The bodies run in interleaved rounds, since this machine's speed drifts.
+//! A real `panda-planner serve` process (one planning worker) on a loopback port answers,
+//! one request at a time over one kept-alive connection: the course pairs of map3 and map1,
+//! in the default answer (waypoints and segment profiles) and with `sample_period` 0.001 (the
+//! 1 ms samples that were the default before), and the seeded 5-box problems of the planners
+//! bench (`benches/common/seeded_problems.rs`, posted as inline boxes, `auto` with
+//! capsules, the default answer), a different problem each request. Printed per body: the
+//! median round trip as the client sees it, the answer's size, and the median of each stage
+//! the service reports in its `Server-Timing` header (validation, planning, shortcutting,
+//! timing, final check, serialisation); what the round trip spends beyond them is HTTP, the
+//! async side and the client. The bodies run in interleaved rounds, since this machine's
+//! speed drifts.
 
 #[path = "../tests/common/process.rs"]
 mod process;
+#[path = "common/seeded_problems.rs"]
+mod seeded_problems;
 
+use panda_planner::core::collision::LinkModel;
 use process::ServeProcess;
 use std::time::Instant;
 
@@ -26,10 +32,13 @@ const STAGES: [&str; 6] = [
     "serialisation",
 ];
 
-/// One body the bench posts: its label and JSON.
+/// Seeded 5-box problems the bench cycles through.
+const SEEDED_PROBLEMS: usize = 50;
+
+/// One body the bench posts: its label and the JSON documents it cycles through.
 struct Body {
     label: String,
-    json: String,
+    json: Vec<String>,
 }
 
 fn bodies() -> Vec<Body> {
@@ -46,13 +55,32 @@ fn bodies() -> Vec<Body> {
         ] {
             bodies.push(Body {
                 label: format!("{name}, {form}"),
-                json: format!(
+                json: vec![format!(
                     r#"{{"map":"{}","start":{:?},"goal":{:?},"seed":{seed}{extra}}}"#,
                     pair.map, pair.start, pair.goal
-                ),
+                )],
             });
         }
     }
+    let problems = seeded_problems::generated_problems(5, SEEDED_PROBLEMS, LinkModel::CAPSULES, 5);
+    let json = problems
+        .iter()
+        .enumerate()
+        .map(|(seed, problem)| {
+            let boxes: Vec<[f64; 6]> = problem.scene().boxes().map(|b| b.bounds()).collect();
+            serde_json::json!({
+                "map": {"boxes": boxes},
+                "start": problem.start().as_slice(),
+                "goal": problem.goal().as_slice(),
+                "seed": seed,
+            })
+            .to_string()
+        })
+        .collect();
+    bodies.push(Body {
+        label: format!("seeded 5-box problems ({SEEDED_PROBLEMS}), default"),
+        json,
+    });
     bodies
 }
 
@@ -85,11 +113,12 @@ struct Samples {
 }
 
 async fn post(client: &reqwest::Client, url: &str, body: &Body, into: &mut Samples) {
+    let json = body.json[into.round_trip.len() % body.json.len()].clone();
     let started = Instant::now();
     let response = client
         .post(url)
         .header("content-type", "application/json")
-        .body(body.json.clone())
+        .body(json)
         .send()
         .await
         .expect("the server answers");
