@@ -5,7 +5,8 @@
 //! # Behaviour
 //! The job's planner solves its problem under the caller's termination value. A reached path
 //! is shortened, timed and sampled ([`TimedPath`]), and the timed trajectory is checked at
-//! every 1 ms sample ([`final_check`]); a trajectory that fails the check is never returned
+//! every 1 ms sample ([`final_check`]); a path its planner already shortened (RRT-Connect's,
+//! also inside `auto`) is timed as it is, so every path is shortened exactly once; a trajectory that fails the check is never returned
 //! and turns the status into [`Status::FinalCheckFailed`]. Every stage asks the problem's one
 //! [`ValidityChecker`](crate::planner::ValidityChecker), built when the problem was. The path
 //! is thinned to at most `max_path_rows` rows for the answer, each with its distance to the
@@ -13,16 +14,18 @@
 //! ([`StageTimes`]) so that where a plan's time goes is always visible.
 //!
 //! # Cost
-//! The planner's, then shortcutting (at most
-//! [`SHORTCUT_ATTEMPTS`](crate::trajectory::path::SHORTCUT_ATTEMPTS) motion checks after the
-//! greedy reduction), timing, and one forward kinematics and clearance query per 1 ms sample
+//! The planner's, then for a path no planner shortened (the field's) the shortening (at most
+//! [`SHORTCUT_ATTEMPTS`] motion checks after the greedy reduction), timing, and one forward kinematics and clearance query per 1 ms sample
 //! of the final check, plus one per returned row.
 
 use crate::collision::arm_clearance;
+use crate::planner::simplify::{SHORTCUT_ATTEMPTS, simplify};
 use crate::planner::{Outcome, Planner, PlanningProblem, Status, Termination};
 use crate::robot::{JointVector, forward_kinematics};
 use crate::trajectory::final_check::FinalCheck;
-use crate::trajectory::{TimedPath, TrajectoryError, TrajectoryOptions, final_check, simplify};
+use crate::trajectory::{TimedPath, TrajectoryError, TrajectoryOptions, final_check};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};
 
 /// A validated request: everything the pipeline needs.
@@ -60,7 +63,8 @@ pub struct CheckRun {
 pub struct StageTimes {
     /// The planner's whole run, its own shortcutting included.
     pub planning: Duration,
-    /// The trajectory stage's path shortening ([`simplify`]).
+    /// The trajectory stage's path shortening ([`simplify`]), zero for a path the planner
+    /// already shortened (its shortening is then part of `planning`).
     pub shortcut: Duration,
     /// The time law, the 1 ms command count and the samples asked for.
     pub timing: Duration,
@@ -131,12 +135,18 @@ fn timed_and_checked(
         .validate()
         .map_err(TrajectoryError::from)
         .and_then(|()| {
+            if outcome.is_shortened() {
+                return Ok(outcome.path.clone());
+            }
+            let mut rng = ChaCha8Rng::seed_from_u64(job.seed);
             Ok(simplify(
                 &outcome.path,
                 problem.checker(),
-                job.seed,
+                &mut rng,
+                SHORTCUT_ATTEMPTS,
                 termination,
-            )?)
+            )?
+            .path)
         });
     times.shortcut = clock.elapsed();
     let clock = Instant::now();
@@ -259,6 +269,10 @@ pub(crate) fn map1_job() -> PlanJob {
 mod tests {
     use super::*;
     use crate::planner::Hazard;
+    use crate::planner::PlannerChoice;
+    use crate::planner::apf::ApfParams;
+    use crate::planner::rrt::RrtParams;
+    use crate::scene::Scene;
     use crate::trajectory::final_check::Violation;
     use crate::trajectory::{MotionLimits, Trajectory};
 
@@ -329,6 +343,42 @@ mod tests {
         assert!(times.final_check > Duration::ZERO);
         let stages = times.planning + times.shortcut + times.timing + times.final_check;
         assert!(stages <= whole, "{times:?} in {whole:?}");
+    }
+
+    #[test]
+    fn every_path_is_shortened_once() {
+        // RRT-Connect shortened its path itself: the pipeline times it as it is.
+        let job = map1_job();
+        let result = run(&job, &Termination::unbounded(), 10);
+        assert!(result.outcome.is_shortened());
+        let waypoints = result.trajectory.as_ref().unwrap().trajectory.waypoints();
+        assert_eq!(waypoints, result.outcome.path.as_slice());
+
+        // The field's dense chain of steps is shortened by the pipeline.
+        let field = PlanJob {
+            planner: Planner::new(
+                PlannerChoice::Apf,
+                ApfParams::default(),
+                RrtParams::default(),
+            )
+            .unwrap(),
+            problem: PlanningProblem::new(
+                job.problem.robot().clone(),
+                Scene::new(Vec::new()),
+                job.problem.checker().link_model(),
+                job.problem.start(),
+                job.problem.start() + JointVector::from_element(0.1),
+            )
+            .unwrap(),
+            ..job
+        };
+        let result = run(&field, &Termination::unbounded(), 10);
+        assert_eq!(result.status, Status::Reached, "{}", result.message);
+        assert!(!result.outcome.is_shortened());
+        let waypoints = result.trajectory.as_ref().unwrap().trajectory.waypoints();
+        assert!(waypoints.len() < result.outcome.path.len(), "{waypoints:?}");
+        assert_eq!(waypoints.first(), result.outcome.path.first());
+        assert_eq!(waypoints.last(), result.outcome.path.last());
     }
 
     #[test]

@@ -15,6 +15,7 @@ pub mod outcome;
 pub mod problem;
 pub mod rrt;
 pub mod shortcut;
+pub mod simplify;
 pub mod termination;
 pub mod validity;
 

@@ -150,6 +150,15 @@ pub struct Outcome {
 }
 
 impl Outcome {
+    /// Whether the planner already shortened its path (its last stage is the shortcut), so
+    /// the path is final.
+    pub fn is_shortened(&self) -> bool {
+        self.diagnostics
+            .stages
+            .last()
+            .is_some_and(|stage| stage.kind == StageKind::Shortcut)
+    }
+
     /// The status said in words, e.g. "stopped: local minimum after 2 random walks", naming
     /// obstacles as `obstacles` does.
     pub fn summary(&self, obstacles: &Obstacles) -> String {

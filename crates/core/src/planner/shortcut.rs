@@ -1,7 +1,6 @@
 //! Random shortcutting of a collision-free path: replace a stretch between two random points
-//! of the path by the straight joint-space motion between them when that motion is free. The
-//! sampling planner shortens its path with it, and so does the trajectory stage
-//! ([`simplify`](crate::trajectory::simplify)) for every planner's path.
+//! of the path by the straight joint-space motion between them when that motion is free: the
+//! random part of a path's one shortening ([`simplify`](super::simplify)).
 //!
 //! # Behaviour
 //! Each attempt draws two arc-length positions from the seeded RNG; if they fall on different

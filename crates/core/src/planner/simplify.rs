@@ -1,30 +1,42 @@
-//! Path post-processing: turn the planner's dense chain of small steps into a few long
-//! straight joint-space segments, every one of them approved by the planner's own
+//! Path post-processing, done once for every path: turn a planner's chain of configurations
+//! (RRT-Connect's tree branch, or the potential field's dense chain of small steps) into a
+//! few long straight joint-space segments, every one of them approved by the planner's own
 //! [`ValidityChecker::check_motion`] (which steps at most 0.5 mm of arm displacement, so no
 //! segment can pass through a thin obstacle such as map1's 6.35 mm plate, and which checks
-//! self-collision and the floor as well as the boxes).
+//! self-collision and the floor as well as the boxes). RRT-Connect runs it as its shortcut
+//! stage; the pipeline runs it on any reached path that no planner shortened (the field's).
 //!
 //! # Behaviour
 //! 1. Repeated configurations are dropped.
 //! 2. Greedy reduction: from each kept configuration, jump to the farthest later one whose
 //!    straight motion is free (found by doubling the jump, then bisecting).
-//! 3. Random shortcuts, seeded: [`SHORTCUT_ATTEMPTS`] of the planners' own
-//!    [`shortcut`](crate::planner::shortcut) routine, under the plan's termination value.
+//! 3. Random shortcuts: `attempts` of the planners' own [`shortcut`] routine, drawn from the
+//!    caller's seeded RNG, under the plan's termination value.
 //! 4. A waypoint on the straight line between its neighbours is merged away when the merged
 //!    motion is free.
 //!
-//! The same path and seed always give the same result, unless the termination value stops
-//! the shortcuts early (the path is then as free, only longer).
+//! The same path, RNG state and attempts always give the same result, unless the
+//! termination value stops the shortcuts early (the path is then as free, only longer).
+//!
+//! Why once: RRT-Connect used to run 10 random shortcuts on its raw branch and the pipeline
+//! then this whole pass with 100 more; on the 30 generated 5-box problems of
+//! `PLANNERS_QUICK=1 cargo bench --bench planners -- pipeline` (`auto`, capsules) that ended
+//! with a median path 0.8 % shorter than this pass alone on the raw branch (6.29 against
+//! 6.34 rad), for a second round of motion checks on every plan.
+//!
+//! # Cost
+//! The greedy reduction's motion checks (logarithmic in the path's length per kept
+//! waypoint), then one state check and one motion check per random attempt, then one motion
+//! check per waypoint merged.
 
-use crate::planner::shortcut::shortcut;
-use crate::planner::validity::CheckedState;
-use crate::planner::{Termination, ValidityChecker};
+use super::Termination;
+use super::shortcut::{ShortcutRun, shortcut};
+use super::validity::{CheckedState, ValidityChecker};
 use crate::robot::JointVector;
-use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use thiserror::Error;
 
-/// Random shortcut attempts after the greedy reduction.
+/// Random shortcut attempts after the greedy reduction, for a path no planner shortened.
 pub const SHORTCUT_ATTEMPTS: u32 = 100;
 
 /// Joint-space distance (rad) within which a waypoint counts as on its neighbours' line.
@@ -44,15 +56,23 @@ pub enum PathError {
     MotionInCollision { index: usize, contact: String },
 }
 
+/// A shortened path and how its random shortcuts ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simplified {
+    pub path: Vec<JointVector>,
+    pub shortcuts: ShortcutRun,
+}
+
 /// Shortens `path` into straight segments that are all free; the first and last
-/// configurations are kept exactly. `seed` drives the random shortcuts, which stop early
-/// when `termination` does.
+/// configurations are kept exactly. `rng` drives the `attempts` random shortcuts, which stop
+/// early when `termination` does.
 pub fn simplify(
     path: &[JointVector],
     checker: &ValidityChecker,
-    seed: u64,
+    rng: &mut ChaCha8Rng,
+    attempts: u32,
     termination: &Termination,
-) -> Result<Vec<JointVector>, PathError> {
+) -> Result<Simplified, PathError> {
     let mut unique: Vec<JointVector> = Vec::with_capacity(path.len());
     for q in path {
         if unique.last() != Some(q) {
@@ -63,15 +83,11 @@ pub fn simplify(
         return Err(PathError::Empty);
     }
     let mut shortened = reduce_greedily(&unique, checker)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    shortcut(
-        &mut shortened,
-        checker,
-        &mut rng,
-        SHORTCUT_ATTEMPTS,
-        termination,
-    );
-    Ok(merge_collinear(shortened, checker))
+    let shortcuts = shortcut(&mut shortened, checker, rng, attempts, termination);
+    Ok(Simplified {
+        path: merge_collinear(shortened, checker),
+        shortcuts,
+    })
 }
 
 fn free_state(

@@ -1,8 +1,8 @@
 //! Trajectories the Panda accepts: a planner's path shortened into straight segments that
-//! the validity checker approved, timed under the robot's velocity, acceleration and jerk
+//! the validity checker approved ([`simplify`](crate::planner::simplify)), timed under the robot's velocity, acceleration and jerk
 //! limits so the arm starts and ends at rest, and sampled at the caller's period on request.
 //!
-//! [`path`] post-processes, [`jerk_profile`] is the 1-D motion along a segment (and the stop
+//! [`jerk_profile`] is the 1-D motion along a segment (and the stop
 //! the robot client brakes with), [`timing`] is the time law over the whole path,
 //! [`limits`] the envelope it is timed under, [`sample`] the one evaluation at a fixed period
 //! (the 1 kHz command stream and the optional samples),
@@ -13,19 +13,20 @@ pub mod command_stream;
 pub mod final_check;
 pub mod jerk_profile;
 pub mod limits;
-pub mod path;
 pub mod sample;
 pub mod timing;
 
 pub use final_check::{FinalCheck, final_check};
 pub use jerk_profile::{JerkProfile, Kinematics1, Limits1, PhaseError, PhaseSpec};
 pub use limits::{CONTROL_PERIOD, MotionLimits, OptionError, Scaling, TrajectoryOptions};
-pub use path::{PathError, simplify};
 pub use sample::{CommandCountError, MAX_SAMPLES, Sample, SampleError, SampledTrajectory};
 pub use timing::{JointMotion, Peaks, ProfileMismatch, Trajectory, limits_along};
 
+use crate::planner::simplify::{PathError, SHORTCUT_ATTEMPTS, simplify};
 use crate::planner::{Termination, ValidityChecker};
 use crate::robot::{JointLimits, JointVector};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use thiserror::Error;
 
 /// Why a path could not be turned into a trajectory.
@@ -63,7 +64,8 @@ impl TimedPath {
         termination: &Termination,
     ) -> Result<Self, TrajectoryError> {
         options.validate()?;
-        let waypoints = simplify(path, checker, seed, termination)?;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let waypoints = simplify(path, checker, &mut rng, SHORTCUT_ATTEMPTS, termination)?.path;
         TimedPath::time(&waypoints, robot_limits, options)
     }
 

@@ -1,4 +1,4 @@
-//! RRT-Connect (Kuffner and LaValle, 2000) in joint space, then random shortcutting.
+//! RRT-Connect (Kuffner and LaValle, 2000) in joint space, then the path's one shortening.
 //!
 //! # Behaviour
 //! The straight motion from start to goal is tried first. Otherwise two trees grow, one from
@@ -9,7 +9,9 @@
 //! step passes the cheap probes of [`motion`](super::motion) and then
 //! [`ValidityChecker::check_motion`], so every edge is collision-free at the checker's
 //! resolution (it cannot pass through map1's 6.35 mm plate). The found path is then
-//! shortened by [`shortcut`](super::shortcut). The termination value is polled before every
+//! shortened by [`simplify`](super::simplify) (greedy reduction, `shortcut_attempts` random
+//! shortcuts, collinear merge), the only shortening it gets: the pipeline times it as it is.
+//! The termination value is polled before every
 //! extension step. The same problem, parameters and seed give the same path.
 //!
 //! When no path is found (iteration cap, deadline, cancellation or a full tree) the outcome's
@@ -31,7 +33,7 @@ use super::outcome::{
     ClearanceAt, Diagnostics, Method, Outcome, Stage, StageKind, Status, path_length,
 };
 use super::problem::PlanningProblem;
-use super::shortcut::shortcut;
+use super::simplify::simplify;
 use super::termination::Termination;
 use super::validity::{CheckedState, ValidityChecker};
 use crate::robot::{DOF, JointVector};
@@ -132,18 +134,22 @@ impl<'a> Run<'a> {
                 (status, branch)
             }
         };
-        if status == Status::Reached {
-            let run = shortcut(
-                &mut path,
+        // A found path is free at every row and motion, so it always simplifies; were it
+        // ever refused, the path stays as found and the pipeline reports why.
+        if status == Status::Reached
+            && let Ok(simplified) = simplify(
+                &path,
                 self.checker,
                 &mut self.rng,
                 self.params.shortcut_attempts,
                 termination,
-            );
+            )
+        {
+            path = simplified.path;
             stages.push(Stage {
                 kind: StageKind::Shortcut,
-                status: run.status,
-                iterations: run.attempts,
+                status: simplified.shortcuts.status,
+                iterations: simplified.shortcuts.attempts,
                 time: termination.elapsed().saturating_sub(searched),
             });
         }

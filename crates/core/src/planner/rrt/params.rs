@@ -13,7 +13,7 @@ pub struct RrtParams {
     /// Cap on the nodes of each tree; both trees are allocated at this size up front, so the
     /// loop never reallocates.
     pub max_nodes: usize,
-    /// Random shortcuts tried on the found path.
+    /// Random shortcuts tried on the found path, after its greedy reduction.
     pub shortcut_attempts: u32,
 }
 
@@ -23,7 +23,7 @@ impl Default for RrtParams {
             range: 1.0,
             max_iterations: 1_000_000,
             max_nodes: 100_000,
-            shortcut_attempts: 10,
+            shortcut_attempts: 100,
         }
     }
 }
