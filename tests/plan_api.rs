@@ -56,7 +56,9 @@ async fn plans_default_to_auto_with_capsules_and_report_the_stages() {
     let diagnostics = &plan["diagnostics"];
     assert_eq!(diagnostics["planner"], "rrt_connect");
     assert_eq!(diagnostics["link_model"], "capsules");
-    assert_eq!(stage_names(diagnostics), ["apf", "rrt_connect", "shortcut"]);
+    // map2's pair is 3.47 rad apart, beyond the 100 field steps of 0.03 rad (plus the
+    // tolerance) that `auto` allows the field: RRT-Connect plans alone.
+    assert_eq!(stage_names(diagnostics), ["rrt_connect", "shortcut"]);
     assert!(diagnostics["min_clearance"]["distance"].as_f64().unwrap() > 0.0);
 
     let body = json!({"map": "map2", "start": MAP2_START, "goal": MAP2_GOAL, "planner": "apf"});

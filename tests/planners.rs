@@ -163,7 +163,9 @@ fn the_same_seed_gives_the_same_path() {
 
 #[test]
 fn auto_hands_over_to_rrt_connect_when_the_field_stops_and_says_so() {
-    let (map, start, goal) = pair(1);
+    // Within the field's reach inside `auto` (1.06 rad apart), but map2's walls stop it.
+    let pair = course_pair("map2-student").unwrap();
+    let (map, start, goal) = (pair.map, pair.start, pair.goal);
     let problem = problem(map, start, goal, LinkModel::SEGMENTS);
     let field = ApfPlanner::new(ApfParams::default()).unwrap().solve(
         &problem,
@@ -212,6 +214,44 @@ fn auto_hands_over_to_rrt_connect_when_the_field_stops_and_says_so() {
         "auto's field runs within its budget"
     );
     assert!(d.stages[0].iterations <= AUTO_FIELD_ITERATIONS);
+}
+
+#[test]
+fn auto_skips_the_field_where_it_cannot_arrive_within_its_budget() {
+    // 3.47 rad apart: more than the field's 100 steps of 0.03 rad plus its 0.05 tolerance.
+    let start = [0.0, 0.4, 0.0, -2.5, 0.0, 2.7, 0.707];
+    let goal = [1.9, 1.57, -1.57, -1.57, 1.57, 1.57, 0.707];
+    for map in ["emptyMap", "map2"] {
+        let problem = problem(map, start, goal, LinkModel::CAPSULES);
+        let auto = Planner::new(
+            PlannerChoice::Auto,
+            ApfParams::default(),
+            RrtParams::default(),
+        )
+        .unwrap();
+        let Planner::Auto(hybrid) = &auto else {
+            panic!("auto builds the hybrid planner");
+        };
+        assert!(!hybrid.field_can_arrive(&problem), "{map}");
+        // The bound holds: the field alone within the same budget ends short of the goal by
+        // at least the distance it could not cover, even where nothing is in its way.
+        let budget = *auto.apf_params();
+        let field = ApfPlanner::new(budget)
+            .unwrap()
+            .solve(&problem, 1, &Termination::unbounded());
+        assert_ne!(field.status, Status::Reached, "{map}");
+        let uncovered = (problem.start() - problem.goal()).norm()
+            - budget.max_iterations as f64 * budget.step_size;
+        assert!(field.diagnostics.final_error >= uncovered - 1e-9, "{map}");
+
+        let outcome = auto.solve(&problem, 1, &Termination::unbounded());
+        let kinds: Vec<StageKind> = outcome.diagnostics.stages.iter().map(|s| s.kind).collect();
+        assert_eq!(kinds, [StageKind::RrtConnect, StageKind::Shortcut], "{map}");
+        assert_eq!(
+            outcome.path,
+            plan(PlannerChoice::RrtConnect, &problem, 1).path
+        );
+    }
 }
 
 #[test]

@@ -11,6 +11,13 @@
 //! split is visible. A field that reached the goal, or was stopped by the deadline or
 //! cancellation, is returned as it is.
 //!
+//! The field is not run at all where it provably cannot arrive within the budget
+//! ([`AutoPlanner::field_can_arrive`]: the goal farther than the budget's iterations times
+//! `step_size`, plus `tolerance`: 3.05 rad at the defaults); RRT-Connect then plans alone and
+//! the stages start with `rrt_connect`. Most random start and goal pairs are farther apart
+//! than that, and the field's stage cost them time without reaching (the planners bench's
+//! `reached by the field` column counts how often it reaches).
+//!
 //! Why a budget: with the tuned defaults, of 129 potential-field successes on the course
 //! pairs (× 20 seeds) and 240 seeded random pairs, the fastest took 242 iterations and the
 //! median 3628, while RRT-Connect solves such problems in about a millisecond; a descent
@@ -63,12 +70,27 @@ impl AutoPlanner {
         self.apf.params()
     }
 
+    /// Whether the field could reach the goal within its budget at all. Every iteration
+    /// moves the arm at most `step_size` in joint space (the normalised step, then the clamp
+    /// to the joint limits, which moves no configuration farther from another inside them),
+    /// and without random walks nothing else moves it, so after `n` iterations the field is
+    /// at least `‖start − goal‖ − n·step_size` from the goal; it reaches only below
+    /// `tolerance`.
+    pub fn field_can_arrive(&self, problem: &PlanningProblem) -> bool {
+        let p = self.apf.params();
+        let reach = p.max_iterations as f64 * p.step_size + p.tolerance;
+        (problem.start() - problem.goal()).norm() < reach
+    }
+
     pub fn solve(
         &self,
         problem: &PlanningProblem,
         seed: u64,
         termination: &Termination,
     ) -> Outcome {
+        if !self.field_can_arrive(problem) {
+            return self.rrt.solve(problem, seed, termination);
+        }
         let field = self.apf.solve(problem, seed, termination);
         if !matches!(
             field.status,
