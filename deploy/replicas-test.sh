@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Three replicas of the service on loopback ports behind haproxy (deploy/haproxy/haproxy.cfg),
+# Three replicas of the service on loopback ports behind haproxy (deploy/replicas-lib.sh),
 # under the mixed plan load of deploy/loadtest/ from wrk. Partway through, one replica is
 # killed; the test passes when the other two keep answering, and it reports every request
 # that failed.
@@ -28,10 +28,6 @@ done
 # The binary named, or the release build of this checkout (brought up to date).
 [[ -n "${PANDA_PLANNER_BIN:-}" ]] || cargo build --release --quiet --bin panda-planner
 
-export RETRY_ON="${RETRY_ON:-conn-failure empty-response response-timeout}"
-export LB_ADDR="127.0.0.1:$BASE_PORT" STATS_ADDR="127.0.0.1:$((BASE_PORT + 9))"
-export REPLICA1="127.0.0.1:$((BASE_PORT + 1))" REPLICA2="127.0.0.1:$((BASE_PORT + 2))"
-export REPLICA3="127.0.0.1:$((BASE_PORT + 3))"
 work=$(mktemp -d)
 pids=()
 cleanup() {
@@ -42,29 +38,9 @@ cleanup() {
 trap cleanup EXIT
 fail() { echo "replicas-test: FAIL: $*" >&2; exit 1; }
 
-declare -A replica_pid
-for name in replica1 replica2 replica3; do
-    addr_var=${name^^}
-    # One planning thread each: three replicas share this machine's cores.
-    env PANDA_PLANNER_ADDR="${!addr_var}" PANDA_PLANNER_WORKERS=1 PANDA_PLANNER_LOG=warn \
-        "$BIN" serve 2>"$work/$name.log" &
-    replica_pid[$name]=$!
-    pids+=($!)
-done
-haproxy -db -f deploy/haproxy/haproxy.cfg >"$work/haproxy.log" 2>&1 &
-pids+=($!)
-
-# name status stot(total sessions) wretr(retries) wredis(redispatches), one line per row.
-stats() {
-    curl -fsS "http://$STATS_ADDR/stats;csv" | awk -F, '
-        NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
-        $1 == "replicas" { print $2, $col["status"], $col["stot"], $col["wretr"], $col["wredis"] }'
-}
-for _ in $(seq 100); do
-    [[ "$(stats 2>/dev/null | grep -c '^replica[0-9] UP')" == 3 ]] && break
-    sleep 0.1
-done
-[[ "$(stats | grep -c '^replica[0-9] UP')" == 3 ]] || fail "the replicas did not all come up: $(stats)"
+# shellcheck source=deploy/replicas-lib.sh
+source deploy/replicas-lib.sh
+start_replicas || fail "the replicas did not all come up"
 echo "balancer http://$LB_ADDR (retry-on $RETRY_ON), replicas $REPLICA1 $REPLICA2 $REPLICA3 (1 worker each)"
 
 jq -c '.[].body' deploy/loadtest/plans.json >"$work/bodies.jsonl"

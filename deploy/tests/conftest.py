@@ -19,6 +19,8 @@ import yaml
 ROOT = Path(__file__).resolve().parents[2]
 DEPLOY = ROOT / "deploy"
 K8S_FILES = ["deployment.yaml", "service.yaml", "hpa.yaml", "pdb.yaml"]
+# Applied on its own, per experiment (not by the kustomization).
+JOB_FILE = "experiment-job.yaml"
 
 # The course's map-3 demo pair on the built-in map3.
 PLAN = {

@@ -5,7 +5,7 @@ import re
 import subprocess
 
 import yaml
-from conftest import DEPLOY, K8S_FILES, ROOT, port_of
+from conftest import DEPLOY, JOB_FILE, K8S_FILES, ROOT, port_of
 
 
 def run(*command):
@@ -23,16 +23,17 @@ def duration_seconds(text: str) -> float:
 
 
 def test_kubernetes_manifests_validate_against_the_api_schemas():
-    paths = [f"k8s/{name}" for name in K8S_FILES]
+    paths = [f"k8s/{name}" for name in [*K8S_FILES, JOB_FILE]]
     out = run("kubernetes-validate", "--strict", "--kubernetes-version", "1.30", *paths)
-    assert out.count("passed") == len(paths), out
+    # The Job's file holds its results claim too.
+    assert out.count("passed") == len(paths) + 1, out
 
 
-def test_kustomization_applies_every_manifest():
+def test_kustomization_applies_every_manifest_but_the_experiment_job():
     kustomization = yaml.safe_load((DEPLOY / "k8s" / "kustomization.yaml").read_text())
     assert sorted(kustomization["resources"]) == sorted(K8S_FILES)
     on_disk = {p.name for p in (DEPLOY / "k8s").glob("*.yaml")} - {"kustomization.yaml"}
-    assert on_disk == set(K8S_FILES)
+    assert on_disk == {*K8S_FILES, JOB_FILE}
 
 
 def test_compose_file_validates_against_the_compose_spec():

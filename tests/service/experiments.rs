@@ -1,5 +1,5 @@
-//! `POST /v1/experiments` over a real listener: the event stream, resuming, refusals, hang-up
-//! and the experiments' share of the workers.
+//! `POST /v1/experiments` over a real listener: the event stream, resuming, cell ranges,
+//! refusals, hang-up and the experiments' share of the workers.
 
 use crate::util::{TestServer, problem, readyz_until, until_busy};
 use panda_planner::config::ServeConfig;
@@ -155,6 +155,82 @@ async fn resumed_cells_equal_the_uninterrupted_runs() {
         .map(|c| deterministic(&c.data))
         .collect();
     assert_eq!(resumed, whole[1..]);
+    server.stop().await;
+}
+
+#[tokio::test]
+async fn cell_ranges_run_as_separate_streams_give_the_whole_runs_cells() {
+    let server = TestServer::start().await;
+    let whole = run(&server, "/v1/experiments", &small(), None).await;
+    let whole: Vec<Value> = cells(&whole)
+        .iter()
+        .map(|c| deterministic(&c.data))
+        .collect();
+    let mut joined = Vec::new();
+    for (from, to) in [(0, 1), (1, 3), (3, 3), (3, 4)] {
+        let path = format!("/v1/experiments?from_cell={from}&to_cell={to}");
+        let events = run(&server, &path, &small(), None).await;
+        assert_eq!(
+            (&events[0].data["from_cell"], &events[0].data["to_cell"]),
+            (&json!(from), &json!(to))
+        );
+        let end = events.last().unwrap();
+        assert_eq!(
+            (end.name.as_str(), &end.data["done"], &end.data["total"]),
+            ("end", &json!(to), &json!(4))
+        );
+        let summaries: Vec<&SseEvent> = events.iter().filter(|e| e.name == "summary").collect();
+        let counted: u64 = summaries
+            .iter()
+            .map(|s| s.data["cells"].as_u64().unwrap())
+            .sum();
+        assert_eq!(
+            counted,
+            (to - from) as u64,
+            "summaries over this range's cells"
+        );
+        joined.extend(cells(&events).iter().map(|c| deterministic(&c.data)));
+    }
+    assert_eq!(joined, whole);
+    // After Last-Event-ID, up to to_cell.
+    let events = run(&server, "/v1/experiments?to_cell=3", &small(), Some("0")).await;
+    let ids: Vec<&str> = cells(&events)
+        .iter()
+        .map(|c| c.id.as_deref().unwrap())
+        .collect();
+    assert_eq!(ids, ["1", "2"]);
+    server.stop().await;
+}
+
+#[tokio::test]
+async fn bad_cell_ranges_are_refused_naming_the_parameter() {
+    let server = TestServer::start().await;
+    for (path, status, detail) in [
+        (
+            "/v1/experiments?to_cell=5",
+            422,
+            "to_cell = 5: must be at most 4 (the experiment's cell count)",
+        ),
+        (
+            "/v1/experiments?from_cell=3&to_cell=2",
+            422,
+            "to_cell = 2: must be at least the first cell run (3)",
+        ),
+        (
+            "/v1/experiments?to_cell=-1",
+            422,
+            "to_cell = \"-1\": expected a cell index",
+        ),
+    ] {
+        let (got, body) = problem(post(&server, path, &small(), None).await).await;
+        assert_eq!(
+            (got, body["detail"].as_str().unwrap()),
+            (status, detail),
+            "{path}"
+        );
+    }
+    let ready: Value = server.get("/readyz").await.json().await.unwrap();
+    assert_eq!(ready["busy"], 0, "nothing ran");
     server.stop().await;
 }
 

@@ -8,7 +8,9 @@
 //! workers ([`AppState::experiment_slots`]), waits for a free place when the pool is full of
 //! plans, and sends the cells in index order whatever order they finish in. When the client
 //! hangs up, the event channel closes: the driver raises the cells' cancel flag and starts
-//! no more. `from_cell` and `Last-Event-ID` skip the cells a client already has.
+//! no more. `from_cell` and `Last-Event-ID` skip the cells a client already has; `to_cell`
+//! stops before a cell, so that a client can spread one experiment's cells over several
+//! streams (and replicas).
 //!
 //! # Cost
 //! One blocking validation, then per cell one pool job and one JSON event; the driver keeps
@@ -33,6 +35,7 @@ use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use std::collections::VecDeque;
 use std::convert::Infallible;
+use std::ops::Range;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
@@ -51,13 +54,16 @@ const SATURATED_RETRY: Duration = Duration::from_millis(20);
 /// event per cell in index order (`id:` the cell index) with `progress` events between,
 /// then one `summary` per setting and `end`; `error` instead when the run cannot go on.
 /// Hanging up stops the experiment. `from_cell` or `Last-Event-ID` (the last cell received)
-/// resume it: cells are deterministic. The book's `experiments.md` gives every event's JSON.
+/// resume it: cells are deterministic. `to_cell` stops before that cell, so that cell ranges
+/// of one experiment can run as separate streams, on separate replicas. The book's
+/// `experiments.md` gives every event's JSON.
 #[utoipa::path(
     post,
     path = "/v1/experiments",
     operation_id = "experiment",
     params(
         ("from_cell" = Option<usize>, Query, description = "The first cell to run (default 0)."),
+        ("to_cell" = Option<usize>, Query, description = "The cell to stop before (default: every cell to the last); at least the first cell run, at most the cell count."),
         ("Last-Event-ID" = Option<String>, Header, description = "The last cell index received; the run continues after it (wins over `from_cell`)."),
     ),
     request_body(content = ExperimentRequest, content_type = "application/json"),
@@ -70,7 +76,7 @@ const SATURATED_RETRY: Duration = Duration::from_millis(20);
             body = ProblemDocument, content_type = "application/problem+json"),
         (status = 415, description = "The body is not `application/json`.",
             body = ProblemDocument, content_type = "application/problem+json"),
-        (status = 422, description = "A value breaks a rule: an empty grid or list, a grid value out of its range, a key both fixed and in the grid, a problem or setting that cannot be planned, too many cells, `from_cell` beyond the cells.",
+        (status = 422, description = "A value breaks a rule: an empty grid or list, a grid value out of its range, a key both fixed and in the grid, a problem or setting that cannot be planned, too many cells, `from_cell` or `to_cell` beyond the cells, `to_cell` before the first cell.",
             body = ProblemDocument, content_type = "application/problem+json", example = json!({
                 "type": "/problems/invalid-value",
                 "title": "Invalid request value",
@@ -98,6 +104,7 @@ pub async fn run(
     let body = body.map_err(body_error)?;
     let request = parse_experiment_request(&body)?;
     let requested_start = first_cell(&uri, &headers)?;
+    let requested_end = query_index(&uri, "to_cell")?;
     let limits = state.experiment_limits.clone();
     let experiment = tokio::task::spawn_blocking(move || Experiment::new(request, &limits))
         .await
@@ -107,15 +114,9 @@ pub async fn run(
                 "experiment validation failed inside the service",
             )
         })??;
-    let total = experiment.total();
-    if requested_start > total {
-        return Err(ApiError::invalid(format!(
-            "from_cell = {requested_start}: must be at most {total} (the experiment's cell count)"
-        ))
-        .into());
-    }
+    let cells = cell_range(requested_start, requested_end, experiment.total())?;
     let (events, receiver) = mpsc::channel::<Event>(16);
-    tokio::spawn(drive(state, Arc::new(experiment), requested_start, events));
+    tokio::spawn(drive(state, Arc::new(experiment), cells, events));
     let stream = futures_util::stream::unfold(receiver, |mut receiver| async move {
         receiver
             .recv()
@@ -139,15 +140,45 @@ fn first_cell(uri: &Uri, headers: &HeaderMap) -> Result<usize, ApiError> {
         })?;
         return Ok(last.saturating_add(1));
     }
+    Ok(query_index(uri, "from_cell")?.unwrap_or(0))
+}
+
+/// The cell index given as query parameter `name`, if any.
+fn query_index(uri: &Uri, name: &str) -> Result<Option<usize>, ApiError> {
     let query = uri.query().unwrap_or("");
     for pair in query.split('&') {
-        if let Some(text) = pair.strip_prefix("from_cell=") {
-            return text.parse().map_err(|_| {
-                ApiError::invalid(format!("from_cell = {text:?}: expected a cell index"))
+        if let Some(text) = pair
+            .strip_prefix(name)
+            .and_then(|rest| rest.strip_prefix('='))
+        {
+            return text.parse().map(Some).map_err(|_| {
+                ApiError::invalid(format!("{name} = {text:?}: expected a cell index"))
             });
         }
     }
-    Ok(0)
+    Ok(None)
+}
+
+/// The cells a stream runs: `start..end` (`end` the last cell when not given), refusing a
+/// range beyond the experiment's `total` cells or ending before it starts.
+fn cell_range(start: usize, end: Option<usize>, total: usize) -> Result<Range<usize>, ApiError> {
+    if start > total {
+        return Err(ApiError::invalid(format!(
+            "from_cell = {start}: must be at most {total} (the experiment's cell count)"
+        )));
+    }
+    let end = end.unwrap_or(total);
+    if end > total {
+        return Err(ApiError::invalid(format!(
+            "to_cell = {end}: must be at most {total} (the experiment's cell count)"
+        )));
+    }
+    if end < start {
+        return Err(ApiError::invalid(format!(
+            "to_cell = {end}: must be at least the first cell run ({start})"
+        )));
+    }
+    Ok(start..end)
 }
 
 fn event<T: serde::Serialize>(name: &str, data: &T) -> Event {
@@ -160,20 +191,21 @@ fn event<T: serde::Serialize>(name: &str, data: &T) -> Event {
 /// A cell's answer from its pool job: the report, or why it could not run.
 type CellAnswer = Result<CellReport, ApiError>;
 
-/// Runs cells `first..` of `experiment`, sending their events to `events` until done, the
-/// client hangs up, or the service shuts down.
+/// Runs `cells` of `experiment`, sending their events to `events` until done, the client
+/// hangs up, or the service shuts down.
 async fn drive(
     state: AppState,
     experiment: Arc<Experiment>,
-    first: usize,
+    cells: Range<usize>,
     events: mpsc::Sender<Event>,
 ) {
     let started = Instant::now();
     let total = experiment.total();
+    let Range { start: first, end } = cells;
     let cancel = Arc::new(AtomicBool::new(false));
     let _cancel_on_return = CancelOnDrop(Arc::clone(&cancel));
     if events
-        .send(event("experiment", &experiment.start_event(first)))
+        .send(event("experiment", &experiment.start_event(first..end)))
         .await
         .is_err()
     {
@@ -181,7 +213,7 @@ async fn drive(
     }
     let progress = |done: usize, streamed: usize| {
         let elapsed = started.elapsed().as_secs_f64() * 1e3;
-        let remaining = (streamed > 0).then(|| elapsed / streamed as f64 * (total - done) as f64);
+        let remaining = (streamed > 0).then(|| elapsed / streamed as f64 * (end - done) as f64);
         ProgressReport {
             done,
             total,
@@ -200,7 +232,7 @@ async fn drive(
     let mut reports: Vec<CellReport> = Vec::new();
     let mut next = first;
     let mut last_progress = Instant::now();
-    while next < total || !pending.is_empty() {
+    while next < end || !pending.is_empty() {
         if state.is_shutting_down() {
             let error = ApiError::new(ErrorKind::ShuttingDown, "the service is shutting down");
             let _ = events.send(event("error", &error.problem())).await;
@@ -230,14 +262,14 @@ async fn drive(
                 }
                 reports.push(report);
                 let done = first + reports.len();
-                if last_progress.elapsed() >= PROGRESS_INTERVAL || done == total {
+                if last_progress.elapsed() >= PROGRESS_INTERVAL || done == end {
                     last_progress = Instant::now();
                     if events.send(event("progress", &progress(done, reports.len()))).await.is_err() {
                         return;
                     }
                 }
             }
-            permit = Arc::clone(&state.experiment_slots).acquire_owned(), if next < total => {
+            permit = Arc::clone(&state.experiment_slots).acquire_owned(), if next < end => {
                 let permit = permit.expect("the experiment slots are never closed");
                 let index = next;
                 next += 1;
@@ -263,7 +295,7 @@ async fn drive(
         }
     }
     let end = ExperimentEnd {
-        done: total,
+        done: end,
         total,
         elapsed_ms: started.elapsed().as_secs_f64() * 1e3,
     };

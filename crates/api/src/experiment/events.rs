@@ -15,6 +15,8 @@ pub struct ExperimentStart {
     pub total: usize,
     /// The first cell this stream runs.
     pub from_cell: usize,
+    /// The cell this stream stops before (`total` unless `to_cell` was given).
+    pub to_cell: usize,
     /// The expanded problems (random pairs drawn), by index.
     #[schema(inline)]
     pub problems: Vec<ExperimentProblem>,
@@ -70,7 +72,8 @@ pub struct CellReport {
 /// `event: progress`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct ProgressReport {
-    /// Cells before the next one to send, those skipped by `from_cell` included.
+    /// Cells before the next one to send, those skipped by `from_cell` included (`to_cell`
+    /// when the stream is done).
     pub done: usize,
     pub total: usize,
     pub elapsed_ms: f64,
@@ -134,6 +137,7 @@ pub struct ProblemReach {
 /// `event: end`, last.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct ExperimentEnd {
+    /// The cell the stream stopped before: `to_cell`, else `total`.
     pub done: usize,
     pub total: usize,
     pub elapsed_ms: f64,

@@ -39,6 +39,7 @@ use panda_planner_core::planner::apf::{ApfParams, Gain};
 use panda_planner_core::scene::COURSE_PAIRS;
 use serde_json::{Map, Value};
 use std::collections::BTreeMap;
+use std::ops::Range;
 
 /// The grid's keys in setting order, and whether each is a `params` key.
 pub const GRID_KEYS: [(&str, bool); 18] = [
@@ -475,11 +476,12 @@ impl Experiment {
         Ok((self.job(request.clone())?, request))
     }
 
-    /// The first event of a run from `from_cell`.
-    pub fn start_event(&self, from_cell: usize) -> ExperimentStart {
+    /// The first event of a run of `cells`.
+    pub fn start_event(&self, cells: Range<usize>) -> ExperimentStart {
         ExperimentStart {
             total: self.total(),
-            from_cell,
+            from_cell: cells.start,
+            to_cell: cells.end,
             problems: self.problems.clone(),
             settings: (0..self.settings).map(|s| self.setting_map(s)).collect(),
             seeds: self.seeds.clone(),

@@ -1,0 +1,44 @@
+# Sourced by deploy/replicas-test.sh and deploy/experiment-replicas-test.sh: three
+# single-worker replicas of the service on loopback ports behind haproxy
+# (deploy/haproxy/haproxy.cfg), and haproxy's per-replica statistics.
+#
+# Needs BASE_PORT (the balancer; replicas on +1..+3, stats on +9), BIN (the binary), work
+# (a scratch directory, for the logs) and a `pids` array that the caller's cleanup stops.
+# Sets LB_ADDR, STATS_ADDR, REPLICA1..3 and replica_pid[replica1..3].
+# shellcheck shell=bash
+# work comes from the caller, which reads replica_pid:
+# shellcheck disable=SC2154,SC2034
+
+export RETRY_ON="${RETRY_ON:-conn-failure empty-response response-timeout}"
+export LB_ADDR="127.0.0.1:$BASE_PORT" STATS_ADDR="127.0.0.1:$((BASE_PORT + 9))"
+export REPLICA1="127.0.0.1:$((BASE_PORT + 1))" REPLICA2="127.0.0.1:$((BASE_PORT + 2))"
+export REPLICA3="127.0.0.1:$((BASE_PORT + 3))"
+declare -A replica_pid
+
+# name status stot(total sessions) wretr(retries) wredis(redispatches), one line per row.
+stats() {
+    curl -fsS "http://$STATS_ADDR/stats;csv" | awk -F, '
+        NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+        $1 == "replicas" { print $2, $col["status"], $col["stot"], $col["wretr"], $col["wredis"] }'
+}
+
+# Starts the replicas and haproxy, and waits until haproxy counts all three UP.
+start_replicas() {
+    local name addr_var
+    for name in replica1 replica2 replica3; do
+        addr_var=${name^^}
+        # One planning thread each: three replicas share this machine's cores.
+        env PANDA_PLANNER_ADDR="${!addr_var}" PANDA_PLANNER_WORKERS=1 PANDA_PLANNER_LOG=warn \
+            "$BIN" serve 2>"$work/$name.log" &
+        replica_pid[$name]=$!
+        pids+=($!)
+    done
+    haproxy -db -f deploy/haproxy/haproxy.cfg >"$work/haproxy.log" 2>&1 &
+    pids+=($!)
+    for _ in $(seq 100); do
+        [[ "$(stats 2>/dev/null | grep -c '^replica[0-9] UP')" == 3 ]] && return 0
+        sleep 0.1
+    done
+    echo "the replicas did not all come up: $(stats)" >&2
+    return 1
+}
