@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # One experiment spread over three replicas behind haproxy (deploy/replicas-lib.sh), as an
 # experiment runs across a Kubernetes Service: once with `--server` and bounded
-# concurrency, with one replica stopped (SIGTERM, a rolling update's drain) partway, and
+# concurrency, with one replica stopped (SIGTERM, a rolling update's drain) while it serves
+# a stream, which must then be resumed on another replica, and
 # once as N shards run at once (the pods of deploy/k8s/experiment-job.yaml) joined by
 # `panda-planner experiment merge`. Both must equal a single-process local run, cell for
 # cell (all but the wall-clock planning time).
 #
 # Usage: deploy/experiment-replicas-test.sh
-#   SHARDS=3  CONCURRENCY=3  STOP_AFTER=1 (seconds into the --server run; "none" keeps all)
+#   SHARDS=3  CONCURRENCY=3  STOP=1 (0 keeps every replica)
 #   BASE_PORT=18200 (the balancer; replicas on +1..+3, stats on +9)
 #   PANDA_PLANNER_BIN=target/release/panda-planner
 # Traffic goes only to 127.0.0.1.
@@ -16,7 +17,7 @@ cd "$(dirname "$0")/.."
 
 SHARDS="${SHARDS:-3}"
 CONCURRENCY="${CONCURRENCY:-3}"
-STOP_AFTER="${STOP_AFTER:-1}"
+STOP="${STOP:-1}"
 BASE_PORT="${BASE_PORT:-18200}"
 BIN="${PANDA_PLANNER_BIN:-target/release/panda-planner}"
 
@@ -39,11 +40,13 @@ fail() { echo "experiment-replicas-test: FAIL: $*" >&2; exit 1; }
 source deploy/replicas-lib.sh
 start_replicas || fail "the replicas did not all come up"
 
-# Small, so that CI stays quick: 4 problems x 2 settings x 2 seeds = 16 cells.
+# Small, so that CI stays quick: 2 problems x 2 settings x 6 seeds = 24 cells. map2-demo's
+# cells run apf to its iteration cap (deterministic, unlike a deadline), long enough that a
+# stream is still running when its replica is stopped.
 cat >"$work/experiment.json" <<'JSON'
-{"problems": [{"course_pair": "map1-demo"}, {"course_pair": "map3-demo"},
-              {"random_pairs": 2, "map": "map3", "seed": 7}],
- "grid": {"step_size": [0.02, 0.03]}, "seeds": 2, "timeout_ms": 20000}
+{"problems": [{"course_pair": "map2-demo"}, {"course_pair": "map3-demo"}],
+ "grid": {"step_size": [0.02, 0.03]}, "seeds": 6, "timeout_ms": 30000, "planner": "apf",
+ "params": {"max_iterations": 10000}}
 JSON
 experiment() { "$BIN" experiment "$work/experiment.json" "$@"; }
 # A run's cells without the wall-clock time, one JSON object a line, in file order.
@@ -57,14 +60,20 @@ stats >"$work/before"
 experiment --server "http://$LB_ADDR" --concurrency "$CONCURRENCY" --out "$work/remote.jsonl" \
     >"$work/remote.table" 2>"$work/remote.err" &
 remote=$!
-if [[ "$STOP_AFTER" != none ]]; then
-    sleep "$STOP_AFTER"
+if ((STOP)); then
+    for _ in $(seq 500); do
+        (($(current_sessions replica3) > 0)) && break
+        sleep 0.01
+    done
     kill -TERM "${replica_pid[replica3]}"
-    echo "t=${STOP_AFTER}s: SIGTERM to replica3 (drains: its streams end with a 503 error event)"
+    echo "SIGTERM to replica3 while it serves a stream (it drains: its streams end with a 503 error event)"
 fi
 wait "$remote" || fail "the --server run failed: $(cat "$work/remote.err")"
+retried=$(grep -c 'trying again' "$work/remote.err" || true)
 echo "--server http://$LB_ADDR --concurrency $CONCURRENCY: $(wc -l <"$work/remote.jsonl") cells," \
-    "$(grep -c 'trying again' "$work/remote.err" || true) streams tried again"
+    "$retried streams tried again"
+sed 's/^/  /' "$work/remote.err"
+((!STOP || retried > 0)) || fail "no stream was resumed after replica3 stopped"
 diff <(untimed "$work/local.jsonl") <(untimed "$work/remote.jsonl") >"$work/remote.diff" ||
     fail "the --server run's cells differ from the local run's: $(head -c 2000 "$work/remote.diff")"
 diff "$work/local.table" "$work/remote.table" >/dev/null ||

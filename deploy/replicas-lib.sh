@@ -22,6 +22,13 @@ stats() {
         $1 == "replicas" { print $2, $col["status"], $col["stot"], $col["wretr"], $col["wredis"] }'
 }
 
+# The requests replica NAME is serving now (haproxy's scur).
+current_sessions() {
+    curl -fsS "http://$STATS_ADDR/stats;csv" | awk -F, -v name="$1" '
+        NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+        $1 == "replicas" && $2 == name { print $col["scur"] }'
+}
+
 # Starts the replicas and haproxy, and waits until haproxy counts all three UP.
 start_replicas() {
     local name addr_var

@@ -21,10 +21,12 @@ bash scripts/contract-test.sh 100
 # The dashboard in a real browser against the release binary the contract test built.
 bash scripts/dashboard-test.sh
 # Deployment files parse and name real ports, paths, variables and metrics; the scripts
-# pass shellcheck; three replicas behind haproxy survive losing one under load.
+# pass shellcheck; three replicas behind haproxy survive losing one under load, and spread
+# one experiment (as streams and as merged shards) with the cells of a local run.
 shellcheck -x deploy/*.sh deploy/image/*.sh scripts/*.sh .ci/run
 python3 -m pytest deploy/tests -q -p no:cacheprovider
 PANDA_PLANNER_BIN=target/debug/panda-planner bash deploy/replicas-test.sh
+PANDA_PLANNER_BIN=target/debug/panda-planner bash deploy/experiment-replicas-test.sh
 # The book (docs/) builds, and every internal link of its pages and every link of the README
 # into docs/ resolves, anchors included (docs/linkcheck.py says why it is not a plugin).
 mdbook build docs

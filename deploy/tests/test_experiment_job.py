@@ -79,7 +79,7 @@ def test_the_document_comes_from_the_configmap_and_the_cells_go_to_the_claim(job
     assert item["path"] == document["inside"]
     # The header's `kubectl create configmap` makes that map with that key from a real file.
     header = (DEPLOY / "k8s" / JOB_FILE).read_text()
-    created = re.search(r"kubectl create configmap (\S+) \\\s+--from-file=([^=]+)=(\S+)", header)
+    created = re.search(r"kubectl create configmap (\S+) \\\n#\s+--from-file=([^=]+)=(\S+)", header)
     assert created, "the header shows how to make the ConfigMap"
     assert created.group(1) == config_map["name"] and created.group(2) == item["key"]
     assert (ROOT / created.group(3)).is_file()
