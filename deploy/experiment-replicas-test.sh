@@ -26,14 +26,6 @@ for tool in haproxy curl jq; do
 done
 [[ -n "${PANDA_PLANNER_BIN:-}" ]] || cargo build --release --quiet --bin panda-planner
 
-work=$(mktemp -d)
-pids=()
-cleanup() {
-    for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
-    wait 2>/dev/null || true
-    rm -rf "$work"
-}
-trap cleanup EXIT
 fail() { echo "experiment-replicas-test: FAIL: $*" >&2; exit 1; }
 
 # shellcheck source=deploy/replicas-lib.sh

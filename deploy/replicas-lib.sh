@@ -2,18 +2,26 @@
 # single-worker replicas of the service on loopback ports behind haproxy
 # (deploy/haproxy/haproxy.cfg), and haproxy's per-replica statistics.
 #
-# Needs BASE_PORT (the balancer; replicas on +1..+3, stats on +9), BIN (the binary), work
-# (a scratch directory, for the logs) and a `pids` array that the caller's cleanup stops.
-# Sets LB_ADDR, STATS_ADDR, REPLICA1..3 and replica_pid[replica1..3].
+# Needs BASE_PORT (the balancer; replicas on +1..+3, stats on +9) and BIN (the binary).
+# Sets LB_ADDR, STATS_ADDR, REPLICA1..3, work (a scratch directory, removed on exit),
+# pids (the processes stopped on exit) and replica_pid[replica1..3].
 # shellcheck shell=bash
-# work comes from the caller, which reads replica_pid:
-# shellcheck disable=SC2154,SC2034
+# The caller reads replica_pid:
+# shellcheck disable=SC2034
 
 export RETRY_ON="${RETRY_ON:-conn-failure empty-response response-timeout}"
 export LB_ADDR="127.0.0.1:$BASE_PORT" STATS_ADDR="127.0.0.1:$((BASE_PORT + 9))"
 export REPLICA1="127.0.0.1:$((BASE_PORT + 1))" REPLICA2="127.0.0.1:$((BASE_PORT + 2))"
 export REPLICA3="127.0.0.1:$((BASE_PORT + 3))"
 declare -A replica_pid
+work=$(mktemp -d)
+pids=()
+cleanup() {
+    for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+    wait 2>/dev/null || true
+    rm -rf "$work"
+}
+trap cleanup EXIT
 
 # name status stot(total sessions) wretr(retries) wredis(redispatches), one line per row.
 stats() {

@@ -177,10 +177,14 @@ fn a_bad_document_is_refused_with_exit_status_2_and_the_problem() {
     assert!(run.stdout.is_empty());
 }
 
-fn merge(args: &[&Path]) -> Output {
+/// `panda-planner experiment merge --document DOCUMENT --out OUT SHARDS...`.
+fn merge(document: &Path, out: &Path, shards: &[&Path]) -> Output {
     Command::new(BIN)
-        .args(["experiment", "merge"])
-        .args(args)
+        .args(["experiment", "merge", "--document"])
+        .arg(document)
+        .arg("--out")
+        .arg(out)
+        .args(shards)
         .output()
         .expect("the binary runs")
 }
@@ -216,16 +220,7 @@ fn the_shards_of_a_document_merge_into_the_cells_of_a_whole_run() {
     let doc = dir.join("experiment.json");
     let merged = dir.join("merged.jsonl");
     // In any order, and overlapping a whole run (equal but for the planning times).
-    let run = merge(&[
-        Path::new("--document"),
-        &doc,
-        Path::new("--out"),
-        &merged,
-        &shards[2],
-        &shards[0],
-        &whole,
-        &shards[1],
-    ]);
+    let run = merge(&doc, &merged, &[&shards[2], &shards[0], &whole, &shards[1]]);
     assert!(run.status.success(), "{}", stderr(&run));
     assert_eq!(cells(&merged), cells(&whole));
     let table = String::from_utf8(run.stdout).unwrap();
@@ -238,13 +233,7 @@ fn the_shards_of_a_document_merge_into_the_cells_of_a_whole_run() {
             .starts_with("3        0.03       gaussian         6 ")
     );
     let merged_csv = dir.join("merged.csv");
-    let run = merge(&[
-        Path::new("--document"),
-        &doc,
-        Path::new("--out"),
-        &merged_csv,
-        &whole,
-    ]);
+    let run = merge(&doc, &merged_csv, &[&whole]);
     assert!(run.status.success(), "{}", stderr(&run));
     assert_eq!(
         csv::Reader::from_path(&merged_csv)
@@ -255,14 +244,7 @@ fn the_shards_of_a_document_merge_into_the_cells_of_a_whole_run() {
     );
 
     // A shard missing: its cells are named.
-    let run = merge(&[
-        Path::new("--document"),
-        &doc,
-        Path::new("--out"),
-        &merged,
-        &shards[0],
-        &shards[2],
-    ]);
+    let run = merge(&doc, &merged, &[&shards[0], &shards[2]]);
     assert_eq!(run.status.code(), Some(1));
     assert_eq!(
         stderr(&run),
@@ -279,14 +261,7 @@ fn the_shards_of_a_document_merge_into_the_cells_of_a_whole_run() {
     lines[2]["iterations"] = json!(lines[2]["iterations"].as_u64().unwrap() + 1);
     let text: Vec<String> = lines.iter().map(Value::to_string).collect();
     std::fs::write(&altered, text.join("\n") + "\n").unwrap();
-    let run = merge(&[
-        Path::new("--document"),
-        &doc,
-        Path::new("--out"),
-        &merged,
-        &shards[1],
-        &altered,
-    ]);
+    let run = merge(&doc, &merged, &[&shards[1], &altered]);
     assert_eq!(run.status.code(), Some(1));
     assert_eq!(
         stderr(&run),
@@ -302,13 +277,7 @@ fn the_shards_of_a_document_merge_into_the_cells_of_a_whole_run() {
     other["timeout_ms"] = json!(19000);
     let other_doc = dir.join("other.json");
     std::fs::write(&other_doc, other.to_string()).unwrap();
-    let run = merge(&[
-        Path::new("--document"),
-        &other_doc,
-        Path::new("--out"),
-        &merged,
-        &shards[0],
-    ]);
+    let run = merge(&other_doc, &merged, &[&shards[0]]);
     assert_eq!(run.status.code(), Some(1));
     let message = stderr(&run);
     assert!(
@@ -324,13 +293,7 @@ fn the_shards_of_a_document_merge_into_the_cells_of_a_whole_run() {
     );
 
     // Not a shard's output.
-    let run = merge(&[
-        Path::new("--document"),
-        &doc,
-        Path::new("--out"),
-        &merged,
-        &merged_csv,
-    ]);
+    let run = merge(&doc, &merged, &[&merged_csv]);
     assert_eq!(run.status.code(), Some(1));
     assert!(
         stderr(&run).contains("merged.csv:1: not a JSON line"),
@@ -351,13 +314,7 @@ fn a_document_laid_out_differently_is_the_same_document_to_merge() {
     assert!(run.status.success(), "{run:?}");
     let pretty = dir.join("pretty.json");
     std::fs::write(&pretty, serde_json::to_string_pretty(&document()).unwrap()).unwrap();
-    let run = merge(&[
-        Path::new("--document"),
-        &pretty,
-        Path::new("--out"),
-        &dir.join("m.jsonl"),
-        &shard,
-    ]);
+    let run = merge(&pretty, &dir.join("m.jsonl"), &[&shard]);
     // Same document: only the other shards' cells are missing.
     assert_eq!(
         stderr(&run),

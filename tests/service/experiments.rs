@@ -92,6 +92,14 @@ fn cells(events: &[SseEvent]) -> Vec<&SseEvent> {
     events.iter().filter(|e| e.name == "cell").collect()
 }
 
+/// The cells of a stream without their wall-clock times.
+fn deterministic_cells(events: &[SseEvent]) -> Vec<Value> {
+    cells(events)
+        .iter()
+        .map(|c| deterministic(&c.data))
+        .collect()
+}
+
 #[tokio::test]
 async fn an_experiment_streams_its_cells_in_order_then_a_summary_per_setting() {
     let server = TestServer::start().await;
@@ -137,35 +145,19 @@ async fn an_experiment_streams_its_cells_in_order_then_a_summary_per_setting() {
 #[tokio::test]
 async fn resumed_cells_equal_the_uninterrupted_runs() {
     let server = TestServer::start().await;
-    let whole = run(&server, "/v1/experiments", &small(), None).await;
-    let whole: Vec<Value> = cells(&whole)
-        .iter()
-        .map(|c| deterministic(&c.data))
-        .collect();
+    let whole = deterministic_cells(&run(&server, "/v1/experiments", &small(), None).await);
     let after_one = run(&server, "/v1/experiments", &small(), Some("1")).await;
     assert_eq!(after_one[0].data["from_cell"], 2);
-    let resumed: Vec<Value> = cells(&after_one)
-        .iter()
-        .map(|c| deterministic(&c.data))
-        .collect();
-    assert_eq!(resumed, whole[2..]);
+    assert_eq!(deterministic_cells(&after_one), whole[2..]);
     let from_one = run(&server, "/v1/experiments?from_cell=1", &small(), None).await;
-    let resumed: Vec<Value> = cells(&from_one)
-        .iter()
-        .map(|c| deterministic(&c.data))
-        .collect();
-    assert_eq!(resumed, whole[1..]);
+    assert_eq!(deterministic_cells(&from_one), whole[1..]);
     server.stop().await;
 }
 
 #[tokio::test]
 async fn cell_ranges_run_as_separate_streams_give_the_whole_runs_cells() {
     let server = TestServer::start().await;
-    let whole = run(&server, "/v1/experiments", &small(), None).await;
-    let whole: Vec<Value> = cells(&whole)
-        .iter()
-        .map(|c| deterministic(&c.data))
-        .collect();
+    let whole = deterministic_cells(&run(&server, "/v1/experiments", &small(), None).await);
     let mut joined = Vec::new();
     for (from, to) in [(0, 1), (1, 3), (3, 3), (3, 4)] {
         let path = format!("/v1/experiments?from_cell={from}&to_cell={to}");
@@ -189,7 +181,7 @@ async fn cell_ranges_run_as_separate_streams_give_the_whole_runs_cells() {
             (to - from) as u64,
             "summaries over this range's cells"
         );
-        joined.extend(cells(&events).iter().map(|c| deterministic(&c.data)));
+        joined.extend(deterministic_cells(&events));
     }
     assert_eq!(joined, whole);
     // After Last-Event-ID, up to to_cell.
