@@ -1,8 +1,7 @@
 //! Experiments on the wire: the experiment document of `POST /v1/experiments` and
 //! `panda-planner experiment` ([`document`]), its expansion into validated cells
 //! ([`expand`]), the events a run streams ([`events`]), and the partition of its cells into
-//! shards ([`shard`]). The book's `experiments.md`
-//! is their contract in prose.
+//! shards ([`shard`]). The book's `experiments.md` is their contract in prose.
 
 pub mod document;
 pub mod events;
