@@ -4,7 +4,9 @@
 //! [`planner::Termination`] value a caller passes in, and randomness only through the seed of
 //! a request. [`pipeline`] runs a whole plan: the planners of [`planner`], then the
 //! shortening, timing and final check of [`trajectory`], all on one validity checker.
+//! [`catalogue`] names the scenes and start/goal pairs the service offers.
 
+pub mod catalogue;
 pub mod collision;
 pub mod experiment;
 pub mod lab;

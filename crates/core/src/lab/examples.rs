@@ -7,18 +7,26 @@
 //! drawn from the same seed with the Panda's limits and the installed collision meshes
 //! (`tests/lab_scenes.rs` draws them again and checks they are these numbers, free for the
 //! meshes). Each seed is the first (from 0) whose two poses the default capsule model accepts.
+//! The start and goal are offered as a pair too, named after the example (`lab-shelf-demo`),
+//! as each course map has its `-demo` pair.
 //!
 //! # Cost
 //! Generating a scene: microseconds.
 
 use super::scenes::SceneKind;
-use crate::scene::Scene;
+use crate::scene::{CoursePair, Scene};
+
+/// Where every example's start and goal come from, as a course pair says it.
+const PAIR_SOURCE: &str =
+    "lab example: the first two pick poses of its generated scene, drawn from its seed";
 
 /// One generated scene with a start and goal.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LabExample {
     /// The name a plan request gives as its map, e.g. `lab-table`.
     pub name: &'static str,
+    /// The name of its start and goal among the course pairs, e.g. `lab-table-demo`.
+    pub pair: &'static str,
     pub description: &'static str,
     pub kind: SceneKind,
     pub seed: u64,
@@ -31,12 +39,24 @@ impl LabExample {
     pub fn scene(&self) -> Scene {
         self.kind.generate(self.seed)
     }
+
+    /// Its start and goal as a pair on its own scene, named [`LabExample::pair`].
+    pub fn course_pair(&self) -> CoursePair {
+        CoursePair {
+            name: self.pair,
+            map: self.name,
+            start: self.start,
+            goal: self.goal,
+            source: PAIR_SOURCE,
+        }
+    }
 }
 
 /// Every example: a table, a shelf and a cage.
 pub const LAB_EXAMPLES: [LabExample; 3] = [
     LabExample {
         name: "lab-table",
+        pair: "lab-table-demo",
         description: "a table with cans and a turned box (generated: table seed 4)",
         kind: SceneKind::Table,
         seed: 4,
@@ -61,6 +81,7 @@ pub const LAB_EXAMPLES: [LabExample; 3] = [
     },
     LabExample {
         name: "lab-shelf",
+        pair: "lab-shelf-demo",
         description: "a bookshelf turned about z with cans on its boards (generated: shelf seed 0)",
         kind: SceneKind::Shelf,
         seed: 0,
@@ -85,6 +106,7 @@ pub const LAB_EXAMPLES: [LabExample; 3] = [
     },
     LabExample {
         name: "lab-cage",
+        pair: "lab-cage-demo",
         description: "a cage of posts and beams with a can inside (generated: cage seed 2)",
         kind: SceneKind::Cage,
         seed: 2,

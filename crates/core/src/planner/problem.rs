@@ -8,10 +8,11 @@
 //! accessors, so the checker can never disagree with the scene it was built for.
 
 use super::validity::{Hazard, ValidityChecker};
+use crate::catalogue::named_scene;
 use crate::collision::self_capsules::SELF_COLLISION_MARGIN;
 use crate::collision::{LinkModel, Obstacles};
 use crate::robot::{DOF, JointVector, LINKS, RobotProfile};
-use crate::scene::{CoursePair, Scene, builtin_map};
+use crate::scene::{CoursePair, Scene};
 use thiserror::Error;
 
 /// Why a start or goal cannot be planned from or to. `field` is `"start"` or `"goal"`;
@@ -119,10 +120,11 @@ impl PlanningProblem {
         })
     }
 
-    /// A course pair on its built-in map, for the Panda with the course's segment links.
+    /// A named pair (a course pair or a lab example's) on its named scene, for the Panda with
+    /// the course's segment links.
     pub fn course(pair: &CoursePair) -> Result<Self, ProblemError> {
         let scene =
-            builtin_map(pair.map)
+            named_scene(pair.map)
                 .map(|m| m.scene())
                 .ok_or(ProblemError::UnknownCourseMap {
                     pair: pair.name,
