@@ -238,7 +238,8 @@ async fn course_pairs_are_listed_with_their_maps() {
     assert_eq!(header(&response, "content-type"), Some("application/json"));
     let body: Value = response.json().await.unwrap();
     let pairs = body["pairs"].as_array().unwrap();
-    assert_eq!(pairs.len(), 9);
+    // The course's nine, then one per lab example.
+    assert_eq!(pairs.len(), 9 + 3);
     let map3 = pairs.iter().find(|p| p["name"] == "map3-demo").unwrap();
     assert_eq!(map3["map"], "map3");
     assert_eq!(map3["start"], serde_json::json!(MAP3_START));

@@ -181,7 +181,11 @@ async fn maps_list_and_each_map_with_boxes_and_text() {
         .iter()
         .map(|m| m["name"].as_str().unwrap())
         .collect();
-    assert_eq!(names, ["map1", "map2", "map3", "map4", "map5", "emptyMap"]);
+    // The course maps first; the lab examples after them (tests/service/lab_examples.rs).
+    assert_eq!(
+        names[..6],
+        ["map1", "map2", "map3", "map4", "map5", "emptyMap"]
+    );
     let map2: Value = server.get("/v1/maps/map2").await.json().await.unwrap();
     assert_eq!(
         map2["boxes"],

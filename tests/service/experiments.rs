@@ -8,10 +8,10 @@ use std::time::Duration;
 
 /// One parsed SSE event.
 #[derive(Debug, Clone)]
-struct SseEvent {
-    name: String,
-    id: Option<String>,
-    data: Value,
+pub struct SseEvent {
+    pub name: String,
+    pub id: Option<String>,
+    pub data: Value,
 }
 
 fn parse_events(text: &str) -> Vec<SseEvent> {
@@ -59,7 +59,7 @@ async fn post(
 }
 
 /// The whole stream of an experiment that must be accepted.
-async fn run(
+pub async fn run(
     server: &TestServer,
     path: &str,
     body: &Value,
@@ -88,7 +88,7 @@ fn deterministic(cell: &Value) -> Value {
     cell
 }
 
-fn cells(events: &[SseEvent]) -> Vec<&SseEvent> {
+pub fn cells(events: &[SseEvent]) -> Vec<&SseEvent> {
     events.iter().filter(|e| e.name == "cell").collect()
 }
 

@@ -7,6 +7,7 @@ mod dashboard;
 mod endpoints;
 mod errors;
 mod experiments;
+mod lab_examples;
 mod objects;
 #[path = "../common/process.rs"]
 mod process;

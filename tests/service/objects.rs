@@ -3,7 +3,7 @@
 //! and its `objects` twin answering the same plan bit for bit, and every bad object refused
 //! with a problem document naming the object, the field and the rule.
 
-use crate::util::{MAP3_GOAL, MAP3_START, TestServer, problem};
+use crate::util::{MAP3_GOAL, MAP3_START, TestServer, problem, timeless};
 use panda_planner::config::ServeConfig;
 use serde_json::{Value, json};
 
@@ -81,21 +81,6 @@ fn objects_document() -> Value {
 
 fn request(map: Value) -> Value {
     json!({ "map": map, "start": MAP3_START, "goal": MAP3_GOAL, "seed": 4 })
-}
-
-/// The response without what depends on the clock.
-fn timeless(mut body: Value) -> Value {
-    let diagnostics = body["diagnostics"].as_object_mut().unwrap();
-    diagnostics.remove("planning_time_ms");
-    diagnostics.remove("stage_times");
-    for stage in diagnostics["stages"].as_array_mut().unwrap() {
-        stage.as_object_mut().unwrap().remove("time_ms");
-    }
-    diagnostics["final_check"]
-        .as_object_mut()
-        .unwrap()
-        .remove("time_ms");
-    body
 }
 
 #[tokio::test(flavor = "multi_thread")]

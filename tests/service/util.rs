@@ -144,6 +144,21 @@ pub async fn problem(response: reqwest::Response) -> (u16, Value) {
     (status, body)
 }
 
+/// The response without what depends on the clock.
+pub fn timeless(mut body: Value) -> Value {
+    let diagnostics = body["diagnostics"].as_object_mut().unwrap();
+    diagnostics.remove("planning_time_ms");
+    diagnostics.remove("stage_times");
+    for stage in diagnostics["stages"].as_array_mut().unwrap() {
+        stage.as_object_mut().unwrap().remove("time_ms");
+    }
+    diagnostics["final_check"]
+        .as_object_mut()
+        .unwrap()
+        .remove("time_ms");
+    body
+}
+
 /// The map3 course pair.
 pub fn map3_request() -> Value {
     json!({ "map": "map3", "start": MAP3_START, "goal": MAP3_GOAL, "planner": "apf" })

@@ -8,8 +8,8 @@
 //! itself.
 
 use crate::map::{InlineText, MapSpec};
+use panda_planner_core::catalogue::named_scene;
 use panda_planner_core::robot::{DOF, JointVector};
-use panda_planner_core::scene::builtin_map;
 use std::str::FromStr;
 use thiserror::Error;
 
@@ -66,12 +66,12 @@ pub fn joints(text: &str) -> Result<JointVector, ArgError> {
     Ok(JointVector::from_column_slice(&values))
 }
 
-/// The map `value` names: a built-in map by name, else the file at that path: a JSON map
+/// The map `value` names: a built-in map (course map or lab example) by name, else the file at that path: a JSON map
 /// document (`{"boxes": …}`, `{"objects": …}` or `{"collision_objects": …}`, as the request's
 /// `map`) when it starts with `{`, otherwise course map text. `argument` is the argument as
 /// the caller's errors name it (`map`, `--map`).
 pub fn map_spec(argument: &str, value: &str) -> Result<MapSpec, ArgError> {
-    if builtin_map(value).is_some() {
+    if named_scene(value).is_some() {
         return Ok(MapSpec::Name(value.to_string()));
     }
     match std::fs::read_to_string(value) {
@@ -111,6 +111,16 @@ mod tests {
             .to_string();
         assert!(error.contains("not a JSON map document"), "{error}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn course_maps_and_lab_examples_are_taken_by_name() {
+        for name in ["map3", "lab-shelf"] {
+            assert_eq!(
+                map_spec("map", name).unwrap(),
+                MapSpec::Name(name.to_string())
+            );
+        }
     }
 
     #[test]

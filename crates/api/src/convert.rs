@@ -9,6 +9,7 @@ use super::error::{ApiError, ErrorKind};
 use super::map::MapSpec;
 use super::plan::{FloorSpec, GainValue, ParamsRequest, PlanRequest};
 use super::scene_objects::{collision_objects_scene, objects_scene};
+use panda_planner_core::catalogue::{named_scene, named_scenes};
 use panda_planner_core::collision::link_model::MAX_MARGIN;
 use panda_planner_core::collision::{LinkModel, LinkShape};
 use panda_planner_core::pipeline::PlanJob;
@@ -16,9 +17,7 @@ use panda_planner_core::planner::apf::{ApfParams, Gain};
 use panda_planner_core::planner::rrt::RrtParams;
 use panda_planner_core::planner::{Planner, PlannerChoice, PlanningProblem};
 use panda_planner_core::robot::{CONTROL_POINT_COUNT, DOF, JointVector, RobotProfile};
-use panda_planner_core::scene::{
-    BUILTIN_MAPS, BoxObstacle, Floor, Scene, builtin_map, parse_map_file,
-};
+use panda_planner_core::scene::{BoxObstacle, Floor, Scene, parse_map_file};
 use panda_planner_core::trajectory::{Scaling, TrajectoryOptions};
 use std::time::Duration;
 
@@ -101,10 +100,10 @@ pub fn plan_job(request: PlanRequest, limits: &RequestLimits) -> Result<PlanJob,
 /// after conversion).
 pub fn scene(map: &MapSpec, max_boxes: usize) -> Result<Scene, ApiError> {
     let scene = match map {
-        MapSpec::Name(name) => match builtin_map(name) {
-            Some(map) => map.scene(),
+        MapSpec::Name(name) => match named_scene(name) {
+            Some(named) => named.scene(),
             None => {
-                let known: Vec<&str> = BUILTIN_MAPS.iter().map(|m| m.name).collect();
+                let known: Vec<&str> = named_scenes().map(|named| named.name()).collect();
                 return Err(ApiError::invalid(format!(
                     "map: unknown built-in map {name:?} (built-in maps: {})",
                     known.join(", ")

@@ -1,15 +1,17 @@
-//! `GET /v1/course-pairs`: the course's published start/goal pairs on the built-in maps,
-//! so a client (the dashboard's form) can offer them without copying them.
+//! `GET /v1/course-pairs`: the course's published start/goal pairs on the built-in maps and
+//! each lab example's start and goal, so a client (the dashboard's form) can offer them
+//! without copying them.
 
-use panda_planner_core::scene::{COURSE_PAIRS, CoursePair};
+use panda_planner_core::catalogue::named_pairs;
+use panda_planner_core::scene::CoursePair;
 use serde::Serialize;
 use utoipa::ToSchema;
 
-/// One start/goal pair and the built-in map it belongs to.
+/// One start/goal pair and the built-in map (a course map or a lab example) it belongs to.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CoursePairReport {
-    /// e.g. `map3-demo`.
+    /// e.g. `map3-demo`, or `lab-shelf-demo` for a lab example's.
     pub name: &'static str,
     /// The built-in map (`GET /v1/maps/{name}`).
     pub map: &'static str,
@@ -39,9 +41,9 @@ fn report(pair: &CoursePair) -> CoursePairReport {
     }
 }
 
-/// Every course pair, official ones first.
+/// Every course pair, official ones first, then the lab examples' pairs.
 pub fn course_pair_list() -> CoursePairList {
     CoursePairList {
-        pairs: COURSE_PAIRS.iter().map(report).collect(),
+        pairs: named_pairs().map(|pair| report(&pair)).collect(),
     }
 }

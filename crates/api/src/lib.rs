@@ -12,6 +12,7 @@ pub mod error;
 pub mod experiment;
 pub mod final_check;
 pub mod map;
+pub mod object_documents;
 pub mod objects;
 pub mod plan;
 pub mod response;

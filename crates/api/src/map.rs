@@ -1,7 +1,8 @@
 //! The `map` field of a plan request and the map documents of `GET /v1/maps`.
 
-use super::objects::{InlineCollisionObjects, InlineObjects};
-use panda_planner_core::scene::{BUILTIN_MAPS, BuiltinMap};
+use super::object_documents::object_specs;
+use super::objects::{InlineCollisionObjects, InlineObjects, ObjectSpec};
+use panda_planner_core::catalogue::{NamedScene, named_scenes};
 use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::Value;
@@ -16,8 +17,9 @@ use utoipa::ToSchema;
 #[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
 #[serde(untagged)]
 pub enum MapSpec {
-    /// A built-in map name, e.g. `map3`. Unknown names are refused with 422.
-    #[schema(examples("map3"))]
+    /// A built-in map name (`GET /v1/maps`): a course map such as `map3` or a lab example such
+    /// as `lab-shelf`. Unknown names are refused with 422.
+    #[schema(examples("map3", "lab-shelf"))]
     Name(String),
     Boxes(#[schema(inline)] InlineBoxes),
     Text(#[schema(inline)] InlineText),
@@ -94,23 +96,45 @@ pub struct InlineText {
     pub text: String,
 }
 
-/// One entry of `GET /v1/maps`.
+/// One entry of `GET /v1/maps`: a course map or a lab example.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct MapSummary {
     pub name: &'static str,
     pub description: &'static str,
-    pub box_count: usize,
+    /// `course` for the course's box maps; for a generated lab scene its kind.
+    #[schema(value_type = crate::schema::MapKind)]
+    pub kind: &'static str,
+    /// How many obstacles the scene has (boxes, or posed objects).
+    pub object_count: usize,
+    /// For a course map: its box count (equal to `object_count`); absent for a lab scene,
+    /// whose objects are not all boxes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = usize)]
+    pub box_count: Option<usize>,
 }
 
-/// `GET /v1/maps/{name}`: the boxes and the original text.
+/// `GET /v1/maps/{name}`: the scene in the map form a plan request may post back. A course map
+/// has `boxes` and `text`; a lab scene has `objects`.
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct MapDocument {
     pub name: &'static str,
     pub description: &'static str,
+    /// As in `GET /v1/maps`.
+    #[schema(value_type = crate::schema::MapKind)]
+    pub kind: &'static str,
+    /// For a course map: its axis-aligned boxes, as `map.boxes` takes them.
+    #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(value_type = Vec<crate::schema::BoxBounds>, inline)]
-    pub boxes: Vec<[f64; 6]>,
-    /// The map in the course's text format.
-    pub text: &'static str,
+    pub boxes: Option<Vec<[f64; 6]>>,
+    /// For a course map: the map in the course's text format, as `map.text` takes it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = String)]
+    pub text: Option<&'static str>,
+    /// For a lab scene: its posed boxes and cylinders with their ids, as `map.objects` takes
+    /// them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Vec<ObjectSpec>)]
+    pub objects: Option<Vec<ObjectSpec>>,
 }
 
 /// `GET /v1/maps`.
@@ -120,23 +144,41 @@ pub struct MapList {
     pub maps: Vec<MapSummary>,
 }
 
+/// Every named scene: the course maps, then the lab examples.
 pub fn map_list() -> MapList {
-    let maps = BUILTIN_MAPS
-        .iter()
-        .map(|m| MapSummary {
-            name: m.name,
-            description: m.description,
-            box_count: m.scene().obstacles.len(),
+    let maps = named_scenes()
+        .map(|named| {
+            let object_count = named.scene().obstacles.len();
+            MapSummary {
+                name: named.name(),
+                description: named.description(),
+                kind: named.kind(),
+                object_count,
+                box_count: matches!(named, NamedScene::Course(_)).then_some(object_count),
+            }
         })
         .collect();
     MapList { maps }
 }
 
-pub fn map_document(map: &BuiltinMap) -> MapDocument {
-    MapDocument {
-        name: map.name,
-        description: map.description,
-        boxes: map.scene().boxes().map(|b| b.bounds()).collect(),
-        text: map.text,
+pub fn map_document(named: NamedScene) -> MapDocument {
+    let document = MapDocument {
+        name: named.name(),
+        description: named.description(),
+        kind: named.kind(),
+        boxes: None,
+        text: None,
+        objects: None,
+    };
+    match named {
+        NamedScene::Course(map) => MapDocument {
+            boxes: Some(map.scene().boxes().map(|b| b.bounds()).collect()),
+            text: Some(map.text),
+            ..document
+        },
+        NamedScene::Lab(example) => MapDocument {
+            objects: Some(object_specs(&example.scene())),
+            ..document
+        },
     }
 }

@@ -5,7 +5,9 @@
 //! ever constructed. The wire types whose whole schema is written by hand keep it beside
 //! them (`GainValue` in `plan`, `SampleClearance` in `final_check`).
 
+use panda_planner_core::catalogue::COURSE_KIND;
 use panda_planner_core::collision::LinkShape;
+use panda_planner_core::lab::SceneKind;
 use panda_planner_core::planner::PlannerChoice;
 use panda_planner_core::robot::{DOF, RobotProfile};
 use panda_planner_core::trajectory::CONTROL_PERIOD;
@@ -211,6 +213,11 @@ names!(
 );
 /// The frames a MoveIt object may be given in: the planning frame or the robot's base.
 pub const FRAMES: [&str; 3] = ["", "world", "panda_link0"];
+
+names!(
+    /// A named scene's `kind`: `course`, or a lab scene's kind.
+    MapKind = std::iter::once(COURSE_KIND).chain(SceneKind::ALL.map(SceneKind::name))
+);
 
 names!(
     /// A MoveIt object's `header.frame_id`: one of [`FRAMES`].

@@ -3,12 +3,15 @@
 use crate::api::error::Problem as ProblemDocument;
 use crate::api::map::{MapDocument, MapList, map_document, map_list};
 use crate::api::{ApiError, ErrorKind};
-use crate::core::scene::builtin_map;
+use crate::core::catalogue::named_scene;
 use crate::http::error::Problem;
 use axum::Json;
 use axum::extract::Path;
 
 /// List the built-in maps
+///
+/// The course maps, then the lab examples (generated table, shelf and cage scenes), each with
+/// its kind and obstacle count.
 #[utoipa::path(
     get,
     path = "/v1/maps",
@@ -19,7 +22,9 @@ pub async fn list() -> Json<MapList> {
     Json(map_list())
 }
 
-/// One built-in map: its boxes and original text
+/// One built-in map in the form a plan request may post back
+///
+/// A course map's boxes and original text, or a lab example's posed objects with their ids.
 #[utoipa::path(
     get,
     path = "/v1/maps/{name}",
@@ -32,8 +37,8 @@ pub async fn list() -> Json<MapList> {
     )
 )]
 pub async fn get(Path(name): Path<String>) -> Result<Json<MapDocument>, Problem> {
-    builtin_map(&name)
-        .map(|map| Json(map_document(map)))
+    named_scene(&name)
+        .map(|named| Json(map_document(named)))
         .ok_or_else(|| {
             Problem(ApiError::new(
                 ErrorKind::NotFound,

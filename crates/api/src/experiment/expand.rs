@@ -27,6 +27,7 @@ use crate::error::{ApiError, ErrorKind};
 use crate::map::MapSpec;
 use crate::plan::{GainValue, PlanRequest};
 use crate::status::PlanStatus;
+use panda_planner_core::catalogue::{named_pair, named_pairs};
 use panda_planner_core::collision::{LinkModel, LinkShape};
 use panda_planner_core::experiment::stats::{
     Z_95, convergence_bands, median, percentile, wilson_interval,
@@ -36,7 +37,6 @@ use panda_planner_core::experiment::{
 };
 use panda_planner_core::pipeline::PlanJob;
 use panda_planner_core::planner::apf::{ApfParams, Gain};
-use panda_planner_core::scene::COURSE_PAIRS;
 use serde_json::{Map, Value};
 use std::collections::BTreeMap;
 
@@ -248,8 +248,8 @@ impl Experiment {
         for (i, spec) in request.problems.iter().enumerate() {
             match spec {
                 ProblemSpec::CoursePair(p) => {
-                    let Some(pair) = COURSE_PAIRS.iter().find(|c| c.name == p.course_pair) else {
-                        let known: Vec<&str> = COURSE_PAIRS.iter().map(|c| c.name).collect();
+                    let Some(pair) = named_pair(&p.course_pair) else {
+                        let known: Vec<&str> = named_pairs().map(|c| c.name).collect();
                         return Err(ApiError::invalid(format!(
                             "problems[{i}].course_pair: unknown course pair {:?} (course pairs: {})",
                             p.course_pair,
