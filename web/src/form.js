@@ -1,10 +1,12 @@
-// The plan form: a built-in map, course map text (pasted or uploaded) or boxes as JSON;
-// start and goal from a course pair, typed, or set with the joint sliders (bounded by the
-// chosen robot profile's limits); the robot, floor and planner options. It builds the POST /v1/plan body and reports the boxes and the pose to draw.
+// The plan form: a built-in map (a course map or a lab example), course map text (pasted or
+// uploaded) or boxes as JSON; start and goal from a course pair, typed, or set with the joint
+// sliders (bounded by the chosen robot profile's limits); the robot, floor and planner
+// options; and one button per lab example that picks its pair and plans it. It builds the
+// POST /v1/plan body and reports the obstacles and the pose to draw.
 // Values go to the service as typed: the service validates, and its problem is shown.
 
 import { getMap } from './api.js';
-import { boxObstacle, boxesFromCourseText, obstaclesFromJson } from './map_preview.js';
+import { boxObstacle, boxesFromCourseText, objectObstacle, obstaclesFromJson } from './map_preview.js';
 import { JointSliders } from './sliders.js';
 
 const APF_PARAMS = [
@@ -49,7 +51,24 @@ export class PlanForm {
     this.mapDescriptions = new Map(maps.map((m) => [m.name, m.description]));
 
     const mapName = this.field('map-name');
-    mapName.replaceChildren(...maps.map((m) => option(m.name, `${m.name} (${m.box_count} boxes)`)));
+    const course = maps.filter((m) => m.kind === 'course');
+    const lab = maps.filter((m) => m.kind !== 'course');
+    mapName.replaceChildren(group('course maps', course), group('lab examples', lab));
+    const labMaps = new Set(lab.map((m) => m.name));
+    this.field('lab-examples').append(...pairs.filter((p) => labMaps.has(p.map)).map((p) => {
+      const button = document.createElement('button');
+      button.type = 'button';
+      button.className = 'secondary';
+      button.disabled = true;
+      button.dataset.pair = p.name;
+      button.textContent = p.map;
+      button.title = `plan ${p.name}: ${this.mapDescriptions.get(p.map)}`;
+      button.addEventListener('click', async () => {
+        await this.choosePair(p.name);
+        this.events.onSubmit();
+      });
+      return button;
+    }));
     this.limitsOf = limitsOf;
     this.field('robot').replaceChildren(...profiles.map((name, i) => option(name, i === 0 ? `${name} (default)` : name)));
     const pair = this.field('course-pair');
@@ -137,14 +156,15 @@ export class PlanForm {
     this.previewMap();
   }
 
-  /** Draws the boxes of the chosen map. */
+  /** Draws the obstacles of the chosen map: a course map's boxes, a lab example's objects. */
   async previewMap() {
     const source = this.mapSource();
     if (source === 'builtin') {
       const name = this.field('map-name').value;
       this.field('map-description').textContent = this.mapDescriptions.get(name) || '';
       const map = await getMap(name);
-      if (this.mapSource() === 'builtin' && this.field('map-name').value === name) this.events.onObstacles(map.boxes.map(boxObstacle));
+      const obstacles = map.boxes ? map.boxes.map(boxObstacle) : map.objects.map(objectObstacle).filter(Boolean);
+      if (this.mapSource() === 'builtin' && this.field('map-name').value === name) this.events.onObstacles(obstacles);
     } else if (source === 'text') {
       this.events.onObstacles(boxesFromCourseText(this.field('map-text').value).map(boxObstacle));
     } else {
@@ -248,6 +268,15 @@ export function parseJoints(text) {
 
 export function formatJoints(q) {
   return q.map((v) => String(Math.round(v * 1e5) / 1e5)).join(', ');
+}
+
+/** An option group of maps, each labelled with its obstacle count. */
+function group(label, maps) {
+  const element = document.createElement('optgroup');
+  element.label = label;
+  const noun = (m) => (m.kind === 'course' ? 'boxes' : 'objects');
+  element.append(...maps.map((m) => option(m.name, `${m.name} (${m.object_count} ${noun(m)})`)));
+  return element;
 }
 
 function option(value, text) {

@@ -60,7 +60,7 @@ async function start() {
       send(request, player, limitsOf, label);
     },
   });
-  $('plan-button').disabled = false;
+  planButtons(true);
   $('exp-run').disabled = false;
   $('load-state').textContent = `ready: ${robotDocument.name}, ${maps.maps.length} maps, ${pairs.pairs.length} course pairs`;
   // For the browser console and the page test.
@@ -83,7 +83,7 @@ async function plan(form, player, limitsOf) {
 async function send(request, player, limitsOf, label) {
   const problem = $('problem');
   problem.hidden = true;
-  $('plan-button').disabled = true;
+  planButtons(false);
   $('load-state').textContent = 'planning…';
   try {
     const result = await postPlan(request);
@@ -94,8 +94,13 @@ async function send(request, player, limitsOf, label) {
     $('load-state').textContent = `refused (HTTP ${error.status})`;
     showProblem(problem, error.problem, error.status);
   } finally {
-    $('plan-button').disabled = false;
+    planButtons(true);
   }
+}
+
+/** Enables or disables everything that sends a plan: the Plan button and the lab examples'. */
+function planButtons(enabled) {
+  for (const button of document.querySelectorAll('#plan-button, #lab-examples button')) button.disabled = !enabled;
 }
 
 function showProblem(element, problem, status) {

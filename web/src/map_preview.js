@@ -51,7 +51,8 @@ function isVector(value, length) {
   return Array.isArray(value) && value.length === length && value.every(Number.isFinite);
 }
 
-function objectObstacle(object) {
+/** An `objects` entry as an obstacle to draw; null when it lacks what its type needs. */
+export function objectObstacle(object) {
   if (!object || !isVector(object.position, 3)) return null;
   const orientation = isVector(object.orientation, 4) ? object.orientation : IDENTITY;
   const { type, size, height, radius } = object;
