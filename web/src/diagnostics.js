@@ -70,7 +70,7 @@ function clearance(c) {
   const what = {
     self: `links ${c.link} and ${c.other_link}`,
     floor: `link ${c.link} above the floor at ${c.floor_height} m`,
-  }[c.kind] ?? `link ${c.link}, box ${c.box}`;
+  }[c.kind] ?? `link ${c.link}, ${c.id == null ? `box ${c.box}` : `object "${c.id}" (box ${c.box})`}`;
   return `${(c.distance * 1000).toFixed(1)} mm, ${what}${at}`;
 }
 

@@ -12,7 +12,7 @@ import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { dirname } from 'node:path';
 import { test } from 'node:test';
-import { launchBrowser, startService, stopService } from './harness.mjs';
+import { diagnosticsTable, drawnObstacles, launchBrowser, startService, stopService } from './harness.mjs';
 
 const SCREENSHOT = process.env.DASHBOARD_SCREENSHOT || 'target/dashboard/page.png';
 /** The page with its meshes must load in less than this many bytes over the wire. */
@@ -177,8 +177,7 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
     assert.equal(plan.path_clearance.length, plan.path.length);
 
     // The diagnostics table says what the response says.
-    const table = Object.fromEntries(await page.$$eval('#diagnostics tr', (rows) =>
-      rows.map((tr) => [tr.querySelector('th').textContent, tr.querySelector('td').textContent])));
+    const table = await diagnosticsTable(page);
     assert.equal(table.iterations, String(plan.diagnostics.iterations));
     assert.equal(table.planner, plan.diagnostics.planner);
     assert.equal(table.robot, plan.robot);
@@ -239,10 +238,7 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
       { id: 'can', type: 'cylinder', height: 0.2, radius: 0.04, position: [0.76, 0, 0.45] },
       { type: 'sphere', radius: 0.05, position: [-0.4, 0, 0.6] }] }));
     assert.equal(await drawnBoxes(), 3);
-    const drawnObstacles = () => page.evaluate(() => window.dashboard.view.boxes.children
-      .filter((_, i) => i % 2 === 0)
-      .map((m) => ({ kind: m.geometry.type, p: m.position.toArray(), q: m.quaternion.toArray() })));
-    const objects = await drawnObstacles();
+    const objects = await drawnObstacles(page);
     assert.deepEqual(objects.map((o) => o.kind), ['BoxGeometry', 'CylinderGeometry', 'SphereGeometry']);
     assert.deepEqual(objects[0].q.map((c) => c.toFixed(6)), turn.map((c) => c.toFixed(6)));
     await page.fill('#map-boxes', JSON.stringify({ collision_objects: [{
@@ -250,7 +246,7 @@ test('the dashboard plans the map3 course pair and shows it, then shows a refusa
       pose: { position: { x: 0.5, y: 0, z: 0.25 }, orientation: { x: 0, y: 0, z: Math.SQRT1_2, w: Math.SQRT1_2 } },
       primitives: [{ type: 1, dimensions: [0.1, 0.1, 0.1] }, { type: 'SPHERE', dimensions: [0.03] }],
       primitive_poses: [{ position: { x: 0.1, y: 0, z: 0 } }, { position: { x: 0, y: 0, z: 0.3 } }] }] }));
-    const cell = await drawnObstacles();
+    const cell = await drawnObstacles(page);
     assert.deepEqual(cell.map((o) => o.kind), ['BoxGeometry', 'SphereGeometry']);
     // The object turned 90° about z carries its box's x offset onto the base's y.
     assert.deepEqual(cell[0].p.map((c) => c.toFixed(6)), [0.5, 0.1, 0.25].map((c) => c.toFixed(6)));

@@ -36,6 +36,22 @@ export async function stopService(child) {
   assert.equal(await exited, 0, 'the service exits 0 on SIGTERM');
 }
 
+/**
+ * The obstacles the scene draws, in order: each solid's geometry type, position and
+ * quaternion (every obstacle is a solid and its outline; the outlines are left out).
+ */
+export function drawnObstacles(page) {
+  return page.evaluate(() => window.dashboard.view.boxes.children
+    .filter((_, i) => i % 2 === 0)
+    .map((m) => ({ kind: m.geometry.type, p: m.position.toArray(), q: m.quaternion.toArray() })));
+}
+
+/** The diagnostics table as {row heading: cell text}. */
+export async function diagnosticsTable(page) {
+  return Object.fromEntries(await page.$$eval('#diagnostics tr', (rows) =>
+    rows.map((tr) => [tr.querySelector('th').textContent, tr.querySelector('td').textContent])));
+}
+
 /** Headless Chromium with software WebGL and nothing that talks to the internet by itself. */
 export function launchBrowser() {
   return chromium.launch({

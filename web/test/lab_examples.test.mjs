@@ -7,7 +7,7 @@
 
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { launchBrowser, startService, stopService } from './harness.mjs';
+import { diagnosticsTable, drawnObstacles, launchBrowser, startService, stopService } from './harness.mjs';
 
 const GEOMETRY = { box: 'BoxGeometry', cylinder: 'CylinderGeometry', sphere: 'SphereGeometry' };
 
@@ -30,12 +30,9 @@ test('the dashboard draws lab-shelf with its objects at their poses and plans it
 
     // Picked, its objects are drawn: one solid (and its outline) per object, at its pose.
     await page.selectOption('#map-name', 'lab-shelf');
-    const drawn = () => page.evaluate(() => window.dashboard.view.boxes.children
-      .filter((_, i) => i % 2 === 0)
-      .map((m) => ({ kind: m.geometry.type, p: m.position.toArray(), q: m.quaternion.toArray() })));
     await page.waitForFunction((count) => window.dashboard.view.boxes.children.length === 2 * count, shelf.objects.length, { timeout: 5_000 });
     assert.equal(await page.textContent('#map-description'), shelf.description);
-    const solids = await drawn();
+    const solids = await drawnObstacles(page);
     assert.deepEqual(solids.map((s) => s.kind), shelf.objects.map((o) => GEOMETRY[o.type]));
     shelf.objects.forEach((object, i) => {
       const near = (a, b) => a.every((v, k) => Math.abs(v - b[k]) < 1e-6);
@@ -63,11 +60,11 @@ test('the dashboard draws lab-shelf with its objects at their poses and plans it
     const shown = await page.evaluate(() => Object.values(window.dashboard.panda.robot.joints)
       .filter((j) => /^panda_joint[1-7]$/.test(j.name)).map((j) => j.angle));
     shown.forEach((q, j) => assert.ok(Math.abs(q - end[j]) < 1e-9, `joint ${j + 1} ends where the motion ends`));
-    const table = Object.fromEntries(await page.$$eval('#diagnostics tr', (rows) =>
-      rows.map((tr) => [tr.querySelector('th').textContent, tr.querySelector('td').textContent])));
+    const table = await diagnosticsTable(page);
     assert.match(table['final check'], /^passed: \d+ samples/);
-    const ids = shelf.objects.map((o) => o.id);
-    assert.ok(ids.some((id) => table['minimum clearance'].includes(id)), `the clearance names an object: ${table['minimum clearance']}`);
+    const nearest = plan.diagnostics.min_clearance;
+    assert.ok(shelf.objects.some((o) => o.id === nearest.id), `the nearest obstacle is one of the shelf's: ${nearest.id}`);
+    assert.match(table['minimum clearance'], new RegExp(`, link ${nearest.link}, object "${nearest.id}" \\(box ${nearest.box}\\) at path row \\d+$`));
     assert.deepEqual(errors, []);
   } finally {
     await browser.close();
