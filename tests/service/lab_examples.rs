@@ -78,11 +78,18 @@ async fn a_lab_example_document_holds_its_posed_objects_and_no_course_form() {
         turn[2].as_f64().unwrap().abs() > 1e-3,
         "the shelf is turned about z: {board}"
     );
-    assert!(
-        objects
-            .iter()
-            .any(|o| o["type"] == "cylinder" && o["height"].is_number())
-    );
+    let cans: Vec<&Value> = objects.iter().filter(|o| o["type"] == "cylinder").collect();
+    assert!(!cans.is_empty(), "the shelf has cans");
+    for can in cans {
+        assert!(
+            can["height"].is_number() && can["radius"].is_number(),
+            "{can}"
+        );
+        assert!(
+            can.get("size").is_none(),
+            "a cylinder is written without a size: {can}"
+        );
+    }
     // A course map's document keeps its boxes and text and has no objects.
     let map3 = json_of(&server, "/v1/maps/map3").await;
     assert_eq!(map3["kind"], "course");

@@ -15,23 +15,28 @@ pub struct InlineObjects {
 
 /// One object: a `box` (`size`), a `cylinder` (`height`, `radius`, axis along the object's
 /// z) or a `sphere` (`radius`), centred at `position`, turned by `orientation` (x, y, z, w;
-/// identity when absent); metres, robot base frame.
+/// identity when absent); metres, robot base frame. Written (by `GET /v1/maps/{name}`)
+/// without the fields its type does not use.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ObjectSpec {
     /// What messages and diagnostics call the object; its index when absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub id: Option<String>,
     #[serde(rename = "type")]
     #[schema(value_type = crate::schema::ObjectType, inline)]
     pub kind: String,
     /// For `box`: edge lengths along the object's x, y, z, each > 0.
     #[schema(value_type = Option<crate::schema::Vector3>)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub size: Option<Vec<f64>>,
     /// For `cylinder`: its length along the object's z, > 0.
     #[schema(exclusive_minimum = 0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub height: Option<f64>,
     /// For `cylinder` and `sphere`, > 0.
     #[schema(exclusive_minimum = 0)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub radius: Option<f64>,
     /// The centre, metres, robot base frame.
     #[schema(value_type = crate::schema::Vector3)]
@@ -39,6 +44,7 @@ pub struct ObjectSpec {
     /// A quaternion `[x, y, z, w]`, the identity when absent; refused when zero, not finite or
     /// its norm is farther than 1e-3 from 1, normalised otherwise.
     #[schema(value_type = Option<crate::schema::Quaternion>)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub orientation: Option<Vec<f64>>,
 }
 
