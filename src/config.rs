@@ -4,6 +4,7 @@
 pub mod access;
 
 use crate::api::RequestLimits;
+use crate::api::attempts::DEFAULT_MAX_ATTEMPTS;
 use crate::api::experiment::ExperimentLimits;
 use crate::core::scene::Floor;
 use axum::http::HeaderValue;
@@ -71,6 +72,10 @@ pub struct ServeConfig {
     /// least one), so interactive plans always find a worker no experiment holds.
     #[arg(long, env = "PANDA_PLANNER_EXPERIMENT_WORKERS", value_parser = clap::value_parser!(u16).range(1..=1024))]
     pub experiment_workers: Option<u16>,
+    /// Most `attempts` one best-of-N plan request may ask for.
+    #[arg(long, env = "PANDA_PLANNER_MAX_ATTEMPTS", default_value_t = DEFAULT_MAX_ATTEMPTS,
+          value_parser = clap::value_parser!(u32).range(1..=1024))]
+    pub max_attempts: u32,
     /// Most path rows in a response (the first and last are always kept).
     #[arg(long, env = "PANDA_PLANNER_MAX_PATH_ROWS", default_value_t = 1000,
           value_parser = clap::value_parser!(u64).range(2..))]
@@ -248,11 +253,20 @@ impl ServeConfig {
     /// Workers experiments may hold: the configured count (at most every worker), or half
     /// the workers, at least one.
     pub fn experiment_worker_count(&self) -> usize {
-        let workers = self.worker_count();
         match self.experiment_workers {
-            Some(n) => usize::from(n).min(workers),
-            None => (workers / 2).max(1),
+            Some(n) => usize::from(n).min(self.worker_count()),
+            None => self.half_the_workers(),
         }
+    }
+
+    /// Workers the attempts of one best-of-N request may hold at once: half the workers, at
+    /// least one, so that one request never holds every worker.
+    pub fn attempt_worker_count(&self) -> usize {
+        self.half_the_workers()
+    }
+
+    fn half_the_workers(&self) -> usize {
+        (self.worker_count() / 2).max(1)
     }
 
     pub fn experiment_limits(&self) -> ExperimentLimits {
@@ -270,6 +284,7 @@ impl ServeConfig {
             ),
             max_timeout: Duration::from_millis(self.max_timeout_ms),
             default_floor: self.floor,
+            max_attempts: self.max_attempts,
         }
     }
 

@@ -225,3 +225,39 @@ fn the_cli_takes_the_robot_and_floor_flags() {
     assert_eq!(plan["robot"], "panda");
     assert_eq!(plan["diagnostics"]["final_check"]["passed"], true);
 }
+
+#[test]
+fn the_cli_plans_the_best_of_its_attempts_as_the_service_does() {
+    let flags = ["--planner", "rrt_connect", "--seed", "3"];
+    let (code, best, stderr) = cli_plan(&[&flags[..], &["--attempts", "3"]].concat());
+    assert_eq!(code, Some(0), "{stderr}");
+    let report = &best["diagnostics"]["attempts"];
+    assert_eq!(
+        (report["requested"].clone(), report["ran"].clone()),
+        (3.into(), 3.into())
+    );
+    let seeds: Vec<u64> = report["attempts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a["seed"].as_u64().unwrap())
+        .collect();
+    assert_eq!(seeds, [3, 4, 5]);
+    let winner = report["winner_seed"].as_u64().unwrap().to_string();
+    let (_, alone, _) = cli_plan(&["--planner", "rrt_connect", "--seed", &winner]);
+    assert_eq!(
+        alone["path"], best["path"],
+        "the winning seed plans the same path alone"
+    );
+    assert!(alone["diagnostics"]["attempts"].is_null());
+
+    let (code, problem, _) = cli_plan(&["--attempts", "0"]);
+    assert_eq!(code, Some(2));
+    assert_eq!(problem["detail"], "attempts = 0: must be between 1 and 16");
+    let (code, problem, _) = cli_plan(&["--attempts", "2", "--best-by", "speed"]);
+    assert_eq!(code, Some(2));
+    assert_eq!(
+        problem["detail"],
+        "best_by: unknown criterion \"speed\" (expected one of path_length, duration)"
+    );
+}

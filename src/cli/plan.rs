@@ -1,15 +1,21 @@
 //! `panda-planner plan`: one plan, printed as the JSON document `POST /v1/plan` answers.
+//! With `--attempts N`, the N seeds plan on one thread per core under the one deadline and
+//! the best answer is printed, as the service answers a best-of-N request.
 //!
 //! Exit status: 0 when the goal was reached, 1 when the planner ran but stopped short, 2
 //! when the input was refused (the RFC 9457 problem document is printed instead).
 
 use clap::Args;
 use panda_planner::api::args::{NumberList, map_spec};
+use panda_planner::api::attempts::{AttemptAnswer, Attempts, best_answer, best_of_job};
 use panda_planner::api::plan::{FloorHeight, FloorSpec, GainValue, ParamsRequest, PlanRequest};
-use panda_planner::api::{ApiError, ErrorKind, PlanResponse, PlanStatus, RequestLimits, plan_job};
+use panda_planner::api::{ApiError, ErrorKind, PlanJob, PlanResponse, PlanStatus, RequestLimits};
+use panda_planner::core::best_of::AttemptScore;
 use panda_planner::core::pipeline;
 use panda_planner::core::planner::Termination;
 use std::process::ExitCode;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 #[derive(Debug, Args)]
 pub struct PlanArgs {
@@ -25,6 +31,12 @@ pub struct PlanArgs {
     /// Seed of the random walks and of the sampling planner.
     #[arg(long)]
     seed: Option<u64>,
+    /// Best-of-N: plan this many seeds (--seed, --seed + 1, …) and print the best plan.
+    #[arg(long)]
+    attempts: Option<u32>,
+    /// What makes one attempt's plan better: path_length (the default) or duration.
+    #[arg(long)]
+    best_by: Option<String>,
     /// Deadline of the plan in milliseconds.
     #[arg(long)]
     timeout_ms: Option<u64>,
@@ -117,6 +129,8 @@ fn request(args: PlanArgs) -> Result<PlanRequest, ApiError> {
             max_random_walks: args.max_random_walks,
         },
         seed: args.seed,
+        attempts: args.attempts,
+        best_by: args.best_by,
         timeout_ms: args.timeout_ms,
         planner: args.planner,
         link_model: args.link_model,
@@ -141,14 +155,13 @@ fn print_json<T: serde::Serialize>(value: &T) {
 pub fn run(args: PlanArgs) -> ExitCode {
     let max_path_rows = args.max_path_rows;
     let validating = std::time::Instant::now();
-    let job = request(args).and_then(|r| plan_job(r, &RequestLimits::default()));
+    let job = request(args).and_then(|r| best_of_job(r, &RequestLimits::default()));
     let validation = validating.elapsed();
     match job {
-        Ok(job) => {
+        Ok((job, attempts)) => {
             let termination = Termination::with_timeout(job.timeout);
-            let response =
-                PlanResponse::new(&job, &pipeline::run(&job, &termination, max_path_rows))
-                    .with_validation_time(validation);
+            let response = best_of_locally(&job, attempts, &termination, max_path_rows)
+                .with_validation_time(validation);
             print_json(&response);
             if response.status == PlanStatus::Reached {
                 ExitCode::SUCCESS
@@ -162,4 +175,45 @@ pub fn run(args: PlanArgs) -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// Plans the attempts of `job` on one thread per core (at most one per attempt) and answers
+/// the best; once `termination` stops, no further attempt starts (the first always runs).
+fn best_of_locally(
+    job: &PlanJob,
+    attempts: Attempts,
+    termination: &Termination,
+    max_path_rows: usize,
+) -> PlanResponse {
+    let seeds = attempts.seeds(job);
+    let plan = |seed: u64| {
+        let attempt = job.with_seed(seed);
+        let result = pipeline::run(&attempt, termination, max_path_rows);
+        AttemptAnswer {
+            score: AttemptScore::of(&result),
+            response: PlanResponse::new(&attempt, &result),
+        }
+    };
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, seeds.len());
+    let next = AtomicUsize::new(0);
+    let answers: Mutex<Vec<Option<AttemptAnswer>>> =
+        Mutex::new(seeds.iter().map(|_| None).collect());
+    std::thread::scope(|scope| {
+        for _ in 0..threads {
+            scope.spawn(|| {
+                loop {
+                    let index = next.fetch_add(1, Ordering::Relaxed);
+                    if index >= seeds.len() || (index > 0 && termination.poll().is_some()) {
+                        return;
+                    }
+                    let answer = plan(seeds[index]);
+                    answers.lock().expect("answers lock")[index] = Some(answer);
+                }
+            });
+        }
+    });
+    let answers = answers.into_inner().expect("answers lock");
+    best_answer(answers, attempts.best_by).expect("the first attempt always runs")
 }

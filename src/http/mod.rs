@@ -5,6 +5,7 @@
 
 pub mod access;
 pub mod asset_dirs;
+pub mod best_of;
 pub mod connections;
 pub mod error;
 pub mod metrics;

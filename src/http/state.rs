@@ -26,6 +26,8 @@ pub struct Shared {
     pub experiment_limits: ExperimentLimits,
     /// One permit per worker experiments may hold; a cell holds one while it runs.
     pub experiment_slots: Arc<Semaphore>,
+    /// Workers the attempts of one best-of-N plan request may hold at once.
+    pub attempt_workers: usize,
     pub metrics: Metrics,
     /// Tokens and rate limits.
     pub access: AccessControl,
@@ -51,6 +53,7 @@ impl AppState {
             pool,
             experiment_limits: config.experiment_limits(),
             experiment_slots: Arc::new(Semaphore::new(config.experiment_worker_count())),
+            attempt_workers: config.attempt_worker_count(),
             metrics,
             access: AccessControl::new(&config.access),
             shutting_down: AtomicBool::new(false),

@@ -2,6 +2,7 @@
 //! real HTTP client (reqwest), plus the real binary for signal handling.
 
 mod access;
+mod best_of;
 mod concurrency;
 mod dashboard;
 mod endpoints;

@@ -5,6 +5,7 @@
 //! trajectory options, the robot profile and the floor, then the start and goal against the
 //! robot's limits, the scene and the arm itself.
 
+use super::attempts::DEFAULT_MAX_ATTEMPTS;
 use super::error::{ApiError, ErrorKind};
 use super::map::MapSpec;
 use super::plan::{FloorSpec, GainValue, ParamsRequest, PlanRequest};
@@ -30,6 +31,8 @@ pub struct RequestLimits {
     pub max_timeout: Duration,
     /// The floor of a request that does not set `floor`; `None` (no floor) by default.
     pub default_floor: Option<Floor>,
+    /// Most `attempts` of one best-of-N request.
+    pub max_attempts: u32,
 }
 
 impl Default for RequestLimits {
@@ -39,6 +42,7 @@ impl Default for RequestLimits {
             default_timeout: Duration::from_secs(5),
             max_timeout: Duration::from_secs(60),
             default_floor: None,
+            max_attempts: DEFAULT_MAX_ATTEMPTS,
         }
     }
 }

@@ -5,6 +5,7 @@
 //! same document `POST /v1/plan` answers.
 
 pub mod args;
+pub mod attempts;
 pub mod clearance;
 pub mod convert;
 pub mod course_pairs;

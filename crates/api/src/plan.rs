@@ -40,6 +40,25 @@ pub struct PlanRequest {
     #[schema(maximum = 18446744073709551615_u64)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
+    /// Best-of-N: plan this many seeds (`seed`, `seed + 1`, …) and answer the best plan
+    /// that reached, by `best_by`; when none reached, the one that ended closest to the
+    /// goal. `diagnostics.attempts` lists every attempt and the winning seed, which
+    /// reproduces the answer when sent alone as `seed` with `attempts` 1. The attempts run
+    /// at once on at most half the planning workers and share `timeout_ms`. At most the
+    /// server's maximum (`PANDA_PLANNER_MAX_ATTEMPTS`, 16 by default); out of range: 422,
+    /// detail `attempts = 0: must be between 1 and 16`. Default 1 (one plan, no
+    /// `diagnostics.attempts`). `null` is the same as leaving it out.
+    #[schema(minimum = 1, maximum = 16, default = 1)]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub attempts: Option<u32>,
+    /// What makes one attempt's reached plan better than another's: `path_length` (the
+    /// shorter `diagnostics.path_length`) or `duration` (the shorter trajectory, s). Ties
+    /// go to the earlier attempt. Unknown names: 422, detail `best_by: unknown criterion
+    /// "time" (expected one of path_length, duration)`. `null` is the same as leaving it
+    /// out.
+    #[schema(value_type = Option<crate::schema::BestByName>, inline, default = "path_length")]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub best_by: Option<String>,
     /// Deadline of the plan in milliseconds, counted from admission; at most the server's
     /// maximum (60000 by default). Default: the server's default (5000). `null` is the same
     /// as leaving it out.
@@ -267,7 +286,8 @@ mod tests {
                            "influence_distance": 0.1, "conic_threshold": 0.2,
                            "tolerance": 0.01, "max_iterations": 5000,
                            "minimum_progress": 1e-4, "walk_size": 0.3, "max_random_walks": 4},
-                "seed": 7, "timeout_ms": 2000, "planner": "apf", "link_model": "capsules",
+                "seed": 7, "attempts": 3, "best_by": "duration",
+                "timeout_ms": 2000, "planner": "apf", "link_model": "capsules",
                 "link_radius": 0.01, "max_velocity_scaling_factor": 0.5,
                 "max_acceleration_scaling_factor": 0.25, "sample_period": 0.004,
                 "robot": "fr3", "floor": {"height": 0.05},

@@ -1,6 +1,7 @@
 //! The answer to `POST /v1/plan` (and `panda-planner plan`): the document a plan's result
 //! ([`panda_planner_core::pipeline::PlanResult`]) becomes.
 
+use super::attempts::AttemptsReport;
 use super::clearance::ClearanceReport;
 use super::final_check::FinalCheckReport;
 use super::plan::GainValue;
@@ -174,6 +175,10 @@ pub struct DiagnosticsReport {
     /// is written; the service reports it in the `Server-Timing` header.
     #[schema(inline)]
     pub stage_times: StageTimesReport,
+    /// For a request with `attempts` above 1: every attempt that ran and the winning seed
+    /// (this answer's `seed`); null otherwise.
+    #[schema(required)]
+    pub attempts: Option<AttemptsReport>,
 }
 
 /// The answer to a plan request that ran.
@@ -295,6 +300,7 @@ impl PlanResponse {
                     timing_ms: ms(result.times.timing),
                     final_check_ms: ms(result.times.final_check),
                 },
+                attempts: None,
             },
         }
     }

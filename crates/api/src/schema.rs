@@ -5,6 +5,7 @@
 //! ever constructed. The wire types whose whole schema is written by hand keep it beside
 //! them (`GainValue` in `plan`, `SampleClearance` in `final_check`).
 
+use panda_planner_core::best_of::BestBy;
 use panda_planner_core::collision::LinkShape;
 use panda_planner_core::planner::PlannerChoice;
 use panda_planner_core::robot::{DOF, RobotProfile};
@@ -132,6 +133,10 @@ macro_rules! names {
 names!(
     /// `planner` of a request.
     PlannerName = PlannerChoice::ALL.map(PlannerChoice::as_str)
+);
+names!(
+    /// `best_by` of a request: what makes one attempt's plan better than another's.
+    BestByName = BestBy::ALL.map(BestBy::as_str)
 );
 names!(
     /// A link model: `segments` or `capsules`.

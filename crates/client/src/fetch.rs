@@ -50,6 +50,8 @@ impl PlanQuery {
             goal: self.goal.as_slice().to_vec(),
             params: Default::default(),
             seed: self.seed,
+            attempts: None,
+            best_by: None,
             timeout_ms: None,
             planner: None,
             link_model: None,

@@ -3,8 +3,10 @@
 //! It knows no HTTP, no async runtime and no global state. Time enters only through the
 //! [`planner::Termination`] value a caller passes in, and randomness only through the seed of
 //! a request. [`pipeline`] runs a whole plan: the planners of [`planner`], then the
-//! shortening, timing and final check of [`trajectory`], all on one validity checker.
+//! shortening, timing and final check of [`trajectory`], all on one validity checker;
+//! [`best_of`] chooses among several seeds' plans of one request.
 
+pub mod best_of;
 pub mod collision;
 pub mod experiment;
 pub mod lab;

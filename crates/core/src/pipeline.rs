@@ -36,6 +36,16 @@ pub struct PlanJob {
     pub trajectory: TrajectoryOptions,
 }
 
+impl PlanJob {
+    /// The same job planned with another seed (an attempt of a best-of-N request).
+    pub fn with_seed(&self, seed: u64) -> PlanJob {
+        PlanJob {
+            seed,
+            ..self.clone()
+        }
+    }
+}
+
 /// One returned row of the path, with what the answer plots along it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathRow {

@@ -1,11 +1,14 @@
 //! `POST /v1/plan`: validate on the async side (cheap), plan on the pool under the
-//! request's deadline, and cancel the plan if the client hangs up.
+//! request's deadline, and cancel the plan if the client hangs up. A request with
+//! `attempts` above 1 plans its seeds through [`crate::http::best_of`].
 
+use crate::api::attempts::best_of_job;
 use crate::api::error::Problem as ProblemDocument;
 use crate::api::response::StageTimesReport;
-use crate::api::{ApiError, ErrorKind, PlanRequest, PlanResponse, parse_plan_request, plan_job};
+use crate::api::{ApiError, ErrorKind, PlanRequest, PlanResponse, parse_plan_request};
 use crate::core::pipeline;
 use crate::core::planner::Termination;
+use crate::http::best_of::{AttemptsFailed, plan_best_of};
 use crate::http::connections::deadline_body::BodyTimeout;
 use crate::http::error::Problem;
 use crate::http::state::AppState;
@@ -74,7 +77,9 @@ pub(crate) fn body_error(rejection: BytesRejection) -> ApiError {
 /// Plan a path from start to goal
 ///
 /// Runs the plan on the bounded planning pool under its deadline. Answers 200 whenever the
-/// planner ran, whatever its status. A client that disconnects cancels its plan.
+/// planner ran, whatever its status. A client that disconnects cancels its plan. With
+/// `attempts` N above 1, plans N seeds at once on at most half the workers and answers the
+/// best reached plan by `best_by`; `diagnostics.attempts` lists the attempts.
 #[utoipa::path(
     post,
     path = "/v1/plan",
@@ -92,6 +97,15 @@ pub(crate) fn body_error(rejection: BytesRejection) -> ApiError {
             "params": {"step_size": 0.02, "repulsive_gain": 0.001},
             "seed": 7,
             "timeout_ms": 2000
+        }))),
+        ("best_of" = (summary = "Best of 4 seeds by trajectory duration", value = json!({
+            "map": "map1",
+            "start": [0.0, -1.0, 0.0, -2.0, 0.0, 1.57, 0.0],
+            "goal": [-1.2, 1.57, 1.57, -2.07, -1.57, 1.57, 0.7],
+            "seed": 10,
+            "attempts": 4,
+            "best_by": "duration",
+            "timeout_ms": 5000
         }))),
         ("text" = (summary = "A course map file posted as text", value = json!({
             "map": {"text": "# map3\nblock 0.2 -0.1 0.05 0.6 0.1 0.45\n"},
@@ -158,7 +172,7 @@ pub(crate) fn body_error(rejection: BytesRejection) -> ApiError {
                 "status": 415,
                 "detail": "content-type: expected application/json"
             })),
-        (status = 422, description = "A value breaks a rule: joint count, joint limits of the robot profile, start or goal in collision with a box, in self-collision or below the floor, unknown map, malformed map text, box bounds, box count, parameter ranges, timeout, unknown robot profile, floor height. E.g. `goal is in self-collision: Franka's capsules of link1 and hand overlap by 0.1236 m (with the 0.03 m margin)`.",
+        (status = 422, description = "A value breaks a rule: joint count, joint limits of the robot profile, start or goal in collision with a box, in self-collision or below the floor, unknown map, malformed map text, box bounds, box count, parameter ranges, timeout, unknown robot profile, floor height, `attempts` beyond 1 to the server's maximum, unknown `best_by`. E.g. `goal is in self-collision: Franka's capsules of link1 and hand overlap by 0.1236 m (with the 0.03 m margin)`.",
             body = ProblemDocument, content_type = "application/problem+json", example = json!({
                 "type": "/problems/invalid-value",
                 "title": "Invalid request value",
@@ -199,12 +213,25 @@ pub async fn plan(
     let body = body.map_err(|r| refuse("body", body_error(r)))?;
     let validating = Instant::now();
     let request = parse_plan_request(&body).map_err(|e| refuse("malformed", e))?;
-    let job = plan_job(request, &state.limits).map_err(|e| refuse("invalid", e))?;
+    let (job, attempts) = best_of_job(request, &state.limits).map_err(|e| refuse("invalid", e))?;
     let validation = validating.elapsed();
 
     let cancel = Arc::new(AtomicBool::new(false));
     let _guard = CancelOnDrop(Arc::clone(&cancel));
     let termination = Termination::with_timeout(job.timeout).with_cancel_flag(cancel);
+    if attempts.count > 1 {
+        let response = plan_best_of(&state, job, attempts, termination)
+            .await
+            .map_err(|failure| match failure {
+                AttemptsFailed::Overloaded => refuse("overloaded", overloaded()),
+                AttemptsFailed::Panicked => planner_panicked(),
+            })?
+            .with_validation_time(validation);
+        let serialising = Instant::now();
+        let body = serde_json::to_vec(&response).expect("plan responses serialize");
+        let timing = server_timing(&response.diagnostics.stage_times, serialising.elapsed());
+        return Ok(json_answer(body, timing));
+    }
     let max_rows = state.max_path_rows;
     let worker_state = state.clone();
     let submitted = state.pool.try_submit(move || {
@@ -218,25 +245,36 @@ pub async fn plan(
         let timing = server_timing(&response.diagnostics.stage_times, serialising.elapsed());
         (body, timing)
     });
-    let result = submitted.map_err(|_| {
-        let detail = "every planning worker is busy and the queue is full; retry later";
-        refuse("overloaded", ApiError::new(ErrorKind::Overloaded, detail))
-    })?;
-    let (body, timing) = result.await.map_err(|_| {
-        tracing::error!("a plan panicked inside the planner");
-        ApiError::new(
-            ErrorKind::Internal,
-            "the plan failed inside the planner; this is a bug, please report it",
-        )
-    })?;
-    Ok((
+    let result = submitted.map_err(|_| refuse("overloaded", overloaded()))?;
+    let (body, timing) = result.await.map_err(|_| planner_panicked())?;
+    Ok(json_answer(body, timing))
+}
+
+/// The 503 of a full pool.
+fn overloaded() -> ApiError {
+    let detail = "every planning worker is busy and the queue is full; retry later";
+    ApiError::new(ErrorKind::Overloaded, detail)
+}
+
+/// The 500 of a plan that panicked inside the planner (a bug, never bad input).
+fn planner_panicked() -> ApiError {
+    tracing::error!("a plan panicked inside the planner");
+    ApiError::new(
+        ErrorKind::Internal,
+        "the plan failed inside the planner; this is a bug, please report it",
+    )
+}
+
+/// A plan answer: its JSON body and its `Server-Timing` header.
+fn json_answer(body: Vec<u8>, timing: String) -> Response {
+    (
         [
             (header::CONTENT_TYPE, "application/json".to_string()),
             (HeaderName::from_static("server-timing"), timing),
         ],
         body,
     )
-        .into_response())
+        .into_response()
 }
 
 /// The `Server-Timing` header of a plan: each stage of `diagnostics.stage_times` and the
