@@ -24,10 +24,11 @@ import os
 import re
 import socket
 import statistics
-import subprocess
 import sys
 import threading
 import time
+
+from serve_process import start_service
 
 MAP3 = {"map": "map3", "start": [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707],
         "goal": [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707], "planner": "apf"}
@@ -63,18 +64,9 @@ class Tally:
 
 
 def start(binary, workers):
-    proc = subprocess.Popen(
-        [binary, "serve", "--addr", "127.0.0.1:0", "--log", "info", "--workers", str(workers),
-         "--head-timeout-ms", str(HEAD_MS), "--body-timeout-ms", str(BODY_MS),
-         "--idle-timeout-ms", str(IDLE_MS)],
-        stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
-    for line in proc.stderr:
-        m = re.search(r"listening on (\S+)", line)
-        if m:
-            host, port = m.group(1).rsplit(":", 1)
-            threading.Thread(target=lambda: [None for _ in proc.stderr], daemon=True).start()
-            return proc, (host, int(port))
-    raise SystemExit("the service exited before listening")
+    return start_service(binary, [
+        "--log", "info", "--workers", str(workers), "--head-timeout-ms", str(HEAD_MS),
+        "--body-timeout-ms", str(BODY_MS), "--idle-timeout-ms", str(IDLE_MS)])
 
 
 def good(addr, stop, tally):
