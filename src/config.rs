@@ -4,7 +4,7 @@
 pub mod access;
 
 use crate::api::RequestLimits;
-use crate::api::attempts::DEFAULT_MAX_ATTEMPTS;
+use crate::api::convert::DEFAULT_MAX_ATTEMPTS;
 use crate::api::experiment::ExperimentLimits;
 use crate::core::scene::Floor;
 use axum::http::HeaderValue;

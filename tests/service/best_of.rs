@@ -2,15 +2,15 @@
 //! same seeds planned one by one, determinism, bad values, the shared deadline, hang-up and
 //! the share of the workers one request may hold.
 
-use crate::util::{TestServer, endless_request, problem, readyz_until};
+use crate::util::{
+    TestServer, endless_request, plan_and_hang_up, pool_config, pool_drains, problem, readyz_until,
+};
 use panda_planner::config::ServeConfig;
 use serde_json::{Value, json};
 use std::time::{Duration, Instant};
 
 fn config(workers: u16) -> ServeConfig {
-    let mut config = ServeConfig::for_tests();
-    config.workers = Some(workers);
-    config
+    pool_config(workers, 4)
 }
 
 /// RRT-Connect on map2 around its boxes: every seed finds another path, so the attempts
@@ -223,28 +223,11 @@ async fn the_deadline_bounds_every_attempt_and_no_attempt_starts_after_it() {
     server.stop().await;
 }
 
-/// Waits until the pool has nothing running or queued, or gives up after `limit`.
-async fn pool_drains(server: &TestServer, limit: Duration) -> bool {
-    readyz_until(&server.addr.to_string(), limit, |_, ready| {
-        ready["busy"] == 0 && ready["queued"] == 0
-    })
-    .await
-    .is_ok()
-}
-
 #[tokio::test(flavor = "multi_thread")]
 async fn a_client_that_hangs_up_cancels_every_attempt() {
     let server = TestServer::with_config(config(4)).await;
-    let impatient = reqwest::Client::builder()
-        .timeout(Duration::from_millis(300))
-        .build()
-        .unwrap();
-    let result = impatient
-        .post(server.url("/v1/plan"))
-        .json(&with(endless_request(20_000), json!({"attempts": 4})))
-        .send()
-        .await;
-    assert!(result.is_err(), "the client should have given up");
+    let endless = with(endless_request(20_000), json!({"attempts": 4}));
+    plan_and_hang_up(&server, &endless, Duration::from_millis(300)).await;
     assert!(
         pool_drains(&server, Duration::from_secs(2)).await,
         "abandoned attempts kept their workers"

@@ -1,25 +1,11 @@
 //! Deadlines, overload, disconnects and concurrency beyond the pool, over real sockets.
 
-use crate::util::{TestServer, endless_request, map3_request, readyz_until};
-use panda_planner::config::ServeConfig;
+use crate::util::{
+    TestServer, endless_request, map3_request, plan_and_hang_up, pool_config as config, pool_drains,
+    readyz_until,
+};
 use serde_json::Value;
 use std::time::{Duration, Instant};
-
-fn config(workers: u16, queue_per_worker: u16) -> ServeConfig {
-    let mut config = ServeConfig::for_tests();
-    config.workers = Some(workers);
-    config.queue_per_worker = queue_per_worker;
-    config
-}
-
-/// Waits until the pool has nothing running or queued, or gives up after `limit`.
-async fn pool_drains(server: &TestServer, limit: Duration) -> bool {
-    readyz_until(&server.addr.to_string(), limit, |_, ready| {
-        ready["busy"] == 0 && ready["queued"] == 0
-    })
-    .await
-    .is_ok()
-}
 
 #[tokio::test(flavor = "multi_thread")]
 async fn the_deadline_stops_a_billion_iteration_plan_with_its_partial_path() {
@@ -117,16 +103,7 @@ async fn more_clients_than_workers_are_all_served() {
 #[tokio::test(flavor = "multi_thread")]
 async fn a_client_that_hangs_up_cancels_its_plan_and_frees_the_worker() {
     let server = TestServer::with_config(config(1, 0)).await;
-    let impatient = reqwest::Client::builder()
-        .timeout(Duration::from_millis(200))
-        .build()
-        .unwrap();
-    let result = impatient
-        .post(server.url("/v1/plan"))
-        .json(&endless_request(20_000))
-        .send()
-        .await;
-    assert!(result.is_err(), "the client should have given up");
+    plan_and_hang_up(&server, &endless_request(20_000), Duration::from_millis(200)).await;
     assert!(
         pool_drains(&server, Duration::from_secs(2)).await,
         "the abandoned plan kept its worker"

@@ -126,6 +126,35 @@ pub async fn until_busy(addr: &str, busy: u64) {
     }
 }
 
+/// The test configuration with `workers` planning threads and `queue_per_worker` waiting
+/// places per worker.
+pub fn pool_config(workers: u16, queue_per_worker: u16) -> ServeConfig {
+    let mut config = ServeConfig::for_tests();
+    config.workers = Some(workers);
+    config.queue_per_worker = queue_per_worker;
+    config
+}
+
+/// Waits until the pool has nothing running or queued, or gives up after `limit`.
+pub async fn pool_drains(server: &TestServer, limit: Duration) -> bool {
+    readyz_until(&server.addr.to_string(), limit, |_, ready| {
+        ready["busy"] == 0 && ready["queued"] == 0
+    })
+    .await
+    .is_ok()
+}
+
+/// Posts `body` as a plan with a client that gives up after `patience`, and checks that it
+/// did give up before the answer.
+pub async fn plan_and_hang_up(server: &TestServer, body: &Value, patience: Duration) {
+    let impatient = reqwest::Client::builder()
+        .timeout(patience)
+        .build()
+        .unwrap();
+    let result = impatient.post(server.url("/v1/plan")).json(body).send().await;
+    assert!(result.is_err(), "the client should have given up");
+}
+
 /// A problem answer: status code, content type and body.
 pub async fn problem(response: reqwest::Response) -> (u16, Value) {
     let status = response.status().as_u16();

@@ -5,7 +5,6 @@
 //! trajectory options, the robot profile and the floor, then the start and goal against the
 //! robot's limits, the scene and the arm itself.
 
-use super::attempts::DEFAULT_MAX_ATTEMPTS;
 use super::error::{ApiError, ErrorKind};
 use super::map::MapSpec;
 use super::plan::{FloorSpec, GainValue, ParamsRequest, PlanRequest};
@@ -22,6 +21,9 @@ use panda_planner_core::scene::{
 };
 use panda_planner_core::trajectory::{Scaling, TrajectoryOptions};
 use std::time::Duration;
+
+/// The default of the server's `--max-attempts`: most `attempts` of one best-of-N request.
+pub const DEFAULT_MAX_ATTEMPTS: u32 = 16;
 
 /// Service-wide bounds on what one request may ask for.
 #[derive(Debug, Clone, PartialEq)]

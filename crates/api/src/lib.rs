@@ -6,6 +6,7 @@
 
 pub mod args;
 pub mod attempts;
+pub mod attempts_report;
 pub mod clearance;
 pub mod convert;
 pub mod course_pairs;

@@ -1,7 +1,7 @@
 //! The answer to `POST /v1/plan` (and `panda-planner plan`): the document a plan's result
 //! ([`panda_planner_core::pipeline::PlanResult`]) becomes.
 
-use super::attempts::AttemptsReport;
+use super::attempts_report::AttemptsReport;
 use super::clearance::ClearanceReport;
 use super::final_check::FinalCheckReport;
 use super::plan::GainValue;
