@@ -1,8 +1,8 @@
 //! Deadlines, overload, disconnects and concurrency beyond the pool, over real sockets.
 
 use crate::util::{
-    TestServer, endless_request, map3_request, plan_and_hang_up, pool_config as config, pool_drains,
-    readyz_until,
+    TestServer, endless_request, map3_request, plan_and_hang_up, pool_config as config,
+    pool_drains, readyz_until,
 };
 use serde_json::Value;
 use std::time::{Duration, Instant};
@@ -103,7 +103,12 @@ async fn more_clients_than_workers_are_all_served() {
 #[tokio::test(flavor = "multi_thread")]
 async fn a_client_that_hangs_up_cancels_its_plan_and_frees_the_worker() {
     let server = TestServer::with_config(config(1, 0)).await;
-    plan_and_hang_up(&server, &endless_request(20_000), Duration::from_millis(200)).await;
+    plan_and_hang_up(
+        &server,
+        &endless_request(20_000),
+        Duration::from_millis(200),
+    )
+    .await;
     assert!(
         pool_drains(&server, Duration::from_secs(2)).await,
         "the abandoned plan kept its worker"

@@ -151,7 +151,11 @@ pub async fn plan_and_hang_up(server: &TestServer, body: &Value, patience: Durat
         .timeout(patience)
         .build()
         .unwrap();
-    let result = impatient.post(server.url("/v1/plan")).json(body).send().await;
+    let result = impatient
+        .post(server.url("/v1/plan"))
+        .json(body)
+        .send()
+        .await;
     assert!(result.is_err(), "the client should have given up");
 }
 
