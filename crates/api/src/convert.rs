@@ -21,6 +21,9 @@ use panda_planner_core::scene::{BoxObstacle, Floor, Scene, parse_map_file};
 use panda_planner_core::trajectory::{Scaling, TrajectoryOptions};
 use std::time::Duration;
 
+/// The default of the server's `--max-attempts`: most `attempts` of one best-of-N request.
+pub const DEFAULT_MAX_ATTEMPTS: u32 = 16;
+
 /// Service-wide bounds on what one request may ask for.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RequestLimits {
@@ -29,6 +32,8 @@ pub struct RequestLimits {
     pub max_timeout: Duration,
     /// The floor of a request that does not set `floor`; `None` (no floor) by default.
     pub default_floor: Option<Floor>,
+    /// Most `attempts` of one best-of-N request.
+    pub max_attempts: u32,
 }
 
 impl Default for RequestLimits {
@@ -38,6 +43,7 @@ impl Default for RequestLimits {
             default_timeout: Duration::from_secs(5),
             max_timeout: Duration::from_secs(60),
             default_floor: None,
+            max_attempts: DEFAULT_MAX_ATTEMPTS,
         }
     }
 }

@@ -5,6 +5,8 @@
 //! same document `POST /v1/plan` answers.
 
 pub mod args;
+pub mod attempts;
+pub mod attempts_report;
 pub mod clearance;
 pub mod convert;
 pub mod course_pairs;
