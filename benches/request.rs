@@ -120,6 +120,7 @@ fn main() {
         .unwrap();
     let mut samples: Vec<Samples> = bodies.iter().map(|_| Samples::default()).collect();
     runtime.block_on(async {
+        panda_planner_client::trust::install_ring_provider();
         let client = reqwest::Client::new();
         for body in &bodies {
             post(&client, &url, body, &mut Samples::default()).await;

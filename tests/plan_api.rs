@@ -27,6 +27,7 @@ async fn start_service() -> (String, oneshot::Sender<()>) {
 }
 
 async fn post_plan(base: &str, body: &Value) -> (u16, Value) {
+    panda_planner_client::trust::install_ring_provider();
     let response = reqwest::Client::new()
         .post(format!("{base}/v1/plan"))
         .json(body)

@@ -1,6 +1,7 @@
 //! HTTPS end to end: the real service serving a certificate the test makes (rcgen), and
-//! real TLS clients (tokio-rustls) that trust its CA or another one; plus `panda-stream`'s
-//! refusal of plain HTTP beyond loopback.
+//! real TLS clients (tokio-rustls) that trust its CA or another one; the real `panda-stream`
+//! streaming a plan it fetched over HTTPS only from a server its trust verifies (its CA, the
+//! URL's host), sending its token over TLS; and its refusal of plain HTTP beyond loopback.
 
 #[path = "common/panda_stream.rs"]
 mod panda_stream;
@@ -24,7 +25,8 @@ const START: [f64; 7] = [-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707];
 const GOAL: [f64; 7] = [1.2, 0.4, -0.7, -1.5, 0.2, 1.8, 0.707];
 
 /// A lab's certificates in this test's own folder: a CA, the server's certificate for
-/// `localhost` and 127.0.0.1 signed by it, and another CA that signed nothing here.
+/// `localhost` and 127.0.0.1 signed by it, one for `planner.lab` only signed by it too, and
+/// another CA that signed nothing here.
 struct Lab {
     dir: PathBuf,
 }
@@ -45,15 +47,23 @@ impl Lab {
         };
         let (lab_ca, issuer) = ca("panda lab CA");
         let (other_ca, _) = ca("another CA");
-        let server_key = KeyPair::generate().unwrap();
-        let server = CertificateParams::new(vec!["localhost".to_string(), "127.0.0.1".to_string()])
-            .unwrap()
-            .signed_by(&server_key, &issuer)
-            .unwrap();
+        let server_cert = |file: &str, names: &[&str]| {
+            let key = KeyPair::generate().unwrap();
+            let names = names
+                .iter()
+                .map(|name| name.to_string())
+                .collect::<Vec<_>>();
+            let cert = CertificateParams::new(names)
+                .unwrap()
+                .signed_by(&key, &issuer)
+                .unwrap();
+            std::fs::write(dir.join(format!("{file}.pem")), cert.pem()).unwrap();
+            std::fs::write(dir.join(format!("{file}.key")), key.serialize_pem()).unwrap();
+        };
+        server_cert("server", &["localhost", "127.0.0.1"]);
+        server_cert("planner-lab", &["planner.lab"]);
         std::fs::write(dir.join("ca.pem"), lab_ca.pem()).unwrap();
         std::fs::write(dir.join("other-ca.pem"), other_ca.pem()).unwrap();
-        std::fs::write(dir.join("server.pem"), server.pem()).unwrap();
-        std::fs::write(dir.join("server.key"), server_key.serialize_pem()).unwrap();
         Lab { dir }
     }
 
@@ -62,12 +72,19 @@ impl Lab {
     }
 
     fn serve(&self) -> ServeProcess {
-        ServeProcess::start(&[
-            "--tls-cert",
-            &self.path("server.pem"),
-            "--tls-key",
-            &self.path("server.key"),
-        ])
+        self.serve_as("server", &[])
+    }
+
+    /// The service serving the certificate `cert` (`cert.pem`, `cert.key`), with `extra`
+    /// arguments.
+    fn serve_as(&self, cert: &str, extra: &[&str]) -> ServeProcess {
+        let (cert, key) = (
+            self.path(&format!("{cert}.pem")),
+            self.path(&format!("{cert}.key")),
+        );
+        let mut args = vec!["--tls-cert", &cert, "--tls-key", &key];
+        args.extend_from_slice(extra);
+        ServeProcess::start(&args)
     }
 
     /// Sends `request` over TLS to `server`, trusting only the CA in `ca`: the answer, or
@@ -144,6 +161,7 @@ async fn https_answers_a_plan_to_a_client_trusting_the_ca_and_refuses_one_that_d
     assert!(refused.contains("certificate"), "{refused}");
 
     // Plain HTTP on the HTTPS port is not served.
+    panda_planner_client::trust::install_ring_provider();
     let plain = reqwest::Client::new()
         .get(format!("http://{}/healthz", server.addr))
         .send()
@@ -155,9 +173,13 @@ async fn https_answers_a_plan_to_a_client_trusting_the_ca_and_refuses_one_that_d
     drop(server);
 }
 
-/// `panda-stream --json` against `server` with `extra` arguments: exit code and report.
+/// `panda-stream --json` against `server` with `extra` arguments, and no CA file or token
+/// from the environment: exit code and report.
 fn stream(server: &str, extra: &[&str]) -> (Option<i32>, Value) {
     let output = Command::new(panda_stream())
+        .env_remove("PANDA_STREAM_CA_FILE")
+        .env_remove("PANDA_STREAM_TOKEN")
+        .env_remove("PANDA_STREAM_TOKEN_FILE")
         .args([
             "--server",
             server,
@@ -241,4 +263,141 @@ fn a_tls_key_that_does_not_fit_or_a_missing_file_fails_the_start_naming_the_flag
         .unwrap();
     assert!(!alone.status.success());
     assert!(String::from_utf8_lossy(&alone.stderr).contains("--tls-key"));
+}
+
+/// The outcome and message of a `panda-stream` run that must have been refused (exit 1)
+/// before it sent a command: no dry-run file written.
+fn assert_refused_before_streaming(run: (Option<i32>, Value), dry_run: &std::path::Path) -> String {
+    let (code, report) = run;
+    assert_eq!(
+        (code, report["outcome"].as_str()),
+        (Some(1), Some("refused")),
+        "{report}"
+    );
+    assert!(!dry_run.exists(), "commands were logged: {report}");
+    report["message"].as_str().unwrap().to_string()
+}
+
+#[test]
+fn panda_stream_streams_from_a_server_its_ca_file_verifies_and_refuses_any_other() {
+    let lab = Lab::new("stream");
+    let server = lab.serve();
+    let port = server.addr.rsplit(':').next().unwrap().to_string();
+    let url = format!("https://localhost:{port}");
+    let dry_run = lab.dir.join("commands.ndjson");
+    let dry_run_args = ["--dry-run", dry_run.to_str().unwrap(), "--format", "ndjson"];
+    let ca = lab.path("ca.pem");
+    let mut trusting = vec!["--ca-file", &ca];
+    trusting.extend_from_slice(&dry_run_args);
+
+    for server_url in [url.clone(), format!("https://127.0.0.1:{port}")] {
+        let (code, report) = stream(&server_url, &trusting);
+        assert_eq!(code, Some(0), "{server_url}: {report}");
+        assert_eq!(report["outcome"], "reached", "{report}");
+        let commands = std::fs::read_to_string(&dry_run).unwrap().lines().count();
+        assert_eq!(
+            commands as u64,
+            report["commands_sent"].as_u64().unwrap(),
+            "{report}"
+        );
+        std::fs::remove_file(&dry_run).unwrap();
+    }
+
+    // No CA file: the lab CA is not among the system's roots.
+    let message = assert_refused_before_streaming(stream(&url, &dry_run_args), &dry_run);
+    assert!(
+        message.starts_with(&format!(
+            "the planning service at {url}/v1/plan is not verified by the system's root certificates: invalid peer certificate: UnknownIssuer"
+        )),
+        "{message}"
+    );
+
+    // A CA that did not sign the server's certificate.
+    let other = lab.path("other-ca.pem");
+    let mut other_args = vec!["--ca-file", &other];
+    other_args.extend_from_slice(&dry_run_args);
+    let message = assert_refused_before_streaming(stream(&url, &other_args), &dry_run);
+    assert!(
+        message.starts_with(&format!(
+            "the planning service at {url}/v1/plan is not verified by the CA of --ca-file {other}: invalid peer certificate: UnknownIssuer"
+        )),
+        "{message}"
+    );
+
+    // The same CA in the environment, as PANDA_STREAM_CA_FILE.
+    let output = Command::new(panda_stream())
+        .env("PANDA_STREAM_CA_FILE", &ca)
+        .args([
+            "--server",
+            &url,
+            "--backend",
+            "sim",
+            "--map",
+            "map3",
+            "--json",
+        ])
+        .arg(format!("--start={}", joints(&START)))
+        .arg(format!("--goal={}", joints(&GOAL)))
+        .output()
+        .unwrap();
+    let report: Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!(report["outcome"], "reached", "{report}");
+    drop(server);
+}
+
+#[test]
+fn panda_stream_refuses_a_certificate_of_its_ca_made_for_another_host() {
+    let lab = Lab::new("hostname");
+    let server = lab.serve_as("planner-lab", &[]);
+    let url = format!("https://{}", server.addr);
+    let dry_run = lab.dir.join("commands.ndjson");
+    let ca = lab.path("ca.pem");
+    let args = [
+        "--ca-file",
+        &ca,
+        "--dry-run",
+        dry_run.to_str().unwrap(),
+        "--format",
+        "ndjson",
+    ];
+    let message = assert_refused_before_streaming(stream(&url, &args), &dry_run);
+    assert!(
+        message.starts_with(&format!(
+            "the planning service at {url}/v1/plan is not verified by the CA of --ca-file {ca}: invalid peer certificate: certificate not valid for name"
+        )),
+        "{message}"
+    );
+    assert!(message.contains("planner.lab"), "{message}");
+    drop(server);
+}
+
+#[test]
+fn panda_stream_sends_its_token_over_tls_to_a_service_that_asks_for_one() {
+    const TOKEN: &str = "robot-pc-token-over-tls-0123456789";
+    let lab = Lab::new("token");
+    let tokens = lab.path("tokens");
+    std::fs::write(&tokens, format!("{TOKEN} plan\n")).unwrap();
+    let token_file = lab.path("robot-token");
+    std::fs::write(&token_file, format!("{TOKEN}\n")).unwrap();
+    let server = lab.serve_as("server", &["--tokens-file", &tokens]);
+    let port = server.addr.rsplit(':').next().unwrap().to_string();
+    let url = format!("https://localhost:{port}");
+    let ca = lab.path("ca.pem");
+
+    let (code, report) = stream(&url, &["--ca-file", &ca]);
+    assert_eq!(
+        (code, report["outcome"].as_str()),
+        (Some(1), Some("refused")),
+        "{report}"
+    );
+    let message = report["message"].as_str().unwrap();
+    assert!(
+        message.starts_with("the planning service refused the request (401)"),
+        "{message}"
+    );
+
+    let (code, report) = stream(&url, &["--ca-file", &ca, "--token-file", &token_file]);
+    assert_eq!(code, Some(0), "{report}");
+    assert_eq!(report["outcome"], "reached", "{report}");
+    drop(server);
 }

@@ -159,6 +159,7 @@ fn run_on_server(server: &str, body: &[u8], bar: &ProgressBar) -> Result<Vec<Cel
     runtime.block_on(async {
         let url = format!("{}/v1/experiments", server.trim_end_matches('/'));
         let other = |e: reqwest::Error| Failure::Other(format!("{url}: {e}"));
+        panda_planner_client::trust::install_ring_provider();
         let mut response = reqwest::Client::new()
             .post(&url)
             .header("content-type", "application/json")

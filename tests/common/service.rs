@@ -58,6 +58,7 @@ impl Service {
             .build()
             .unwrap();
         runtime.block_on(async {
+            panda_planner_client::trust::install_ring_provider();
             reqwest::get(&url)
                 .await
                 .unwrap()
@@ -75,6 +76,7 @@ impl Service {
             .build()
             .unwrap();
         runtime.block_on(async {
+            panda_planner_client::trust::install_ring_provider();
             let response = reqwest::Client::new()
                 .post(&url)
                 .json(body)

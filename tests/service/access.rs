@@ -197,6 +197,7 @@ fn rate_limited(config: ServeConfig) -> ServeConfig {
 }
 
 fn client_from(address: Ipv4Addr) -> reqwest::Client {
+    panda_planner_client::trust::install_ring_provider();
     reqwest::Client::builder()
         .local_address(IpAddr::V4(address))
         .build()
@@ -324,6 +325,7 @@ async fn tokens_never_reach_the_logs_even_at_trace_level() {
         ],
         &[("PANDA_PLANNER_TOKENS", &format!("{PLANNER} plan,read"))],
     );
+    panda_planner_client::trust::install_ring_provider();
     let client = reqwest::Client::new();
     let wrong = "Bearer wrong-token-0123456789";
     for token in [PLANNER, VIEWER] {

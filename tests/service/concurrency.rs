@@ -117,6 +117,7 @@ async fn more_clients_than_workers_are_all_served() {
 #[tokio::test(flavor = "multi_thread")]
 async fn a_client_that_hangs_up_cancels_its_plan_and_frees_the_worker() {
     let server = TestServer::with_config(config(1, 0)).await;
+    panda_planner_client::trust::install_ring_provider();
     let impatient = reqwest::Client::builder()
         .timeout(Duration::from_millis(200))
         .build()

@@ -21,6 +21,7 @@ async fn ctrl_c_finishes_plans_in_flight_and_exits_cleanly() {
 async fn stop_mid_plan(signal: &str) {
     let server = ServeProcess::start(&[]);
     let addr = server.addr.clone();
+    panda_planner_client::trust::install_ring_provider();
     let client = reqwest::Client::new();
     let url = format!("http://{addr}/v1/plan");
     let in_flight = tokio::spawn({

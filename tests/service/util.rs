@@ -37,6 +37,7 @@ impl TestServer {
         let task = tokio::spawn(serve(listener, state.clone(), async move {
             let _ = stopped.await;
         }));
+        panda_planner_client::trust::install_ring_provider();
         TestServer {
             addr,
             client: reqwest::Client::new(),
@@ -94,6 +95,7 @@ pub async fn readyz_until(
     limit: Duration,
     done: impl Fn(Option<u16>, &Value) -> bool,
 ) -> Result<Value, (Option<u16>, Value)> {
+    panda_planner_client::trust::install_ring_provider();
     let client = reqwest::Client::new();
     let started = Instant::now();
     loop {

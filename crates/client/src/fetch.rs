@@ -4,6 +4,7 @@
 use super::link::ServerLink;
 use super::plan::ReceivedPlan;
 use super::token::BearerToken;
+use super::trust::tls_failure;
 use panda_planner_api::PlanRequest;
 use panda_planner_api::map::MapSpec;
 use panda_planner_core::robot::JointVector;
@@ -35,6 +36,12 @@ pub enum FetchError {
     Input(String),
     #[error("cannot reach the planning service at {url}: {reason}")]
     Unreachable { url: String, reason: String },
+    #[error("the planning service at {url} is not verified by {trust}: {reason}")]
+    Unverified {
+        url: String,
+        trust: String,
+        reason: String,
+    },
     #[error("the planning service refused the request ({status}): {detail}")]
     Refused { status: u16, detail: String },
     #[error("{source_name} is not a plan response: {reason}")]
@@ -71,9 +78,16 @@ pub async fn fetch_plan(
     token: Option<&BearerToken>,
 ) -> Result<ReceivedPlan, FetchError> {
     let url = format!("{}/v1/plan", link.server.trim_end_matches('/'));
-    let unreachable = |e: reqwest::Error| FetchError::Unreachable {
-        url: url.clone(),
-        reason: error_chain(&e),
+    let unreachable = |e: reqwest::Error| match tls_failure(&e) {
+        Some(reason) => FetchError::Unverified {
+            url: url.clone(),
+            trust: link.trust.to_string(),
+            reason,
+        },
+        None => FetchError::Unreachable {
+            url: url.clone(),
+            reason: error_chain(&e),
+        },
     };
     let client = link.client(REQUEST_TIMEOUT).map_err(FetchError::Input)?;
     let mut request = client.post(&url).json(&query.request());

@@ -1,5 +1,5 @@
 //! The robot-side client behind `panda-stream`: get a plan ([`fetch`], over the checked
-//! connection of [`link`]), check it into 1 ms
+//! connection of [`link`], an `https://` server verified against [`trust`]), check it into 1 ms
 //! setpoints ([`plan`]), and stream one position command per cycle ([`playback`], [`stream`])
 //! to a [`backend`]: the simulated Panda, or the real one through `franka-rs` (feature
 //! `franka`). [`token`] is the bearer token sent to a service that asks for one. [`sink`] writes the command stream of a dry run; [`report`] is what the run
@@ -18,3 +18,4 @@ pub mod report;
 pub mod sink;
 pub mod stream;
 pub mod token;
+pub mod trust;

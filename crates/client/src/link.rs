@@ -10,9 +10,11 @@
 //!   crosses a network.
 //! - `http://` to any other host: refused unless `--allow-plain-http`, since anyone on that
 //!   network could answer with a trajectory of their own.
-//! - `https://` is not supported by this build yet (its HTTP client has no TLS): refused,
-//!   saying so.
+//! - `https://` to any host: the server must prove itself with a certificate that
+//!   [`Trust`] accepts, for the URL's host, or no request is sent ([`crate::trust`]).
+//! - No redirect is followed: a plan comes from the URL the operator gave, or not at all.
 
+use crate::trust::Trust;
 use reqwest::Url;
 use std::time::Duration;
 
@@ -23,14 +25,18 @@ pub struct ServerLink {
     pub server: String,
     /// Allow plain `http://` to a host beyond loopback.
     pub allow_plain_http: bool,
+    /// What an `https://` server's certificate must chain to.
+    pub trust: Trust,
 }
 
 impl ServerLink {
-    /// A link with the default trust: plain HTTP on loopback only.
+    /// A link with the default trust: plain HTTP on loopback only, HTTPS verified against
+    /// the system's roots.
     pub fn new(server: impl Into<String>) -> Self {
         ServerLink {
             server: server.into(),
             allow_plain_http: false,
+            trust: Trust::SystemRoots,
         }
     }
 
@@ -38,29 +44,28 @@ impl ServerLink {
     pub fn client(&self, timeout: Duration) -> Result<reqwest::Client, String> {
         let url = Url::parse(&self.server)
             .map_err(|e| format!("--server {:?}: not a URL ({e})", self.server))?;
-        match url.scheme() {
-            "http" if is_loopback(&url) || self.allow_plain_http => {}
+        let builder = reqwest::Client::builder()
+            .timeout(timeout)
+            .redirect(reqwest::redirect::Policy::none());
+        let builder = match url.scheme() {
+            "http" if is_loopback(&url) || self.allow_plain_http => builder,
             "http" => {
                 return Err(format!(
                     "--server {}: plain http:// to a host beyond loopback lets anyone on that network send the arm a trajectory; pass --allow-plain-http on a network you trust",
                     self.server
                 ));
             }
-            "https" => {
-                return Err(format!(
-                    "--server {}: this build of panda-stream cannot check a certificate yet, so it does not speak https://",
-                    self.server
-                ));
-            }
+            "https" => builder
+                .https_only(true)
+                .tls_backend_preconfigured(self.trust.client_config()?),
             other => {
                 return Err(format!(
-                    "--server {}: the scheme must be http, not {other}",
+                    "--server {}: the scheme must be http or https, not {other}",
                     self.server
                 ));
             }
-        }
-        reqwest::Client::builder()
-            .timeout(timeout)
+        };
+        builder
             .build()
             .map_err(|e| format!("cannot set up the HTTP client: {e}"))
     }
@@ -117,10 +122,31 @@ mod tests {
         }
         let scheme = refusal(ServerLink::new("ftp://planner.lab"));
         assert!(
-            scheme.contains("the scheme must be http, not ftp"),
+            scheme.contains("the scheme must be http or https, not ftp"),
             "{scheme}"
         );
-        let https = refusal(ServerLink::new("https://planner.lab"));
-        assert!(https.contains("does not speak https://"), "{https}");
+    }
+
+    #[test]
+    fn https_takes_its_roots_before_any_request_and_a_bad_ca_file_is_refused_naming_it() {
+        let dir = std::env::temp_dir().join(format!("panda-link-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let not_pem = dir.join("not-a-ca.pem");
+        std::fs::write(&not_pem, "no certificate here\n").unwrap();
+        let with_ca = |path: &std::path::Path| ServerLink {
+            trust: Trust::CaFile(path.to_path_buf()),
+            ..ServerLink::new("https://planner.lab:8443")
+        };
+        let missing = refusal(with_ca(&dir.join("missing.pem")));
+        assert!(
+            missing.starts_with(&format!(
+                "--ca-file {}: cannot read it",
+                dir.join("missing.pem").display()
+            )),
+            "{missing}"
+        );
+        let empty = refusal(with_ca(&not_pem));
+        assert!(empty.ends_with("holds no PEM certificate"), "{empty}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

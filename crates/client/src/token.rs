@@ -1,5 +1,6 @@
 //! The bearer token `panda-stream` sends to a planning service that asks for one: from
-//! `--token-file` (`PANDA_STREAM_TOKEN_FILE`), or from the `PANDA_STREAM_TOKEN` variable.
+//! `--token-file` (`PANDA_STREAM_TOKEN_FILE`), or from the `PANDA_STREAM_TOKEN` variable
+//! (`panda-planner health` takes its own the same way).
 //! There is no flag holding the token itself: a command line is visible to every user of
 //! the robot's PC.
 //!
@@ -50,12 +51,15 @@ impl BearerToken {
 
     /// The token of `PANDA_STREAM_TOKEN`, if it is set.
     pub fn from_env() -> Result<Option<Self>, String> {
-        match std::env::var(TOKEN_VAR) {
-            Ok(text) => Self::new(&text, TOKEN_VAR).map(Some),
+        Self::from_var(TOKEN_VAR)
+    }
+
+    /// The token of the environment variable `name`, if it is set.
+    pub fn from_var(name: &str) -> Result<Option<Self>, String> {
+        match std::env::var(name) {
+            Ok(text) => Self::new(&text, name).map(Some),
             Err(std::env::VarError::NotPresent) => Ok(None),
-            Err(std::env::VarError::NotUnicode(_)) => {
-                Err(format!("{TOKEN_VAR} is not valid UTF-8"))
-            }
+            Err(std::env::VarError::NotUnicode(_)) => Err(format!("{name} is not valid UTF-8")),
         }
     }
 

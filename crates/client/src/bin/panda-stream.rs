@@ -16,8 +16,10 @@ use panda_planner_client::report::{Outcome, StreamReport};
 use panda_planner_client::sink::{CommandLog, LogFormat};
 use panda_planner_client::stream::{MAX_START_TOLERANCE, START_TOLERANCE, StreamOptions, stream};
 use panda_planner_client::token::BearerToken;
+use panda_planner_client::trust::Trust;
 use panda_planner_core::robot::{JointVector, RobotProfile};
 use panda_planner_core::trajectory::CONTROL_PERIOD;
+use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -62,10 +64,16 @@ fn start_tolerance(text: &str) -> Result<f64, String> {
     about = "Stream a planned trajectory to a Panda at 1 kHz"
 )]
 struct Args {
-    /// The planning service, e.g. http://127.0.0.1:8080 (not needed with --plan). Plain
-    /// http:// is refused beyond loopback unless --allow-plain-http.
+    /// The planning service, e.g. https://planner.lab:8443 or http://127.0.0.1:8080 (not
+    /// needed with --plan). Plain http:// is refused beyond loopback unless
+    /// --allow-plain-http; an https:// server must show a certificate for its host that
+    /// chains to the system's roots, or to --ca-file.
     #[arg(long, env = "PANDA_STREAM_SERVER", required_unless_present = "plan")]
     server: Option<String>,
+    /// Trust only the CA certificates of this PEM file (e.g. the lab's own CA) to vouch for
+    /// an https:// service, instead of the system's roots.
+    #[arg(long, env = "PANDA_STREAM_CA_FILE", value_name = "PEM")]
+    ca_file: Option<PathBuf>,
     /// Allow plain http:// to a host beyond loopback: anyone on that network could send the
     /// arm a trajectory.
     #[arg(long, env = "PANDA_STREAM_ALLOW_PLAIN_HTTP")]
@@ -157,6 +165,10 @@ fn get_plan(args: &Args, runtime: &tokio::runtime::Runtime) -> Result<StreamPlan
             let link = ServerLink {
                 server: server.to_string(),
                 allow_plain_http: args.allow_plain_http,
+                trust: args
+                    .ca_file
+                    .clone()
+                    .map_or(Trust::SystemRoots, Trust::CaFile),
             };
             let query = PlanQuery {
                 map: map_spec("--map", map).map_err(|e| e.to_string())?,
