@@ -1,5 +1,6 @@
 //! `panda-planner health`, the image's HEALTHCHECK, against real processes on loopback: it
-//! passes on a serving service and fails, saying why, on a refusal or on silence.
+//! passes on a serving service, sends its token to one whose probes need it, and fails,
+//! saying why, on a refusal or on silence. (Over HTTPS: `tests/tls.rs`.)
 
 #[path = "common/process.rs"]
 mod process;
@@ -16,6 +17,8 @@ fn health(args: &[&str]) -> Output {
         .arg("health")
         .args(args)
         .env_remove("PANDA_PLANNER_ADDR")
+        .env_remove("PANDA_PLANNER_HEALTH_TOKEN")
+        .env_remove("PANDA_PLANNER_HEALTH_TOKEN_FILE")
         .output()
         .expect("the binary runs")
 }
@@ -72,4 +75,72 @@ fn fails_naming_the_address_when_nothing_listens() {
         stderr.contains(&format!("cannot connect to {addr}")),
         "{stderr}"
     );
+}
+
+#[test]
+fn sends_its_token_to_a_service_whose_probes_need_one() {
+    const TOKEN: &str = "probe-token-0123456789";
+    let dir = std::env::temp_dir().join(format!("panda-health-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let tokens = dir.join("tokens");
+    std::fs::write(
+        &tokens,
+        format!("{TOKEN} probes\nplan-only-token-0123456789 plan\n"),
+    )
+    .unwrap();
+    let token_file = dir.join("probe-token");
+    std::fs::write(&token_file, format!("{TOKEN}\n")).unwrap();
+    let service = ServeProcess::start(&[
+        "--tokens-file",
+        tokens.to_str().unwrap(),
+        "--protect-probes",
+    ]);
+
+    let without = health(&["--addr", &service.addr]);
+    assert!(!without.status.success());
+    let stderr = String::from_utf8_lossy(&without.stderr);
+    assert!(
+        stderr.contains("answered \"HTTP/1.1 401 Unauthorized\""),
+        "{stderr}"
+    );
+
+    let by_file = health(&[
+        "--addr",
+        &service.addr,
+        "--token-file",
+        token_file.to_str().unwrap(),
+    ]);
+    assert!(by_file.status.success(), "{by_file:?}");
+    let by_variable = Command::new(BIN)
+        .args(["health", "--addr", &service.addr])
+        .env("PANDA_PLANNER_HEALTH_TOKEN", TOKEN)
+        .output()
+        .unwrap();
+    assert!(by_variable.status.success(), "{by_variable:?}");
+
+    let other_scope = Command::new(BIN)
+        .args(["health", "--addr", &service.addr])
+        .env("PANDA_PLANNER_HEALTH_TOKEN", "plan-only-token-0123456789")
+        .output()
+        .unwrap();
+    assert!(!other_scope.status.success());
+    let stderr = String::from_utf8_lossy(&other_scope.stderr);
+    assert!(
+        stderr.contains("answered \"HTTP/1.1 403 Forbidden\""),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("plan-only-token"), "{stderr}");
+
+    let malformed = Command::new(BIN)
+        .args(["health", "--addr", &service.addr])
+        .env("PANDA_PLANNER_HEALTH_TOKEN", "two words")
+        .output()
+        .unwrap();
+    assert!(!malformed.status.success());
+    let stderr = String::from_utf8_lossy(&malformed.stderr);
+    assert!(
+        stderr.contains("PANDA_PLANNER_HEALTH_TOKEN: a bearer token is one word"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -401,3 +401,48 @@ fn panda_stream_sends_its_token_over_tls_to_a_service_that_asks_for_one() {
     assert_eq!(report["outcome"], "reached", "{report}");
     drop(server);
 }
+
+/// `panda-planner health --tls` against `server`, with `extra` arguments: its stderr when it
+/// failed.
+fn health_over_tls(server: &ServeProcess, extra: &[&str]) -> Result<(), String> {
+    let output = Command::new(env!("CARGO_BIN_EXE_panda-planner"))
+        .args(["health", "--addr", &server.addr, "--tls"])
+        .args(extra)
+        .env_remove("PANDA_PLANNER_HEALTH_CA_FILE")
+        .env_remove("PANDA_PLANNER_HEALTH_TLS_NAME")
+        .output()
+        .unwrap();
+    match output.status.success() {
+        true => Ok(()),
+        false => Err(String::from_utf8_lossy(&output.stderr).into_owned()),
+    }
+}
+
+#[test]
+fn health_over_tls_passes_for_a_verified_server_and_fails_naming_the_reason_otherwise() {
+    let lab = Lab::new("health");
+    let server = lab.serve();
+    let (ca, other) = (lab.path("ca.pem"), lab.path("other-ca.pem"));
+    health_over_tls(&server, &["--ca-file", &ca]).expect("127.0.0.1 is in the certificate");
+    health_over_tls(&server, &["--ca-file", &ca, "--tls-name", "localhost"])
+        .expect("so is localhost");
+    let untrusted = health_over_tls(&server, &["--ca-file", &other]).unwrap_err();
+    assert!(
+        untrusted.contains(&format!("trusting the CA of --ca-file {other}"))
+            && untrusted.contains("invalid peer certificate: UnknownIssuer"),
+        "{untrusted}"
+    );
+    let system = health_over_tls(&server, &[]).unwrap_err();
+    assert!(
+        system.contains("trusting the system's root certificates")
+            && system.contains("UnknownIssuer"),
+        "{system}"
+    );
+    let wrong_name =
+        health_over_tls(&server, &["--ca-file", &ca, "--tls-name", "planner.lab"]).unwrap_err();
+    assert!(
+        wrong_name.contains("certificate not valid for name"),
+        "{wrong_name}"
+    );
+    drop(server);
+}

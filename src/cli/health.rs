@@ -2,12 +2,31 @@
 //! so that a container's `HEALTHCHECK` needs no HTTP client in the image. It reads the
 //! same `PANDA_PLANNER_ADDR` as `serve`; an address on every interface (`0.0.0.0`, `[::]`)
 //! is asked on loopback.
+//!
+//! # Behaviour
+//!
+//! - A service started with `--protect-probes` wants a token with the `probes` scope: it is
+//!   sent as `Authorization: Bearer` from `--token-file` or `PANDA_PLANNER_HEALTH_TOKEN`,
+//!   checked as `panda-stream` checks its own, and never printed.
+//! - A service serving HTTPS is asked over TLS with `--tls`: its certificate must chain to
+//!   the system's roots or to `--ca-file`, and be for `--tls-name` (default: the address
+//!   asked), with the same client configuration as `panda-stream`
+//!   ([`panda_planner_client::trust`]).
 
 use clap::Args;
-use std::io::{BufRead, BufReader, Write};
+use panda_planner_client::token::BearerToken;
+use panda_planner_client::trust::Trust;
+use std::io::{BufRead, BufReader, Read, Write};
 use std::net::{IpAddr, Ipv4Addr, Ipv6Addr, SocketAddr, TcpStream};
+use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
 use std::time::Duration;
+use tokio_rustls::rustls;
+use tokio_rustls::rustls::pki_types::ServerName;
+
+/// The variable that may hold the token itself.
+pub const TOKEN_VAR: &str = "PANDA_PLANNER_HEALTH_TOKEN";
 
 #[derive(Debug, Args)]
 pub struct HealthArgs {
@@ -20,6 +39,24 @@ pub struct HealthArgs {
     /// Give up connecting, or waiting for the answer, after this long.
     #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(1..))]
     timeout_ms: u64,
+    /// A file holding the bearer token to send (one with the `probes` scope, for a service
+    /// started with --protect-probes); else PANDA_PLANNER_HEALTH_TOKEN, if set, holds it.
+    #[arg(long, env = "PANDA_PLANNER_HEALTH_TOKEN_FILE", value_name = "FILE")]
+    token_file: Option<String>,
+    /// Ask over HTTPS (a service started with --tls-cert), verifying its certificate.
+    #[arg(long, env = "PANDA_PLANNER_HEALTH_TLS")]
+    tls: bool,
+    /// With --tls: the host name the certificate must be for (default: the address asked).
+    #[arg(long, env = "PANDA_PLANNER_HEALTH_TLS_NAME", requires = "tls")]
+    tls_name: Option<String>,
+    /// With --tls: trust only the CA certificates of this PEM file, not the system's roots.
+    #[arg(
+        long,
+        env = "PANDA_PLANNER_HEALTH_CA_FILE",
+        value_name = "PEM",
+        requires = "tls"
+    )]
+    ca_file: Option<PathBuf>,
 }
 
 pub fn run(args: HealthArgs) -> ExitCode {
@@ -33,30 +70,63 @@ pub fn run(args: HealthArgs) -> ExitCode {
 }
 
 fn check(args: &HealthArgs) -> Result<(), String> {
+    let token = match &args.token_file {
+        Some(file) => Some(BearerToken::read_file(file)?),
+        None => BearerToken::from_var(TOKEN_VAR)?,
+    };
     let target = reachable(args.addr);
-    let url = format!("http://{target}{}", args.path);
+    let scheme = if args.tls { "https" } else { "http" };
+    let url = format!("{scheme}://{target}{}", args.path);
     let timeout = Duration::from_millis(args.timeout_ms);
-    let mut stream = TcpStream::connect_timeout(&target, timeout)
+    let stream = TcpStream::connect_timeout(&target, timeout)
         .map_err(|e| format!("cannot connect to {target}: {e}"))?;
     stream
         .set_read_timeout(Some(timeout))
         .and_then(|()| stream.set_write_timeout(Some(timeout)))
         .map_err(|e| format!("cannot set timeouts on {target}: {e}"))?;
+    let authorization = token
+        .map(|token| format!("Authorization: {}\r\n", token.authorization()))
+        .unwrap_or_default();
     let request = format!(
-        "GET {} HTTP/1.1\r\nHost: {target}\r\nConnection: close\r\n\r\n",
+        "GET {} HTTP/1.1\r\nHost: {target}\r\n{authorization}Connection: close\r\n\r\n",
         args.path
     );
-    stream
-        .write_all(request.as_bytes())
-        .map_err(|e| format!("cannot send GET {url}: {e}"))?;
-    let mut status_line = String::new();
-    BufReader::new(stream)
-        .read_line(&mut status_line)
-        .map_err(|e| format!("no answer to GET {url}: {e}"))?;
+    let status_line = if args.tls {
+        let name = args
+            .tls_name
+            .clone()
+            .unwrap_or_else(|| target.ip().to_string());
+        let server_name = ServerName::try_from(name.clone())
+            .map_err(|e| format!("--tls-name {name:?}: not a host name ({e})"))?;
+        let trust = args
+            .ca_file
+            .clone()
+            .map_or(Trust::SystemRoots, Trust::CaFile);
+        let connection =
+            rustls::ClientConnection::new(Arc::new(trust.client_config()?), server_name)
+                .map_err(|e| format!("cannot set up TLS: {e}"))?;
+        exchange(rustls::StreamOwned::new(connection, stream), &request)
+            .map_err(|e| format!("GET {url} (certificate for {name:?}, trusting {trust}): {e}"))?
+    } else {
+        exchange(stream, &request).map_err(|e| format!("GET {url}: {e}"))?
+    };
     match status_line.split_whitespace().nth(1) {
         Some("200") => Ok(()),
         _ => Err(format!("GET {url} answered {:?}", status_line.trim_end())),
     }
+}
+
+/// Sends `request` on `stream` and reads the answer's status line.
+fn exchange(mut stream: impl Read + Write, request: &str) -> Result<String, String> {
+    stream
+        .write_all(request.as_bytes())
+        .and_then(|()| stream.flush())
+        .map_err(|e| format!("cannot send the request: {e}"))?;
+    let mut status_line = String::new();
+    BufReader::new(stream)
+        .read_line(&mut status_line)
+        .map_err(|e| format!("no answer: {e}"))?;
+    Ok(status_line)
 }
 
 /// The address to connect to for a service listening on `addr`.
