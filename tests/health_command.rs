@@ -77,6 +77,17 @@ fn fails_naming_the_address_when_nothing_listens() {
     );
 }
 
+/// `panda-planner health --addr addr` with `token` in PANDA_PLANNER_HEALTH_TOKEN: its stderr
+/// when it failed.
+fn health_with_token(addr: &str, token: &str) -> Result<(), String> {
+    let output = Command::new(BIN)
+        .args(["health", "--addr", addr])
+        .env("PANDA_PLANNER_HEALTH_TOKEN", token)
+        .output()
+        .unwrap();
+    process::stderr_unless_success(output)
+}
+
 #[test]
 fn sends_its_token_to_a_service_whose_probes_need_one() {
     const TOKEN: &str = "probe-token-0123456789";
@@ -111,36 +122,17 @@ fn sends_its_token_to_a_service_whose_probes_need_one() {
         token_file.to_str().unwrap(),
     ]);
     assert!(by_file.status.success(), "{by_file:?}");
-    let by_variable = Command::new(BIN)
-        .args(["health", "--addr", &service.addr])
-        .env("PANDA_PLANNER_HEALTH_TOKEN", TOKEN)
-        .output()
-        .unwrap();
-    assert!(by_variable.status.success(), "{by_variable:?}");
-
-    let other_scope = Command::new(BIN)
-        .args(["health", "--addr", &service.addr])
-        .env("PANDA_PLANNER_HEALTH_TOKEN", "plan-only-token-0123456789")
-        .output()
-        .unwrap();
-    assert!(!other_scope.status.success());
-    let stderr = String::from_utf8_lossy(&other_scope.stderr);
+    health_with_token(&service.addr, TOKEN).expect("the token of the variable");
+    let other_scope = health_with_token(&service.addr, "plan-only-token-0123456789").unwrap_err();
     assert!(
-        stderr.contains("answered \"HTTP/1.1 403 Forbidden\""),
-        "{stderr}"
+        other_scope.contains("answered \"HTTP/1.1 403 Forbidden\""),
+        "{other_scope}"
     );
-    assert!(!stderr.contains("plan-only-token"), "{stderr}");
-
-    let malformed = Command::new(BIN)
-        .args(["health", "--addr", &service.addr])
-        .env("PANDA_PLANNER_HEALTH_TOKEN", "two words")
-        .output()
-        .unwrap();
-    assert!(!malformed.status.success());
-    let stderr = String::from_utf8_lossy(&malformed.stderr);
+    assert!(!other_scope.contains("plan-only-token"), "{other_scope}");
+    let malformed = health_with_token(&service.addr, "two words").unwrap_err();
     assert!(
-        stderr.contains("PANDA_PLANNER_HEALTH_TOKEN: a bearer token is one word"),
-        "{stderr}"
+        malformed.contains("PANDA_PLANNER_HEALTH_TOKEN: a bearer token is one word"),
+        "{malformed}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -176,10 +176,16 @@ async fn https_answers_a_plan_to_a_client_trusting_the_ca_and_refuses_one_that_d
 /// `panda-stream --json` against `server` with `extra` arguments, and no CA file or token
 /// from the environment: exit code and report.
 fn stream(server: &str, extra: &[&str]) -> (Option<i32>, Value) {
+    stream_with_env(server, extra, &[])
+}
+
+/// [`stream`] with the variables `env` set.
+fn stream_with_env(server: &str, extra: &[&str], env: &[(&str, &str)]) -> (Option<i32>, Value) {
     let output = Command::new(panda_stream())
         .env_remove("PANDA_STREAM_CA_FILE")
         .env_remove("PANDA_STREAM_TOKEN")
         .env_remove("PANDA_STREAM_TOKEN_FILE")
+        .envs(env.iter().copied())
         .args([
             "--server",
             server,
@@ -206,16 +212,10 @@ fn stream(server: &str, extra: &[&str]) -> (Option<i32>, Value) {
 
 #[test]
 fn panda_stream_refuses_plain_http_beyond_loopback_before_asking() {
-    let (code, report) = stream("http://192.0.2.1:8080", &[]);
-    assert_eq!(
-        (code, report["outcome"].as_str()),
-        (Some(1), Some("refused")),
-        "{report}"
-    );
-    let message = report["message"].as_str().unwrap();
+    let message = refusal(stream("http://192.0.2.1:8080", &[]));
     assert!(
         message.contains("plain http:// to a host beyond loopback"),
-        "{report}"
+        "{message}"
     );
 }
 
@@ -265,17 +265,23 @@ fn a_tls_key_that_does_not_fit_or_a_missing_file_fails_the_start_naming_the_flag
     assert!(String::from_utf8_lossy(&alone.stderr).contains("--tls-key"));
 }
 
-/// The outcome and message of a `panda-stream` run that must have been refused (exit 1)
-/// before it sent a command: no dry-run file written.
-fn assert_refused_before_streaming(run: (Option<i32>, Value), dry_run: &std::path::Path) -> String {
+/// The message of a `panda-stream` run that must have been refused (exit 1).
+fn refusal(run: (Option<i32>, Value)) -> String {
     let (code, report) = run;
     assert_eq!(
         (code, report["outcome"].as_str()),
         (Some(1), Some("refused")),
         "{report}"
     );
-    assert!(!dry_run.exists(), "commands were logged: {report}");
     report["message"].as_str().unwrap().to_string()
+}
+
+/// The message of a `panda-stream` run that must have been refused before it sent a
+/// command: no dry-run file written.
+fn assert_refused_before_streaming(run: (Option<i32>, Value), dry_run: &std::path::Path) -> String {
+    let message = refusal(run);
+    assert!(!dry_run.exists(), "commands were logged: {message}");
+    message
 }
 
 #[test]
@@ -325,22 +331,8 @@ fn panda_stream_streams_from_a_server_its_ca_file_verifies_and_refuses_any_other
     );
 
     // The same CA in the environment, as PANDA_STREAM_CA_FILE.
-    let output = Command::new(panda_stream())
-        .env("PANDA_STREAM_CA_FILE", &ca)
-        .args([
-            "--server",
-            &url,
-            "--backend",
-            "sim",
-            "--map",
-            "map3",
-            "--json",
-        ])
-        .arg(format!("--start={}", joints(&START)))
-        .arg(format!("--goal={}", joints(&GOAL)))
-        .output()
-        .unwrap();
-    let report: Value = serde_json::from_slice(&output.stdout).unwrap();
+    let (code, report) = stream_with_env(&url, &[], &[("PANDA_STREAM_CA_FILE", &ca)]);
+    assert_eq!(code, Some(0), "{report}");
     assert_eq!(report["outcome"], "reached", "{report}");
     drop(server);
 }
@@ -384,13 +376,7 @@ fn panda_stream_sends_its_token_over_tls_to_a_service_that_asks_for_one() {
     let url = format!("https://localhost:{port}");
     let ca = lab.path("ca.pem");
 
-    let (code, report) = stream(&url, &["--ca-file", &ca]);
-    assert_eq!(
-        (code, report["outcome"].as_str()),
-        (Some(1), Some("refused")),
-        "{report}"
-    );
-    let message = report["message"].as_str().unwrap();
+    let message = refusal(stream(&url, &["--ca-file", &ca]));
     assert!(
         message.starts_with("the planning service refused the request (401)"),
         "{message}"
@@ -412,10 +398,7 @@ fn health_over_tls(server: &ServeProcess, extra: &[&str]) -> Result<(), String> 
         .env_remove("PANDA_PLANNER_HEALTH_TLS_NAME")
         .output()
         .unwrap();
-    match output.status.success() {
-        true => Ok(()),
-        false => Err(String::from_utf8_lossy(&output.stderr).into_owned()),
-    }
+    process::stderr_unless_success(output)
 }
 
 #[test]

@@ -4,7 +4,7 @@
 #![allow(dead_code)] // each includer uses its own subset
 
 use std::io::{BufRead, BufReader};
-use std::process::{Child, Command, ExitStatus, Stdio};
+use std::process::{Child, Command, ExitStatus, Output, Stdio};
 
 /// The real `panda-planner serve` binary on an ephemeral loopback port, with info logs.
 pub struct ServeProcess {
@@ -55,5 +55,13 @@ impl Drop for ServeProcess {
     fn drop(&mut self) {
         let _ = self.child.kill();
         let _ = self.child.wait();
+    }
+}
+
+/// A finished command's result: `Ok` when it exited 0, else its stderr (what it said).
+pub fn stderr_unless_success(output: Output) -> Result<(), String> {
+    match output.status.success() {
+        true => Ok(()),
+        false => Err(String::from_utf8_lossy(&output.stderr).into_owned()),
     }
 }
