@@ -14,7 +14,7 @@
 //!   [`Trust`] accepts, for the URL's host, or no request is sent ([`crate::trust`]).
 //! - No redirect is followed: a plan comes from the URL the operator gave, or not at all.
 
-use crate::trust::Trust;
+use crate::trust::{self, Trust};
 use reqwest::Url;
 use std::time::Duration;
 
@@ -48,7 +48,9 @@ impl ServerLink {
             .timeout(timeout)
             .redirect(reqwest::redirect::Policy::none());
         let builder = match url.scheme() {
-            "http" if is_loopback(&url) || self.allow_plain_http => builder,
+            "http" if is_loopback(&url) || self.allow_plain_http => {
+                builder.tls_backend_preconfigured(trust::trusting_nothing()?)
+            }
             "http" => {
                 return Err(format!(
                     "--server {}: plain http:// to a host beyond loopback lets anyone on that network send the arm a trajectory; pass --allow-plain-http on a network you trust",

@@ -44,16 +44,7 @@ impl fmt::Display for Trust {
 impl Trust {
     /// A TLS client configuration that verifies servers against these roots.
     pub fn client_config(&self) -> Result<ClientConfig, String> {
-        let roots = self.roots()?;
-        #[allow(deprecated)] // ring's `default_provider`, as the service uses
-        let provider = Arc::new(rustls::crypto::ring::default_provider());
-        let mut config = ClientConfig::builder_with_provider(provider)
-            .with_safe_default_protocol_versions()
-            .map_err(|e| format!("cannot set up TLS: {e}"))?
-            .with_root_certificates(roots)
-            .with_no_client_auth();
-        config.alpn_protocols = vec![b"http/1.1".to_vec()];
-        Ok(config)
+        config_with_roots(self.roots()?)
     }
 
     fn roots(&self) -> Result<RootCertStore, String> {
@@ -92,6 +83,25 @@ impl Trust {
         }
         Ok(roots)
     }
+}
+
+/// A TLS client configuration that trusts no server: for a client of a plain `http://`
+/// link, which reqwest cannot build without one, and which follows no redirect to
+/// `https://`.
+pub fn trusting_nothing() -> Result<ClientConfig, String> {
+    config_with_roots(RootCertStore::empty())
+}
+
+fn config_with_roots(roots: RootCertStore) -> Result<ClientConfig, String> {
+    #[allow(deprecated)] // ring's `default_provider`, as the service uses
+    let provider = Arc::new(rustls::crypto::ring::default_provider());
+    let mut config = ClientConfig::builder_with_provider(provider)
+        .with_safe_default_protocol_versions()
+        .map_err(|e| format!("cannot set up TLS: {e}"))?
+        .with_root_certificates(roots)
+        .with_no_client_auth();
+    config.alpn_protocols = vec![b"http/1.1".to_vec()];
+    Ok(config)
 }
 
 /// Makes ring rustls's process-wide crypto provider; once one is installed, does nothing.
