@@ -421,6 +421,15 @@ fn health_over_tls_passes_for_a_verified_server_and_fails_naming_the_reason_othe
             && system.contains("UnknownIssuer"),
         "{system}"
     );
+    let plain = Command::new(env!("CARGO_BIN_EXE_panda-planner"))
+        .args(["health", "--addr", &server.addr])
+        .output()
+        .unwrap();
+    let plain = process::stderr_unless_success(plain).unwrap_err();
+    assert!(
+        plain.contains("was answered in TLS: the service serves HTTPS there; ask with --tls"),
+        "{plain}"
+    );
     let wrong_name =
         health_over_tls(&server, &["--ca-file", &ca, "--tls-name", "planner.lab"]).unwrap_err();
     assert!(

@@ -112,6 +112,10 @@ fn check(args: &HealthArgs) -> Result<(), String> {
     };
     match status_line.split_whitespace().nth(1) {
         Some("200") => Ok(()),
+        // A TLS record (an alert, 0x15, or a handshake, 0x16) where an HTTP status line was due.
+        _ if !args.tls && status_line.starts_with(['\u{15}', '\u{16}']) => Err(format!(
+            "GET {url} was answered in TLS: the service serves HTTPS there; ask with --tls"
+        )),
         _ => Err(format!("GET {url} answered {:?}", status_line.trim_end())),
     }
 }
