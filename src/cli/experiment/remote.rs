@@ -70,6 +70,7 @@ impl Streams<'_> {
             .build()
             .map_err(|e| Failure::Other(format!("cannot start the async runtime: {e}")))?;
         runtime.block_on(async {
+            panda_planner_client::trust::install_ring_provider();
             let client = reqwest::Client::builder()
                 .connect_timeout(CONNECT_TIMEOUT)
                 .read_timeout(READ_TIMEOUT)
