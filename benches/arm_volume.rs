@@ -1,13 +1,15 @@
 //! `cargo bench --bench arm_volume`: how well the link models cover the Panda's collision
 //! meshes, measured against the meshes themselves (`core` `collision::arm_meshes`).
 //!
-//! Two figures per link model:
+//! Two figures per link model (the course's segments, Franka's capsules, and the meshes
+//! model, the meshes' own solids):
 //!
 //! 1. **Containment**: points sampled uniformly on every collision mesh's surface (and the
 //!    finger boxes' corners, fingers fully open) at uniformly random configurations inside
 //!    the Panda's limits; a point is covered when it lies inside some link's volume
-//!    (`segment distance − radius ≤ 0`). Prints the share of points outside and the largest
-//!    excess (how far outside the model the worst point is).
+//!    (`segment distance − radius ≤ 0`; for the meshes model, the model's own clearance from
+//!    a cube of [`POINT_HALF`] around the point, ≤ 0). Prints the share of points outside and
+//!    the largest excess (how far outside the model the worst point is).
 //! 2. **Acceptance** in generated scenes in MotionBenchMaker's style (table with cans, shelf
 //!    with boards and cans, cage of posts and beams, axis-aligned boxes for now), each
 //!    placed with seeded jitter in front of the robot: pick poses are uniformly random
@@ -20,10 +22,9 @@
 //! `cargo test --all-targets` does) it only smoke-tests itself on a few samples.
 
 use nalgebra::Vector3;
-use panda_planner::core::collision::arm_boxes::arm_clearance_exhaustive;
-use panda_planner::core::collision::arm_meshes::{ArmMeshes, FINGER_TRAVEL};
+use panda_planner::core::collision::arm_meshes::{ArmMeshes, FINGER_TRAVEL, LoadedMeshes};
 use panda_planner::core::collision::stl::{Triangle, parse_stl};
-use panda_planner::core::collision::{LinkModel, Obstacles};
+use panda_planner::core::collision::{LinkModel, LinkShape, Obstacles, arm_clearance};
 use panda_planner::core::robot::link_frames::FRANKA_LINK_NAMES;
 use panda_planner::core::robot::{JointVector, LINKS, RobotProfile, forward_kinematics};
 use panda_planner::core::scene::{BoxObstacle, Scene};
@@ -31,11 +32,18 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::PathBuf;
 
-/// The models compared: the course's segments and today's capsules.
-const MODELS: [(&str, LinkModel); 2] = [
-    ("segments", LinkModel::SEGMENTS),
-    ("capsules", LinkModel::CAPSULES),
-];
+/// The models compared: the course's segments, Franka's capsules and the meshes.
+fn models(meshes: LoadedMeshes) -> [LinkModel; 3] {
+    [
+        LinkModel::SEGMENTS,
+        LinkModel::CAPSULES,
+        LinkModel::with_meshes(meshes, 0.0).unwrap(),
+    ]
+}
+
+/// Half the side of the cube that stands for a sampled point in the meshes model's
+/// containment test, metres: the excess it reports is the point's within `√3 ·` this.
+const POINT_HALF: f64 = 1e-6;
 
 /// How near a box the hand must be for a pose to count as a pick pose, metres.
 const NEAR: f64 = 0.05;
@@ -73,6 +81,12 @@ fn excess(
     model: LinkModel,
     point: &Vector3<f64>,
 ) -> f64 {
+    if model.shape() == LinkShape::Meshes {
+        let (lo, hi) = (point.add_scalar(-POINT_HALF), point.add_scalar(POINT_HALF));
+        let cube = BoxObstacle::from_bounds([lo.x, lo.y, lo.z, hi.x, hi.y, hi.z]).unwrap();
+        let obstacles = Obstacles::new(&Scene::new(vec![cube]));
+        return arm_clearance(arm, &obstacles, model).map_or(f64::INFINITY, |c| c.distance);
+    }
     (0..LINKS.len())
         .map(|i| {
             let (a, b) = (&arm.points[LINKS[i].from], &arm.points[LINKS[i].to]);
@@ -91,17 +105,14 @@ fn sample_triangle(rng: &mut ChaCha8Rng, t: &Triangle) -> Vector3<f64> {
     t[0] + (t[1] - t[0]) * u + (t[2] - t[0]) * v
 }
 
-fn containment(
-    meshes: &[Vec<Triangle>; 9],
-    arm_meshes: &ArmMeshes,
-    configs: usize,
-    per_link: usize,
-) {
+fn containment(meshes: &[Vec<Triangle>; 9], loaded: LoadedMeshes, configs: usize, per_link: usize) {
+    let arm_meshes = loaded.meshes();
     println!(
         "| model | configurations | points | outside | largest excess (m) | part of the worst point |"
     );
     println!("|---|---|---|---|---|---|");
-    for (name, model) in MODELS {
+    for model in models(loaded) {
+        let name = model.shape().as_str();
         let mut rng = ChaCha8Rng::seed_from_u64(17);
         let (mut points, mut outside, mut worst, mut worst_part) =
             (0usize, 0usize, f64::NEG_INFINITY, String::new());
@@ -145,7 +156,7 @@ fn containment(
                 .filter(|p| p.name.contains("finger"))
             {
                 for corner in &part.vertices {
-                    check(part.to_base(&frames, corner), &part.name);
+                    check(part.to_base(&frames, corner), part.name);
                 }
             }
         }
@@ -279,18 +290,22 @@ fn lab_scene(kind: &str, seed: u64) -> Scene {
 
 const KINDS: [&str; 3] = ["table", "shelf", "cage"];
 
-fn acceptance(arm_meshes: &ArmMeshes, scenes: u64, poses_per_scene: usize) {
+fn acceptance(loaded: LoadedMeshes, scenes: u64, poses_per_scene: usize) {
+    let arm_meshes = loaded.meshes();
+    let models = models(loaded);
     let hand_parts: Vec<usize> = (0..arm_meshes.parts.len())
         .filter(|&i| arm_meshes.parts[i].link >= 7)
         .collect();
     println!(
         "| scene kind | scenes | mesh-free pick poses | drawn | {} |",
-        MODELS.map(|(n, _)| format!("{n} accepts")).join(" | ")
+        models
+            .map(|m| format!("{} accepts", m.shape().as_str()))
+            .join(" | ")
     );
-    println!("|---|---|---|---|{}", "---|".repeat(MODELS.len()));
+    println!("|---|---|---|---|{}", "---|".repeat(models.len()));
     for kind in KINDS {
         let (mut poses, mut drawn) = (0usize, 0usize);
-        let mut accepted = [0usize; MODELS.len()];
+        let mut accepted = models.map(|_| 0usize);
         for s in 0..scenes {
             let scene = lab_scene(kind, 1000 + s);
             let obstacles = Obstacles::new(&scene);
@@ -314,10 +329,8 @@ fn acceptance(arm_meshes: &ArmMeshes, scenes: u64, poses_per_scene: usize) {
                     continue;
                 }
                 found += 1;
-                for (m, (_, model)) in MODELS.iter().enumerate() {
-                    if arm_clearance_exhaustive(&arm, &obstacles, *model)
-                        .is_some_and(|c| c.distance > 0.0)
-                    {
+                for (m, model) in models.iter().enumerate() {
+                    if arm_clearance(&arm, &obstacles, *model).is_some_and(|c| c.distance > 0.0) {
                         accepted[m] += 1;
                     }
                 }
@@ -344,7 +357,7 @@ fn main() {
         return;
     };
     let meshes = load(&dir);
-    let arm_meshes = ArmMeshes::new(&meshes, FINGER_TRAVEL).unwrap();
+    let arm_meshes = LoadedMeshes::keep(ArmMeshes::new(&meshes, FINGER_TRAVEL).unwrap());
     println!("meshes: {}", dir.display());
     let (configs, per_link, scenes, poses) = if smoke {
         (5, 20, 1, 2)
@@ -354,9 +367,9 @@ fn main() {
     println!(
         "\nContainment ({configs} random configurations, {per_link} surface points per link mesh, finger box corners, fingers open {FINGER_TRAVEL} m):\n"
     );
-    containment(&meshes, &arm_meshes, configs, per_link);
+    containment(&meshes, arm_meshes, configs, per_link);
     println!(
         "\nAcceptance of mesh-free pick poses (hand within {NEAR} m of a box; {scenes} scenes per kind, {poses} poses per scene):\n"
     );
-    acceptance(&arm_meshes, scenes, poses);
+    acceptance(arm_meshes, scenes, poses);
 }

@@ -18,15 +18,19 @@
 //! makes the problem not accepted: rows count solved over accepted problems, and the label
 //! says how many of the drawn problems were accepted.
 //!
+//! Meshes rows: the 5-box generated problems and the table, shelf and cage problems again
+//! with the `meshes` link model (the robot's collision meshes as exact solids), which
+//! accepts every pick pose; skipped like the lab rows without the meshes.
+//!
 //! `PLANNERS_QUICK=1` runs a tenth of the problems. Arguments after `--` pick sections by
-//! key (`course`, `generated`, `lab`, `query`): `cargo bench --bench planners -- lab`. Run without `--bench` (as
+//! key (`course`, `generated`, `lab`, `meshes`, `query`): `cargo bench --bench planners -- lab`. Run without `--bench` (as
 //! `cargo test --all-targets` does), it only smoke-tests itself on a handful of problems.
 
 use nalgebra::{Translation3, UnitQuaternion, Vector3};
 use panda_planner::core::collision::arm_boxes::{
     arm_clearance_broad_phase, arm_clearance_exhaustive,
 };
-use panda_planner::core::collision::arm_meshes::ArmMeshes;
+use panda_planner::core::collision::arm_meshes::{ArmMeshes, LoadedMeshes};
 use panda_planner::core::collision::segment_obstacle::segment_distance;
 use panda_planner::core::collision::{Clearance, LinkModel, Obstacles};
 use panda_planner::core::lab::{PickPoses, SceneKind};
@@ -39,7 +43,7 @@ use panda_planner::core::robot::{JointVector, LINKS, RobotProfile, forward_kinem
 use panda_planner::core::scene::{
     BUILTIN_MAPS, BoxObstacle, COURSE_PAIRS, Cylinder, Obstacle, Pose, Scene,
 };
-use panda_planner::robot_meshes::{installed_mesh_dir, load_arm_meshes};
+use panda_planner::robot_meshes::installed_arm_meshes;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
@@ -315,8 +319,13 @@ fn rows(label: &str, problems: &[PlanningProblem]) {
 }
 
 /// One problem in each of `scenes` scenes of `kind`, start and goal pick poses; returns the
-/// problems the capsule model accepts and how many were drawn.
-fn lab_problems(kind: SceneKind, scenes: u64, meshes: &ArmMeshes) -> (Vec<PlanningProblem>, u64) {
+/// problems `model` accepts and how many were drawn.
+fn lab_problems(
+    kind: SceneKind,
+    scenes: u64,
+    meshes: &ArmMeshes,
+    model: LinkModel,
+) -> (Vec<PlanningProblem>, u64) {
     let limits = RobotProfile::panda().limits;
     let (mut accepted, mut drawn) = (Vec::new(), 0);
     for seed in 0..scenes {
@@ -330,18 +339,19 @@ fn lab_problems(kind: SceneKind, scenes: u64, meshes: &ArmMeshes) -> (Vec<Planni
             continue;
         };
         drawn += 1;
-        accepted.extend(
-            PlanningProblem::new(
-                RobotProfile::panda(),
-                scene,
-                LinkModel::CAPSULES,
-                start,
-                goal,
-            )
-            .ok(),
-        );
+        accepted
+            .extend(PlanningProblem::new(RobotProfile::panda(), scene, model, start, goal).ok());
     }
     (accepted, drawn)
+}
+
+/// The robot's collision meshes `scripts/dashboard-assets.sh` installed, or `None` saying
+/// which rows are skipped.
+fn installed_meshes(rows: &str) -> Option<LoadedMeshes> {
+    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("web/dist");
+    installed_arm_meshes(&assets)
+        .inspect_err(|error| println!("\n{rows} skipped: {error}"))
+        .ok()
 }
 
 fn lab_scenes(scale: &dyn Fn(usize) -> usize) {
@@ -353,17 +363,15 @@ fn lab_scenes(scale: &dyn Fn(usize) -> usize) {
         let problems = primitive_problems(primitive, count, 17);
         rows(&format!("5 {name}: {count} problems"), &problems);
     }
-    let assets = Path::new(env!("CARGO_MANIFEST_DIR")).join("web/dist");
-    let Some(dir) = installed_mesh_dir(&assets) else {
-        println!(
-            "\nTable, shelf and cage rows skipped: no collision meshes under {}; run `bash scripts/dashboard-assets.sh`",
-            assets.join("robot").display()
-        );
-        return;
-    };
-    let meshes = load_arm_meshes(&dir).unwrap();
+    if let Some(meshes) = installed_meshes("Table, shelf and cage rows") {
+        pick_pose_rows(scale, meshes.meshes(), LinkModel::CAPSULES);
+    }
+}
+
+/// One row per planner and scene kind over pick-pose problems that `model` accepts.
+fn pick_pose_rows(scale: &dyn Fn(usize) -> usize, meshes: &ArmMeshes, model: LinkModel) {
     for kind in SceneKind::ALL {
-        let (problems, drawn) = lab_problems(kind, scale(50) as u64, &meshes);
+        let (problems, drawn) = lab_problems(kind, scale(50) as u64, meshes, model);
         let label = format!(
             "{}: {}/{drawn} pick-pose problems accepted",
             kind.name(),
@@ -502,6 +510,20 @@ fn main() {
         );
         header();
         lab_scenes(&scale);
+    }
+
+    if wanted("meshes")
+        && let Some(meshes) = installed_meshes("Meshes rows")
+    {
+        let model = LinkModel::with_meshes(meshes, 0.0).unwrap();
+        println!("\n## Generated scenes, meshes model (the robot's collision meshes)\n");
+        header();
+        generated(model, &[(5, scale(300))]);
+        println!(
+            "\n## Lab scenes, meshes model: table / shelf / cage with pick poses free for the meshes\n"
+        );
+        header();
+        pick_pose_rows(&scale, meshes.meshes(), model);
     }
 
     if !wanted("query") {

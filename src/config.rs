@@ -270,6 +270,8 @@ impl ServeConfig {
             ),
             max_timeout: Duration::from_millis(self.max_timeout_ms),
             default_floor: self.floor,
+            // The service adds the meshes it loads at start (`http::state`).
+            arm_meshes: None,
         }
     }
 

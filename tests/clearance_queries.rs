@@ -6,7 +6,7 @@ use panda_planner::core::collision::arm_boxes::{
     arm_clearance_broad_phase, arm_clearance_exhaustive,
 };
 use panda_planner::core::collision::segment_obstacle::segment_distance;
-use panda_planner::core::collision::{Clearance, LinkModel, LinkShape, Obstacles};
+use panda_planner::core::collision::{ArmPart, Clearance, LinkModel, LinkShape, Obstacles};
 use panda_planner::core::planner::apf::{ApfParams, total_forces};
 use panda_planner::core::robot::{ArmState, JointVector, LINKS, RobotProfile, forward_kinematics};
 use panda_planner::core::scene::{BoxObstacle, Scene};
@@ -52,14 +52,14 @@ fn reference_clearance(
         for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
             all.push(Clearance {
                 distance: segment_distance(a, b, shape) - model.radius(link),
-                link,
+                part: ArmPart::Link(link),
                 obstacle,
             });
         }
     }
     all.into_iter().min_by(|x, y| {
-        (x.distance, x.link, x.obstacle)
-            .partial_cmp(&(y.distance, y.link, y.obstacle))
+        (x.distance, x.part, x.obstacle)
+            .partial_cmp(&(y.distance, y.part, y.obstacle))
             .unwrap()
     })
 }

@@ -276,7 +276,7 @@ fn job(robot: RobotProfile, floor: Option<Floor>, choice: PlannerChoice) -> Plan
     let problem = PlanningProblem::new(
         robot,
         shelf_and_can().with_floor(floor),
-        LinkModel::new(choice.default_link_shape(), 0.0).unwrap(),
+        LinkModel::new(choice.default_link_shape(false), 0.0).unwrap(),
         JointVector::from(START),
         JointVector::from(GOAL),
     )

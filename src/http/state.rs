@@ -1,5 +1,6 @@
-//! What every handler shares: limits, the dashboard's files, the planning pool, metrics,
-//! the access policy and the shutdown flag.
+//! What every handler shares: limits (with the robot's collision meshes, loaded at start
+//! from the installed assets), the dashboard's files, the planning pool, metrics, the access
+//! policy and the shutdown flag.
 
 use super::access::AccessControl;
 use super::metrics::Metrics;
@@ -7,6 +8,8 @@ use super::pool::PlanPool;
 use crate::api::RequestLimits;
 use crate::api::experiment::ExperimentLimits;
 use crate::config::{ConnectionLimits, CorsOrigins, ServeConfig};
+use crate::core::collision::arm_meshes::LoadedMeshes;
+use crate::robot_meshes::installed_arm_meshes;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -41,15 +44,23 @@ impl AppState {
         let pool = PlanPool::new(config.worker_count(), config.admission_capacity());
         let metrics = Metrics::new();
         metrics.workers.set(pool.workers() as i64);
+        let limits = RequestLimits {
+            arm_meshes: arm_meshes(config),
+            ..config.request_limits()
+        };
+        let experiment_limits = ExperimentLimits {
+            plan: limits.clone(),
+            ..config.experiment_limits()
+        };
         AppState(Arc::new(Shared {
-            limits: config.request_limits(),
+            limits,
             max_path_rows: usize::try_from(config.max_path_rows).unwrap_or(usize::MAX),
             max_body_bytes: config.max_body_bytes,
             cors_origins: config.cors_origins.clone(),
             assets_dir: config.assets_dir.clone(),
             connections: config.connections.clone(),
             pool,
-            experiment_limits: config.experiment_limits(),
+            experiment_limits,
             experiment_slots: Arc::new(Semaphore::new(config.experiment_worker_count())),
             metrics,
             access: AccessControl::new(&config.access),
@@ -64,6 +75,23 @@ impl AppState {
 
     pub fn is_shutting_down(&self) -> bool {
         self.0.shutting_down.load(Ordering::Acquire)
+    }
+}
+
+/// The robot's collision meshes from the installed assets, or `None` with a warning: plans
+/// then default to Franka's capsules and refuse `link_model: "meshes"`.
+fn arm_meshes(config: &ServeConfig) -> Option<LoadedMeshes> {
+    match installed_arm_meshes(&config.assets_dir) {
+        Ok(meshes) => {
+            tracing::info!("robot collision meshes loaded: link_model \"meshes\" is the default");
+            Some(meshes)
+        }
+        Err(error) => {
+            tracing::warn!(
+                "{error}: link_model \"meshes\" is refused and the default stays \"capsules\""
+            );
+            None
+        }
     }
 }
 

@@ -7,6 +7,7 @@ mod dashboard;
 mod endpoints;
 mod errors;
 mod experiments;
+mod meshes;
 mod objects;
 #[path = "../common/process.rs"]
 mod process;

@@ -3,7 +3,6 @@
 
 use panda_planner_core::collision::{Clearance, FloorClearance, SelfClearance};
 use panda_planner_core::planner::{ClearanceAt, Hazard};
-use panda_planner_core::robot::LINKS;
 use panda_planner_core::scene::Scene;
 use serde::Serialize;
 use utoipa::ToSchema;
@@ -21,7 +20,9 @@ pub struct ClearanceReport {
     /// Metres between the surfaces; ≤ 0 is contact.
     pub distance: f64,
     /// For `box` and `floor`: the link, named by its two control points, e.g.
-    /// `joint5-joint6`. For `self`: the base-side Franka link, e.g. `link1`.
+    /// `joint5-joint6`; with the `meshes` link model, the mesh part: a Franka link (`link4`,
+    /// `hand`) or a finger box (`leftfinger0` … `rightfinger3`). For `self`: the base-side
+    /// Franka link, e.g. `link1`.
     pub link: String,
     /// For `box`: 0-based index of the obstacle in the map (its box, object, or
     /// collision-object primitive).
@@ -59,7 +60,7 @@ impl ClearanceReport {
         ClearanceReport {
             kind: "box",
             distance: c.distance,
-            link: LINKS[c.link].name(),
+            link: c.part.name(),
             obstacle: Some(c.obstacle),
             id: scene.id(c.obstacle).map(str::to_string),
             other_link: None,
@@ -86,7 +87,7 @@ impl ClearanceReport {
         ClearanceReport {
             kind: "floor",
             distance: c.distance,
-            link: LINKS[c.link].name(),
+            link: c.part.name(),
             obstacle: None,
             id: None,
             other_link: None,

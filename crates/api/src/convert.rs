@@ -9,8 +9,9 @@ use super::error::{ApiError, ErrorKind};
 use super::map::MapSpec;
 use super::plan::{FloorSpec, GainValue, ParamsRequest, PlanRequest};
 use super::scene_objects::{collision_objects_scene, objects_scene};
+use panda_planner_core::collision::arm_meshes::LoadedMeshes;
 use panda_planner_core::collision::link_model::MAX_MARGIN;
-use panda_planner_core::collision::{LinkModel, LinkShape};
+use panda_planner_core::collision::{LinkModel, LinkModelError, LinkShape};
 use panda_planner_core::pipeline::PlanJob;
 use panda_planner_core::planner::apf::{ApfParams, Gain};
 use panda_planner_core::planner::rrt::RrtParams;
@@ -30,6 +31,9 @@ pub struct RequestLimits {
     pub max_timeout: Duration,
     /// The floor of a request that does not set `floor`; `None` (no floor) by default.
     pub default_floor: Option<Floor>,
+    /// The robot's collision meshes, when the service loaded them: what `link_model:
+    /// "meshes"` needs, and then the default of the planners other than `apf`.
+    pub arm_meshes: Option<LoadedMeshes>,
 }
 
 impl Default for RequestLimits {
@@ -39,6 +43,7 @@ impl Default for RequestLimits {
             default_timeout: Duration::from_secs(5),
             max_timeout: Duration::from_secs(60),
             default_floor: None,
+            arm_meshes: None,
         }
     }
 }
@@ -72,7 +77,12 @@ pub fn plan_job(request: PlanRequest, limits: &RequestLimits) -> Result<PlanJob,
     let planner = Planner::new(choice, apf_params(&request.params)?, RrtParams::default())
         .map_err(|e| ApiError::invalid(e.to_string()))?;
     let timeout = timeout(request.timeout_ms, limits)?;
-    let link_model = link_model(choice, request.link_model.as_deref(), request.link_radius)?;
+    let link_model = link_model(
+        choice,
+        request.link_model.as_deref(),
+        request.link_radius,
+        limits.arm_meshes,
+    )?;
     let trajectory = TrajectoryOptions {
         scaling: Scaling {
             velocity: request.max_velocity_scaling_factor.unwrap_or(1.0),
@@ -239,14 +249,16 @@ fn planner_choice(name: Option<&str>) -> Result<PlannerChoice, ApiError> {
     })
 }
 
-/// The named link shape (by default the planner's), widened by `link_radius`.
+/// The named link shape (by default the planner's), widened by `link_radius`; the meshes
+/// only when the service loaded them.
 fn link_model(
     choice: PlannerChoice,
     name: Option<&str>,
     radius: Option<f64>,
+    meshes: Option<LoadedMeshes>,
 ) -> Result<LinkModel, ApiError> {
     let shape = match name {
-        None => choice.default_link_shape(),
+        None => choice.default_link_shape(meshes.is_some()),
         Some(name) => LinkShape::from_name(name).ok_or_else(|| {
             let known: Vec<&str> = LinkShape::ALL.iter().map(|s| s.as_str()).collect();
             ApiError::invalid(format!(
@@ -256,10 +268,19 @@ fn link_model(
         })?,
     };
     let radius = radius.unwrap_or(0.0);
-    LinkModel::new(shape, radius).map_err(|_| {
-        ApiError::invalid(format!(
+    let model = match (shape, meshes) {
+        (LinkShape::Meshes, Some(meshes)) => LinkModel::with_meshes(meshes, radius),
+        _ => LinkModel::new(shape, radius),
+    };
+    model.map_err(|error| match error {
+        LinkModelError::Margin(_) => ApiError::invalid(format!(
             "link_radius = {radius}: must be >= 0 and <= {MAX_MARGIN}"
-        ))
+        )),
+        LinkModelError::MeshesNotLoaded => ApiError::invalid(
+            "link_model: \"meshes\" needs the robot's collision meshes, which this service has \
+             not loaded (install them with scripts/dashboard-assets.sh into its assets \
+             directory); use \"capsules\"",
+        ),
     })
 }
 

@@ -59,16 +59,23 @@ pub struct PlanRequest {
     /// The arm's collision volumes. `segments`: the course's zero-thickness link segments
     /// (the default for `apf`). `capsules`: capsules around the segments sized from
     /// Franka's collision capsules in franka_description: 0.06 m on links 1 to 5, 0.05 m at
-    /// the wrist, 0.04 m at the flange and across the hand (the default for `rrt_connect`
-    /// and `auto`). Collision checks and every clearance in `diagnostics` use it. Unknown
-    /// names: 422, detail `link_model: unknown link model "capsule" (expected one of
-    /// segments, capsules)`. `null` is the same as leaving it out.
+    /// the wrist, 0.04 m at the flange and across the hand. `meshes`: the Panda's collision
+    /// meshes (example-robot-data's, as exact convex solids, fingers open), which contain
+    /// the real arm and accept every pose they leave free; available when the service has
+    /// loaded them from its assets directory, and then the default for `rrt_connect` and
+    /// `auto` (else `capsules` is). Collision checks and every clearance in `diagnostics`
+    /// use it; self-collision always uses Franka's capsules. Unknown names: 422, detail
+    /// `link_model: unknown link model "capsule" (expected one of segments, capsules,
+    /// meshes)`; `meshes` on a service without them: 422, detail `link_model: "meshes"
+    /// needs the robot's collision meshes, which this service has not loaded (…)`. `null`
+    /// is the same as leaving it out.
     #[schema(value_type = Option<crate::schema::LinkModelName>, inline)]
     #[serde(skip_serializing_if = "Option::is_none")]
     pub link_model: Option<String>,
     /// Metres added to the radius of every link of `link_model` (a safety margin, like
     /// franka_description's `safety_distance`); with `segments` it is the capsule radius of
-    /// every link. Default 0. Out of range: 422, detail `link_radius = 0.6: must be >= 0
+    /// every link; with `meshes`, the distance every mesh must keep from obstacles and the
+    /// floor (a pose is refused when a mesh comes within it). Default 0. Out of range: 422, detail `link_radius = 0.6: must be >= 0
     /// and <= 0.5`. `null` is the same as leaving it out.
     #[schema(minimum = 0, maximum = 0.5)]
     #[serde(skip_serializing_if = "Option::is_none")]

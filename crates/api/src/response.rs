@@ -158,7 +158,7 @@ pub struct DiagnosticsReport {
     /// The link model the plan was checked with.
     #[schema(value_type = crate::schema::LinkModelName)]
     pub link_model: &'static str,
-    /// Metres added to every link's radius.
+    /// Metres added to every link's radius (with `meshes`: the distance every mesh keeps).
     #[schema(minimum = 0)]
     pub link_radius: f64,
     /// The floor's height, metres, when the plan had one.

@@ -134,7 +134,7 @@ names!(
     PlannerName = PlannerChoice::ALL.map(PlannerChoice::as_str)
 );
 names!(
-    /// A link model: `segments` or `capsules`.
+    /// A link model: `segments`, `capsules` or `meshes`.
     LinkModelName = LinkShape::ALL.map(LinkShape::as_str)
 );
 names!(

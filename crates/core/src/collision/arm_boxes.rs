@@ -17,17 +17,22 @@
 //! smallest GJK clearance. (When more pairs are that close than fit, a second pass visits them
 //! again.) Pairs are visited through the scene's broad phase when it has one
 //! ([`arm_clearance_broad_phase`]), or all of them otherwise ([`arm_clearance_exhaustive`]).
+//!
+//! The meshes model ([`LinkShape::Meshes`](super::LinkShape::Meshes)) answers both queries
+//! with [`ArmMeshes`](super::arm_meshes::ArmMeshes)' exact GJK distances instead, less the
+//! model's margin ([`mesh_clearance`]), naming the mesh part.
 
+use super::arm_meshes::ArmMeshes;
 use super::broad_phase::BroadPhase;
 use super::link_box::{Clearance, LinkVolume, NearPairs};
 use super::segment_obstacle::{segment_distance, segment_touches};
-use super::{LinkModel, Obstacles};
+use super::{ArmPart, LinkModel, Obstacles};
 use crate::robot::{ArmState, LINKS};
 
-/// A link (index into [`LINKS`]) in contact with a box (index into the scene).
+/// A link (or mesh part) in contact with an obstacle (index into the scene).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Contact {
-    pub link: usize,
+    pub part: ArmPart,
     pub obstacle: usize,
 }
 
@@ -41,8 +46,17 @@ fn links(arm: &ArmState, model: LinkModel) -> impl Iterator<Item = LinkVolume<'_
         .map(move |index| LinkVolume::new(arm, index, model))
 }
 
-/// The first link–box contact in link-then-box order, or `None` if the arm is free.
+/// The first link–box contact in link-then-box order, or `None` if the arm is free; with
+/// the meshes, the nearest part and obstacle when they touch.
 pub fn first_contact(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) -> Option<Contact> {
+    if let Some(meshes) = model.meshes() {
+        return mesh_clearance(meshes, arm, obstacles, model.margin())
+            .filter(|c| c.distance <= 0.0)
+            .map(|c| Contact {
+                part: c.part,
+                obstacle: c.obstacle,
+            });
+    }
     for index in 0..LINKS.len() {
         let link = LinkVolume::new(arm, index, model);
         for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
@@ -53,7 +67,7 @@ pub fn first_contact(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) ->
             };
             if hit {
                 return Some(Contact {
-                    link: link.index,
+                    part: ArmPart::Link(link.index),
                     obstacle,
                 });
             }
@@ -63,8 +77,11 @@ pub fn first_contact(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) ->
 }
 
 /// The arm's clearance from the scene, or `None` for a scene without boxes; through the
-/// broad phase when the scene has one.
+/// broad phase when the scene has one; the meshes' when the model is theirs.
 pub fn arm_clearance(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) -> Option<Clearance> {
+    if let Some(meshes) = model.meshes() {
+        return mesh_clearance(meshes, arm, obstacles, model.margin());
+    }
     match obstacles.broad_phase() {
         Some(broad_phase) => arm_clearance_broad_phase(arm, obstacles, broad_phase, model),
         None => arm_clearance_exhaustive(arm, obstacles, model),
@@ -131,4 +148,21 @@ pub fn arm_clearance_broad_phase(
         });
     }
     best
+}
+
+/// The meshes' clearance from the scene at `arm`'s configuration, less `margin`: the exact
+/// GJK distance from the nearest part's solid to the nearest obstacle.
+pub fn mesh_clearance(
+    meshes: &ArmMeshes,
+    arm: &ArmState,
+    obstacles: &Obstacles,
+    margin: f64,
+) -> Option<Clearance> {
+    meshes
+        .clearance(&arm.franka_frames(), obstacles)
+        .map(|c| Clearance {
+            distance: c.distance - margin,
+            part: ArmPart::Mesh(c.part),
+            obstacle: c.obstacle,
+        })
 }

@@ -13,15 +13,23 @@
 //! prismatic joints at 0.0584 m along its z axis, each finger `opening` metres out (0 to
 //! 0.04). [`ArmMeshes::clearance`] places every solid by Franka's link frames and returns
 //! the smallest GJK distance to any box (≤ 0 is contact), naming the part and the box.
+//! [`ArmMeshes::lowest`] is the lowest hull vertex of the parts a joint lifts or lowers (the
+//! floor's query), and [`ArmMeshes::sweep_radii`] bounds how far any hull point moves per
+//! radian of each joint (the motion check's step bound). [`LoadedMeshes`] is the meshes as a
+//! [`LinkModel`](super::LinkModel) carries them: loaded once per process and shared.
 //!
 //! # Cost
-//! Up to 17 parts × boxes GJK queries a configuration, with a bounding-sphere test first:
-//! a reference for tests and benches, far slower than the capsule models.
+//! Up to 17 parts × obstacles GJK queries a configuration, each pair first bounded by the
+//! distance from the part's bounding sphere to the obstacle's bounding box, and skipped when
+//! that bound is no nearer than the nearest pair so far.
 
 use super::shape_obstacle::shape_obstacle_distance;
 use super::stl::Triangle;
-use super::{Obstacles, to_parry};
-use crate::robot::link_frames::{FRANKA_LINK_COUNT, FRANKA_LINK_NAMES, HAND, LinkFrames};
+use super::{Obstacles, from_parry, to_parry};
+use crate::robot::DOF;
+use crate::robot::link_frames::{
+    FRANKA_LINK_COUNT, FRANKA_LINK_NAMES, HAND, LinkFrames, sweep_radii_of,
+};
 use nalgebra::{Matrix3, Vector3};
 use parry3d_f64::math::{Matrix, Pose, Rotation, Vector};
 use parry3d_f64::shape::{ConvexPolyhedron, Cuboid, Shape};
@@ -46,6 +54,35 @@ const FINGER_BOXES: [([f64; 3], f64, [f64; 3]); 4] = [
     ([0.0, 7.58e-3, 45.25e-3], 0.0, [17.5e-3, 15.2e-3, 18.5e-3]),
 ];
 
+/// Every part's name, in [`ArmMeshes::parts`] order: the nine link meshes, then the left
+/// and the right finger's four boxes.
+pub const MESH_PART_NAMES: [&str; MESH_PART_COUNT] = [
+    "link0",
+    "link1",
+    "link2",
+    "link3",
+    "link4",
+    "link5",
+    "link6",
+    "link7",
+    "hand",
+    "leftfinger0",
+    "leftfinger1",
+    "leftfinger2",
+    "leftfinger3",
+    "rightfinger0",
+    "rightfinger1",
+    "rightfinger2",
+    "rightfinger3",
+];
+
+/// How many rigid parts the meshes make: nine links and eight finger boxes.
+pub const MESH_PART_COUNT: usize = FRANKA_LINK_COUNT + 2 * FINGER_BOXES.len();
+
+/// The first Franka link a joint lifts or lowers: joint 1 turns `link1` about the vertical
+/// axis, so `link0` and `link1` keep their height and stand on the robot's mounting plane.
+const FIRST_LIFTED_LINK: usize = 2;
+
 /// Why meshes cannot make the arm.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ArmMeshError {
@@ -60,12 +97,15 @@ pub enum ArmMeshError {
 pub struct MeshPart {
     /// The Franka link that carries it ([`FRANKA_LINK_NAMES`] index).
     pub link: usize,
-    pub name: String,
+    pub name: &'static str,
     rotation: Matrix3<f64>,
     offset: Vector3<f64>,
     shape: MeshSolid,
     /// The part's vertices in its link's frame, for bounds and sampling.
     pub vertices: Vec<Vector3<f64>>,
+    /// The vertices of the part's solid (its convex hull), in its link's frame like
+    /// `vertices`: where the solid's lowest point and its farthest point from any axis lie.
+    hull: Vec<Vector3<f64>>,
     bounding_radius: f64,
     bounding_centre: Vector3<f64>,
 }
@@ -109,12 +149,16 @@ fn pose(rotation: &Matrix3<f64>, origin: &Vector3<f64>) -> Pose {
 impl MeshPart {
     fn new(
         link: usize,
-        name: String,
+        name: &'static str,
         rotation: Matrix3<f64>,
         offset: Vector3<f64>,
         shape: MeshSolid,
         vertices: Vec<Vector3<f64>>,
     ) -> Self {
+        let hull = match &shape {
+            MeshSolid::Hull(hull) => hull.points().iter().map(|p| from_parry(*p)).collect(),
+            MeshSolid::Box(_) => vertices.clone(),
+        };
         let (lo, hi) = vertices.iter().fold(
             (
                 Vector3::repeat(f64::INFINITY),
@@ -134,6 +178,7 @@ impl MeshPart {
             offset,
             shape,
             vertices,
+            hull,
             bounding_radius,
             bounding_centre,
         }
@@ -169,14 +214,14 @@ impl ArmMeshes {
                 .ok_or(ArmMeshError::Degenerate(FRANKA_LINK_NAMES[link]))?;
             parts.push(MeshPart::new(
                 link,
-                FRANKA_LINK_NAMES[link].to_string(),
+                MESH_PART_NAMES[link],
                 Matrix3::identity(),
                 Vector3::zeros(),
                 MeshSolid::Hull(hull),
                 vertices,
             ));
         }
-        for (side, sign) in [("left", 1.0), ("right", -1.0)] {
+        for (finger, sign) in [1.0, -1.0].into_iter().enumerate() {
             for (i, (centre, roll, size)) in FINGER_BOXES.iter().enumerate() {
                 let half = Vector3::from(*size) / 2.0;
                 let (s, c) = (roll * sign).sin_cos();
@@ -198,7 +243,7 @@ impl ArmMeshes {
                     .collect();
                 parts.push(MeshPart::new(
                     HAND,
-                    format!("{side}finger{i}"),
+                    MESH_PART_NAMES[FRANKA_LINK_COUNT + finger * FINGER_BOXES.len() + i],
                     rotation,
                     offset,
                     MeshSolid::Box(Cuboid::new(to_parry(&half))),
@@ -247,5 +292,70 @@ impl ArmMeshes {
             }
         }
         best
+    }
+
+    /// The lowest point of the parts a joint lifts or lowers (every part of `link2` onwards)
+    /// at the link frames `frames`: its height, metres, and the part ([`ArmMeshes::parts`]
+    /// index). A solid's lowest point is one of its hull's vertices.
+    pub fn lowest(&self, frames: &LinkFrames) -> (f64, usize) {
+        let mut lowest = (f64::INFINITY, 0);
+        for (index, part) in self.parts.iter().enumerate() {
+            if part.link < FIRST_LIFTED_LINK {
+                continue;
+            }
+            let rotation = frames.rotations[part.link];
+            let height = frames.origins[part.link].z
+                + part
+                    .hull
+                    .iter()
+                    .map(|v| (rotation * v).z)
+                    .fold(f64::INFINITY, f64::min);
+            if height < lowest.0 {
+                lowest = (height, index);
+            }
+        }
+        lowest
+    }
+
+    /// For each joint, an upper bound on the distance from its axis to any point of the
+    /// solids it moves: a joint-space motion `Δq` moves no point of any part farther than
+    /// `Σ_j |Δq_j| · sweep_radii()[j]`. The distance from an axis is convex, so over a
+    /// convex solid it is largest at a hull vertex, which [`sweep_radii_of`] bounds.
+    pub fn sweep_radii(&self) -> [f64; DOF] {
+        let points: Vec<(usize, Vector3<f64>)> = self
+            .parts
+            .iter()
+            .flat_map(|part| part.hull.iter().map(|v| (part.link, *v)))
+            .collect();
+        sweep_radii_of(&points)
+    }
+}
+
+/// The arm's meshes as a link model carries them: loaded once (the service at start, from the
+/// installed assets) and shared by every plan for the rest of the process. Two values are
+/// equal when they are the same meshes.
+#[derive(Clone, Copy)]
+pub struct LoadedMeshes(&'static ArmMeshes);
+
+impl LoadedMeshes {
+    /// Keeps `meshes` for the rest of the process.
+    pub fn keep(meshes: ArmMeshes) -> Self {
+        LoadedMeshes(Box::leak(Box::new(meshes)))
+    }
+
+    pub fn meshes(self) -> &'static ArmMeshes {
+        self.0
+    }
+}
+
+impl PartialEq for LoadedMeshes {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::eq(self.0, other.0)
+    }
+}
+
+impl std::fmt::Debug for LoadedMeshes {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "LoadedMeshes({} parts)", self.0.parts.len())
     }
 }

@@ -4,25 +4,25 @@
 //! and the broad phase ([`super::broad_phase`]) are both built on these.
 
 use super::segment_obstacle::{segment_distance, segment_distance_bound};
-use super::{LinkModel, ObstacleShape, Obstacles};
+use super::{ArmPart, LinkModel, ObstacleShape, Obstacles};
 use crate::robot::{ArmState, LINKS};
 use nalgebra::Vector3;
 
-/// The smallest distance between the arm's link surfaces and a box, and where it occurs.
-/// `distance` is ≤ 0 when a link touches or overlaps the box.
+/// The smallest distance between the arm's surfaces and an obstacle, and where it occurs:
+/// the link (or mesh part) and the obstacle. `distance` is ≤ 0 when they touch or overlap.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Clearance {
     pub distance: f64,
-    pub link: usize,
+    pub part: ArmPart,
     pub obstacle: usize,
 }
 
 impl Clearance {
-    /// Whether `self` is a better answer than `other`: smaller, or as small at a lower link
-    /// and box.
+    /// Whether `self` is a better answer than `other`: smaller, or as small at a lower part
+    /// and obstacle.
     #[inline]
     pub(super) fn beats(&self, other: &Clearance) -> bool {
-        (self.distance, self.link, self.obstacle) < (other.distance, other.link, other.obstacle)
+        (self.distance, self.part, self.obstacle) < (other.distance, other.part, other.obstacle)
     }
 }
 
@@ -91,7 +91,7 @@ impl<'a> LinkVolume<'a> {
         let distance = segment_distance(self.a, self.b, shape) - self.radius;
         Clearance {
             distance,
-            link: self.index,
+            part: ArmPart::Link(self.index),
             obstacle,
         }
     }

@@ -9,29 +9,42 @@
 //! it, it stands on the robot's own mounting plane, and a floor above its bottom would
 //! otherwise refuse every configuration.
 //!
+//! With the meshes model the lowest surface point is the lowest hull vertex of the parts a
+//! joint lifts ([`ArmMeshes::lowest`](super::arm_meshes::ArmMeshes::lowest): `link2` onwards,
+//! `link0` and `link1` exempt for the same reason), less the model's margin.
+//!
 //! # Cost
-//! Eight comparisons.
+//! Eight comparisons; with the meshes, one height per hull vertex (a few hundred).
 
-use super::LinkModel;
+use super::{ArmPart, LinkModel};
 use crate::robot::{ArmState, LINKS};
 use crate::scene::Floor;
 
 /// The first link a joint moves (the base column before it is exempt).
 const FIRST_MOVING_LINK: usize = 1;
 
-/// The lowest link and its height above the floor, metres, and the floor's height.
+/// The lowest link (or mesh part) and its height above the floor, metres, and the floor's
+/// height.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FloorClearance {
     pub distance: f64,
-    pub link: usize,
+    pub part: ArmPart,
     pub floor_height: f64,
 }
 
 /// The arm's clearance above `floor`.
 pub fn floor_clearance(arm: &ArmState, model: LinkModel, floor: Floor) -> FloorClearance {
+    if let Some(meshes) = model.meshes() {
+        let (lowest, part) = meshes.lowest(&arm.franka_frames());
+        return FloorClearance {
+            distance: lowest - model.margin() - floor.height(),
+            part: ArmPart::Mesh(part),
+            floor_height: floor.height(),
+        };
+    }
     let mut best = FloorClearance {
         distance: f64::INFINITY,
-        link: FIRST_MOVING_LINK,
+        part: ArmPart::Link(FIRST_MOVING_LINK),
         floor_height: floor.height(),
     };
     for (index, link) in LINKS.iter().enumerate().skip(FIRST_MOVING_LINK) {
@@ -40,7 +53,7 @@ pub fn floor_clearance(arm: &ArmState, model: LinkModel, floor: Floor) -> FloorC
         if distance < best.distance {
             best = FloorClearance {
                 distance,
-                link: index,
+                part: ArmPart::Link(index),
                 floor_height: floor.height(),
             };
         }

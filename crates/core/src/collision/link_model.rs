@@ -1,5 +1,5 @@
-//! How thick the arm's links are: the course's zero-thickness segments, or capsules sized
-//! from the real Panda, either widened by a safety margin.
+//! How thick the arm's links are: the course's zero-thickness segments, capsules sized from
+//! the real Panda, or the Panda's collision meshes themselves, each widened by a safety margin.
 //!
 //! # Behaviour
 //! Every model keeps the link segments of [`LINKS`] and widens link `i` into a capsule of
@@ -36,9 +36,19 @@
 //!   segments stay the capsule axes, so the volumes follow the course geometry, not Franka's
 //!   exact link frames.
 //!
+//! - [`LinkShape::Meshes`] is the Panda's collision meshes as exact convex solids
+//!   ([`ArmMeshes`]: the nine link hulls and the URDF's finger boxes, fingers open): it
+//!   contains the meshes because it is them, and accepts exactly the poses they leave free.
+//!   The core reads no files, so a model of this shape carries the meshes the caller loaded
+//!   ([`LinkModel::with_meshes`]); [`LinkModel::new`] refuses it. Its queries are
+//!   [`super::arm_meshes`]'s, not the link segments'.
+//!
 //! The margin plays the part of franka_description's `safety_distance`, by which Franka
-//! widens all those capsules at once.
+//! widens all those capsules at once. For the meshes it is the distance a part must keep: a
+//! clearance is the GJK distance between the part's solid and the obstacle less the margin,
+//! so a margin `m` refuses every pose with a mesh within `m` of an obstacle or of the floor.
 
+use super::arm_meshes::{ArmMeshes, LoadedMeshes};
 use crate::robot::LINKS;
 use thiserror::Error;
 
@@ -61,17 +71,20 @@ pub enum LinkShape {
     Segments,
     /// Capsules around the segments, sized from Franka's collision capsules.
     Capsules,
+    /// The Panda's collision meshes as exact convex solids.
+    Meshes,
 }
 
 impl LinkShape {
     /// Every shape, in the order the wire contract lists them.
-    pub const ALL: [LinkShape; 2] = [LinkShape::Segments, LinkShape::Capsules];
+    pub const ALL: [LinkShape; 3] = [LinkShape::Segments, LinkShape::Capsules, LinkShape::Meshes];
 
     /// The shape's name on the wire: `segments` or `capsules`.
     pub fn as_str(self) -> &'static str {
         match self {
             LinkShape::Segments => "segments",
             LinkShape::Capsules => "capsules",
+            LinkShape::Meshes => "meshes",
         }
     }
 
@@ -80,28 +93,33 @@ impl LinkShape {
         Self::ALL.into_iter().find(|shape| shape.as_str() == name)
     }
 
-    /// Every link's radius, metres, in [`LINKS`] order.
+    /// Every link segment's radius, metres, in [`LINKS`] order (zero for the meshes, whose
+    /// queries do not use the segments).
     #[inline]
     pub fn radii(self) -> &'static [f64; LINK_COUNT] {
         match self {
-            LinkShape::Segments => &SEGMENT_RADII,
+            LinkShape::Segments | LinkShape::Meshes => &SEGMENT_RADII,
             LinkShape::Capsules => &PANDA_CAPSULE_RADII,
         }
     }
 }
 
-/// Why a margin cannot widen the links.
+/// Why a link model cannot be made.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
-#[error("link margin {margin} m: must be a finite number >= 0 and <= {MAX_MARGIN}")]
-pub struct MarginError {
-    pub margin: f64,
+pub enum LinkModelError {
+    #[error("link margin {0} m: must be a finite number >= 0 and <= {MAX_MARGIN}")]
+    Margin(f64),
+    #[error("the meshes link model needs the robot's collision meshes, and none are loaded")]
+    MeshesNotLoaded,
 }
 
-/// The arm's collision volumes: a shape and a safety margin added to every link's radius.
+/// The arm's collision volumes: a shape, a safety margin added to every link's radius, and
+/// for [`LinkShape::Meshes`] the meshes.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LinkModel {
     shape: LinkShape,
     margin: f64,
+    meshes: Option<LoadedMeshes>,
 }
 
 impl LinkModel {
@@ -109,20 +127,50 @@ impl LinkModel {
     pub const SEGMENTS: LinkModel = LinkModel {
         shape: LinkShape::Segments,
         margin: 0.0,
+        meshes: None,
     };
     /// Franka's capsules, with no margin.
     pub const CAPSULES: LinkModel = LinkModel {
         shape: LinkShape::Capsules,
         margin: 0.0,
+        meshes: None,
     };
 
-    /// `shape` widened by `margin` metres, refusing a margin outside `[0, MAX_MARGIN]`.
-    pub fn new(shape: LinkShape, margin: f64) -> Result<Self, MarginError> {
-        if (0.0..=MAX_MARGIN).contains(&margin) {
-            Ok(LinkModel { shape, margin })
-        } else {
-            Err(MarginError { margin })
+    /// `shape` widened by `margin` metres, refusing a margin outside `[0, MAX_MARGIN]` and
+    /// the meshes (which only [`LinkModel::with_meshes`] can give).
+    pub fn new(shape: LinkShape, margin: f64) -> Result<Self, LinkModelError> {
+        if shape == LinkShape::Meshes {
+            return Err(LinkModelError::MeshesNotLoaded);
         }
+        Self::checked(shape, margin, None)
+    }
+
+    /// The meshes `meshes` kept `margin` metres from everything, refusing a margin outside
+    /// `[0, MAX_MARGIN]`.
+    pub fn with_meshes(meshes: LoadedMeshes, margin: f64) -> Result<Self, LinkModelError> {
+        Self::checked(LinkShape::Meshes, margin, Some(meshes))
+    }
+
+    fn checked(
+        shape: LinkShape,
+        margin: f64,
+        meshes: Option<LoadedMeshes>,
+    ) -> Result<Self, LinkModelError> {
+        if (0.0..=MAX_MARGIN).contains(&margin) {
+            Ok(LinkModel {
+                shape,
+                margin,
+                meshes,
+            })
+        } else {
+            Err(LinkModelError::Margin(margin))
+        }
+    }
+
+    /// The meshes a [`LinkShape::Meshes`] model queries; `None` for the other shapes.
+    #[inline]
+    pub fn meshes(self) -> Option<&'static ArmMeshes> {
+        self.meshes.map(LoadedMeshes::meshes)
     }
 
     pub fn shape(self) -> LinkShape {
@@ -133,7 +181,7 @@ impl LinkModel {
         self.margin
     }
 
-    /// The capsule radius of one link, metres.
+    /// The capsule radius of one link segment, metres.
     #[inline]
     pub fn radius(self, link: usize) -> f64 {
         self.shape.radii()[link] + self.margin
@@ -151,6 +199,10 @@ mod tests {
         }
         assert_eq!(LinkShape::from_name("capsule"), None);
         assert_eq!(LinkModel::default(), LinkModel::SEGMENTS);
+        assert_eq!(
+            LinkModel::new(LinkShape::Meshes, 0.0),
+            Err(LinkModelError::MeshesNotLoaded)
+        );
     }
 
     #[test]

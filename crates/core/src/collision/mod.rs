@@ -23,6 +23,7 @@
 pub mod arm_arm;
 pub mod arm_boxes;
 pub mod arm_meshes;
+pub mod arm_part;
 pub mod broad_phase;
 pub mod link_box;
 pub mod link_floor;
@@ -44,10 +45,11 @@ pub use arm_arm::{
     self_clearances_in,
 };
 pub use arm_boxes::{Contact, arm_clearance, first_contact};
+pub use arm_part::ArmPart;
 pub use broad_phase::BroadPhase;
 pub use link_box::Clearance;
 pub use link_floor::{FloorClearance, floor_clearance};
-pub use link_model::{LinkModel, LinkShape, MarginError};
+pub use link_model::{LinkModel, LinkModelError, LinkShape};
 
 use crate::scene::{Obstacle, Scene};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};

@@ -44,11 +44,12 @@ impl PlannerChoice {
     }
 
     /// The link shape used when a request names none: the course's segments for `apf`, which
-    /// reproduces the report, and the real arm's capsules for the planners meant to give a
-    /// path the robot can follow.
-    pub fn default_link_shape(self) -> LinkShape {
+    /// reproduces the report, and for the planners meant to give a path the robot can follow
+    /// the real arm's collision meshes when `meshes_loaded`, else Franka's capsules.
+    pub fn default_link_shape(self, meshes_loaded: bool) -> LinkShape {
         match self {
             PlannerChoice::Apf => LinkShape::Segments,
+            PlannerChoice::RrtConnect | PlannerChoice::Auto if meshes_loaded => LinkShape::Meshes,
             PlannerChoice::RrtConnect | PlannerChoice::Auto => LinkShape::Capsules,
         }
     }

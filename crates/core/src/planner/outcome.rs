@@ -165,7 +165,7 @@ impl Outcome {
             Status::Collision => match d.contact {
                 Some(Hazard::Box(c)) => format!(
                     "stopped: link {} would touch {} after {} iterations",
-                    crate::robot::LINKS[c.link].name(),
+                    c.part.name(),
                     obstacles.label(c.obstacle),
                     d.iterations
                 ),

@@ -10,7 +10,7 @@
 use super::validity::{Hazard, ValidityChecker};
 use crate::collision::self_capsules::SELF_COLLISION_MARGIN;
 use crate::collision::{LinkModel, Obstacles};
-use crate::robot::{DOF, JointVector, LINKS, RobotProfile};
+use crate::robot::{DOF, JointVector, RobotProfile};
 use crate::scene::{CoursePair, Scene, builtin_map};
 use thiserror::Error;
 
@@ -170,7 +170,7 @@ impl ProblemError {
             Hazard::Box(c) => ProblemError::InCollision {
                 field,
                 obstacle: obstacles.label(c.obstacle).to_string(),
-                link: LINKS[c.link].name(),
+                link: c.part.name(),
             },
             Hazard::SelfCollision(c) => {
                 let (first, second) = c.names();
@@ -184,7 +184,7 @@ impl ProblemError {
             }
             Hazard::Floor(c) => ProblemError::BelowFloor {
                 field,
-                link: LINKS[c.link].name(),
+                link: c.part.name(),
                 height: c.floor_height,
                 depth: -c.distance,
             },

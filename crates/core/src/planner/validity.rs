@@ -8,7 +8,9 @@
 //! ([`self_clearance_in`], margin [`SELF_COLLISION_MARGIN`]). A motion is checked by
 //! conservative advancement: from a configuration with clearance `c` from a box or the
 //! floor, no arm point can reach it before it has moved `c`, and [`sweep_radii`] bounds how
-//! far the arm moves per radian; the two links of a checked pair with clearance `s` cannot
+//! far the arm moves per radian (for the meshes model, [`ArmMeshes::sweep_radii`](crate::collision::arm_meshes::ArmMeshes::sweep_radii) from the
+//! hull vertices of every part: a part's clearance cannot shrink faster than its farthest
+//! point moves); the two links of a checked pair with clearance `s` cannot
 //! touch before the far one has moved `s` relative to the base-side one, which only the
 //! joints between them do, by at most [`pair_sweep_radii`] per radian. The check jumps ahead
 //! by the least of those steps over the boxes, the floor and every pair, never by more than
@@ -33,7 +35,7 @@ use crate::collision::{
     floor_clearance, self_clearance_in, self_clearances_in,
 };
 use crate::robot::kinematics::sweep_radii;
-use crate::robot::{ArmState, DOF, JointVector, LINKS, forward_kinematics};
+use crate::robot::{ArmState, DOF, JointVector, forward_kinematics};
 use crate::scene::{Floor, Scene};
 
 /// The largest arm displacement (metres) a motion check steps over without looking.
@@ -87,7 +89,7 @@ impl std::fmt::Display for Described<'_> {
                 f,
                 "{} (link {})",
                 self.obstacles.label(c.obstacle),
-                LINKS[c.link].name()
+                c.part.name()
             ),
             Hazard::SelfCollision(c) => {
                 let (first, second) = c.names();
@@ -102,7 +104,7 @@ impl std::fmt::Display for Described<'_> {
                 f,
                 "the floor at z = {} m (link {}, {:.4} m above it)",
                 c.floor_height,
-                LINKS[c.link].name(),
+                c.part.name(),
                 c.distance
             ),
         }
@@ -236,7 +238,9 @@ impl ValidityChecker {
             obstacles: Obstacles::new(scene),
             floor: scene.floor,
             model,
-            sweep_radii: sweep_radii(),
+            sweep_radii: model
+                .meshes()
+                .map_or_else(sweep_radii, |meshes| meshes.sweep_radii()),
             pair_sweep_radii: pair_sweep_radii(),
         }
     }
