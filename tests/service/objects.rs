@@ -129,8 +129,16 @@ async fn a_turned_object_pose_carries_its_primitives_as_moveit_composes_them() {
             "primitive_poses": [{ "position": { "x": 0.1, "y": 0.0, "z": 0.0 } }]
         }]})
     };
+    // The capsule model, whose hand capsule spans the gap between the open fingers (the
+    // meshes leave a ball there free).
+    let with_capsules = |map: Value| {
+        let mut body = request(map);
+        body["link_model"] = json!("capsules");
+        body
+    };
     // Composed correctly the ball sits on the goal's hand.
-    let (code, body) = problem(server.post_plan(&request(ball_at([0.0, 0.1, 0.0]))).await).await;
+    let (code, body) =
+        problem(server.post_plan(&with_capsules(ball_at([0.0, 0.1, 0.0]))).await).await;
     assert_eq!(code, 422);
     let detail = body["detail"].as_str().unwrap();
     assert!(
@@ -139,7 +147,9 @@ async fn a_turned_object_pose_carries_its_primitives_as_moveit_composes_them() {
     );
     // Composed the wrong way round (offset along the base's x) it would sit 0.1 m away
     // along x; there the goal is free.
-    let response = server.post_plan(&request(ball_at([0.1, 0.0, 0.0]))).await;
+    let response = server
+        .post_plan(&with_capsules(ball_at([0.1, 0.0, 0.0])))
+        .await;
     assert_eq!(response.status(), 200);
     server.stop().await;
 }
