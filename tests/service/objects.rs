@@ -137,8 +137,12 @@ async fn a_turned_object_pose_carries_its_primitives_as_moveit_composes_them() {
         body
     };
     // Composed correctly the ball sits on the goal's hand.
-    let (code, body) =
-        problem(server.post_plan(&with_capsules(ball_at([0.0, 0.1, 0.0]))).await).await;
+    let (code, body) = problem(
+        server
+            .post_plan(&with_capsules(ball_at([0.0, 0.1, 0.0])))
+            .await,
+    )
+    .await;
     assert_eq!(code, 422);
     let detail = body["detail"].as_str().unwrap();
     assert!(
