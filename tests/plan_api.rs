@@ -4,6 +4,7 @@
 
 use panda_planner::config::ServeConfig;
 use panda_planner::http::{AppState, serve};
+use panda_planner::robot_meshes::installed_mesh_dir;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{Value, json};
@@ -47,7 +48,7 @@ fn stage_names(diagnostics: &Value) -> Vec<&str> {
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn plans_default_to_auto_with_capsules_and_report_the_stages() {
+async fn plans_default_to_auto_with_the_meshes_if_installed_else_capsules_and_report_the_stages() {
     let (base, _stop) = start_service().await;
     let body = json!({"map": "map2", "start": MAP2_START, "goal": MAP2_GOAL, "seed": 3});
     let (status, plan) = post_plan(&base, &body).await;
@@ -55,7 +56,10 @@ async fn plans_default_to_auto_with_capsules_and_report_the_stages() {
     assert_eq!(plan["status"], "reached", "{plan}");
     let diagnostics = &plan["diagnostics"];
     assert_eq!(diagnostics["planner"], "rrt_connect");
-    assert_eq!(diagnostics["link_model"], "capsules");
+    // The test server's assets are the checkout's web/dist: the meshes when installed.
+    let installed = installed_mesh_dir(&ServeConfig::for_tests().assets_dir).is_some();
+    let default = if installed { "meshes" } else { "capsules" };
+    assert_eq!(diagnostics["link_model"], default);
     assert_eq!(stage_names(diagnostics), ["apf", "rrt_connect", "shortcut"]);
     assert!(diagnostics["min_clearance"]["distance"].as_f64().unwrap() > 0.0);
 
