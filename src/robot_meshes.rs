@@ -13,6 +13,7 @@
 //! Reading and parsing nine small STL files and taking their convex hulls: milliseconds,
 //! once per directory and process.
 
+use crate::config::DEFAULT_ASSETS_DIR;
 use crate::core::collision::arm_meshes::{ArmMeshes, FINGER_TRAVEL, LoadedMeshes};
 use crate::core::collision::stl::parse_stl;
 use crate::core::robot::link_frames::{FRANKA_LINK_COUNT, FRANKA_LINK_NAMES};
@@ -65,4 +66,14 @@ pub fn installed_arm_meshes(assets: &Path) -> Result<LoadedMeshes, String> {
     let meshes = LoadedMeshes::keep(load_arm_meshes(&dir)?);
     loaded.insert(dir, meshes);
     Ok(meshes)
+}
+
+/// The meshes a local command (`plan`, `experiment`) plans with: those installed in the
+/// assets directory a service started here would use (`PANDA_PLANNER_ASSETS_DIR`, else the
+/// checkout's `web/dist`), so that a document gives the same answer locally and on such a
+/// service; `None` when none are installed.
+pub fn local_arm_meshes() -> Option<LoadedMeshes> {
+    let assets = std::env::var_os("PANDA_PLANNER_ASSETS_DIR")
+        .map_or_else(|| PathBuf::from(DEFAULT_ASSETS_DIR), PathBuf::from);
+    installed_arm_meshes(&assets).ok()
 }

@@ -17,12 +17,13 @@
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use panda_planner::api::ApiError;
 use panda_planner::api::experiment::{
     CellReport, Experiment, ExperimentLimits, SettingSummary, parse_experiment_request,
 };
+use panda_planner::api::{ApiError, RequestLimits};
 use panda_planner::core::experiment::run_cell;
 use panda_planner::core::planner::Termination;
+use panda_planner::robot_meshes::local_arm_meshes;
 use serde_json::Value;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -82,7 +83,10 @@ fn experiment(args: &ExperimentArgs) -> Result<(), Failure> {
         .map_err(|e| Failure::Other(format!("cannot read {}: {e}", args.file.display())))?;
     let limits = ExperimentLimits {
         max_cells: args.max_cells,
-        ..ExperimentLimits::default()
+        plan: RequestLimits {
+            arm_meshes: local_arm_meshes(),
+            ..RequestLimits::default()
+        },
     };
     let experiment = Experiment::new(parse_experiment_request(&body)?, &limits)?;
     let bar = progress_bar(experiment.total() as u64);

@@ -9,6 +9,7 @@ use panda_planner::api::plan::{FloorHeight, FloorSpec, GainValue, ParamsRequest,
 use panda_planner::api::{ApiError, ErrorKind, PlanResponse, PlanStatus, RequestLimits, plan_job};
 use panda_planner::core::pipeline;
 use panda_planner::core::planner::Termination;
+use panda_planner::robot_meshes::local_arm_meshes;
 use std::process::ExitCode;
 
 #[derive(Debug, Args)]
@@ -141,7 +142,11 @@ fn print_json<T: serde::Serialize>(value: &T) {
 pub fn run(args: PlanArgs) -> ExitCode {
     let max_path_rows = args.max_path_rows;
     let validating = std::time::Instant::now();
-    let job = request(args).and_then(|r| plan_job(r, &RequestLimits::default()));
+    let limits = RequestLimits {
+        arm_meshes: local_arm_meshes(),
+        ..RequestLimits::default()
+    };
+    let job = request(args).and_then(|r| plan_job(r, &limits));
     let validation = validating.elapsed();
     match job {
         Ok(job) => {
