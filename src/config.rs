@@ -285,6 +285,8 @@ impl ServeConfig {
             max_timeout: Duration::from_millis(self.max_timeout_ms),
             default_floor: self.floor,
             max_attempts: self.max_attempts,
+            // The service adds the meshes it loads at start (`http::state`).
+            arm_meshes: None,
         }
     }
 

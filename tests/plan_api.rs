@@ -4,6 +4,7 @@
 
 use panda_planner::config::ServeConfig;
 use panda_planner::http::{AppState, serve};
+use panda_planner::robot_meshes::installed_mesh_dir;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{Value, json};
@@ -48,7 +49,7 @@ fn stage_names(diagnostics: &Value) -> Vec<&str> {
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn plans_default_to_auto_with_capsules_and_report_the_stages() {
+async fn plans_default_to_auto_with_the_meshes_if_installed_else_capsules_and_report_the_stages() {
     let (base, _stop) = start_service().await;
     let body = json!({"map": "map2", "start": MAP2_START, "goal": MAP2_GOAL, "seed": 3});
     let (status, plan) = post_plan(&base, &body).await;
@@ -56,7 +57,10 @@ async fn plans_default_to_auto_with_capsules_and_report_the_stages() {
     assert_eq!(plan["status"], "reached", "{plan}");
     let diagnostics = &plan["diagnostics"];
     assert_eq!(diagnostics["planner"], "rrt_connect");
-    assert_eq!(diagnostics["link_model"], "capsules");
+    // The test server's assets are the checkout's web/dist: the meshes when installed.
+    let installed = installed_mesh_dir(&ServeConfig::for_tests().assets_dir).is_some();
+    let default = if installed { "meshes" } else { "capsules" };
+    assert_eq!(diagnostics["link_model"], default);
     // map2's pair is 3.47 rad apart, beyond the 100 field steps of 0.03 rad (plus the
     // tolerance) that `auto` allows the field: RRT-Connect plans alone.
     assert_eq!(stage_names(diagnostics), ["rrt_connect", "shortcut"]);

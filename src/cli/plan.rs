@@ -13,6 +13,7 @@ use panda_planner::api::{ApiError, ErrorKind, PlanJob, PlanResponse, PlanStatus,
 use panda_planner::core::best_of::AttemptScore;
 use panda_planner::core::pipeline;
 use panda_planner::core::planner::Termination;
+use panda_planner::robot_meshes::local_arm_meshes;
 use std::process::ExitCode;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -155,7 +156,11 @@ fn print_json<T: serde::Serialize>(value: &T) {
 pub fn run(args: PlanArgs) -> ExitCode {
     let max_path_rows = args.max_path_rows;
     let validating = std::time::Instant::now();
-    let job = request(args).and_then(|r| best_of_job(r, &RequestLimits::default()));
+    let limits = RequestLimits {
+        arm_meshes: local_arm_meshes(),
+        ..RequestLimits::default()
+    };
+    let job = request(args).and_then(|r| best_of_job(r, &limits));
     let validation = validating.elapsed();
     match job {
         Ok((job, attempts)) => {

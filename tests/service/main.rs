@@ -9,6 +9,7 @@ mod endpoints;
 mod errors;
 mod experiments;
 mod lab_examples;
+mod meshes;
 mod objects;
 #[path = "../common/process.rs"]
 mod process;

@@ -141,7 +141,7 @@ names!(
     BestByName = BestBy::ALL.map(BestBy::as_str)
 );
 names!(
-    /// A link model: `segments` or `capsules`.
+    /// A link model: `segments`, `capsules` or `meshes`.
     LinkModelName = LinkShape::ALL.map(LinkShape::as_str)
 );
 names!(

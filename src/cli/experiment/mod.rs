@@ -21,11 +21,12 @@ mod remote;
 
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use panda_planner::api::ApiError;
 use panda_planner::api::experiment::expand::DEFAULT_MAX_CELLS;
 use panda_planner::api::experiment::{
     Experiment, ExperimentLimits, ExperimentRequest, Shard, parse_experiment_request,
 };
+use panda_planner::api::{ApiError, RequestLimits};
+use panda_planner::robot_meshes::local_arm_meshes;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -121,9 +122,14 @@ impl Document {
         let body = std::fs::read(file)
             .map_err(|e| Failure::Other(format!("cannot read {}: {e}", file.display())))?;
         let request = parse_experiment_request(&body)?;
+        // The meshes a service started here would load, so that a document gets the same
+        // default link model locally and on the server.
         let limits = ExperimentLimits {
             max_cells,
-            ..ExperimentLimits::default()
+            plan: RequestLimits {
+                arm_meshes: local_arm_meshes(),
+                ..RequestLimits::default()
+            },
         };
         let experiment = Experiment::new(request.clone(), &limits)?;
         Ok(Document {

@@ -11,7 +11,7 @@ use super::validity::{Hazard, ValidityChecker};
 use crate::catalogue::named_scene;
 use crate::collision::self_capsules::SELF_COLLISION_MARGIN;
 use crate::collision::{LinkModel, Obstacles};
-use crate::robot::{DOF, JointVector, LINKS, RobotProfile};
+use crate::robot::{DOF, JointVector, RobotProfile};
 use crate::scene::{CoursePair, Scene};
 use thiserror::Error;
 
@@ -172,7 +172,7 @@ impl ProblemError {
             Hazard::Box(c) => ProblemError::InCollision {
                 field,
                 obstacle: obstacles.label(c.obstacle).to_string(),
-                link: LINKS[c.link].name(),
+                link: c.part.name(),
             },
             Hazard::SelfCollision(c) => {
                 let (first, second) = c.names();
@@ -186,7 +186,7 @@ impl ProblemError {
             }
             Hazard::Floor(c) => ProblemError::BelowFloor {
                 field,
-                link: LINKS[c.link].name(),
+                link: c.part.name(),
                 height: c.floor_height,
                 depth: -c.distance,
             },
