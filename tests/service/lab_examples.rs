@@ -136,27 +136,47 @@ async fn each_lab_example_plans_by_name_and_reaches_with_its_final_check_passed(
             example.name
         );
         // The document's objects posted back plan the same plan among the same obstacles.
+        // With capsules: their clearances move only in the last bits when the posted
+        // quaternions are normalised again, while the meshes' GJK distances can move enough
+        // to change a motion check's steps, and so the path.
         let inline = json!({ "objects": document["objects"] });
-        let posted = server
-            .plan_ok(&json!({ "map": inline, "start": pair["start"], "goal": pair["goal"] }))
-            .await;
-        assert_same_plan(example.name, posted, plan);
+        let capsules = |map: &Value| json!({ "map": map, "start": pair["start"], "goal": pair["goal"], "link_model": "capsules" });
+        let named = server.plan_ok(&capsules(&json!(example.name))).await;
+        let posted = server.plan_ok(&capsules(&inline)).await;
+        assert_same_plan(example.name, posted, named);
     }
     server.stop().await;
 }
 
 /// `posted` is the plan `named` up to the last bits of its clearances: the posted objects'
-/// quaternions are normalised again on the way in.
+/// quaternions are normalised again on the way in, so distances may differ by rounding.
 fn assert_same_plan(name: &str, posted: Value, named: Value) {
-    let (mut posted, mut named) = (timeless(posted), timeless(named));
-    let clearances = |plan: &mut Value| plan["path_clearance"].take();
-    let (a, b) = (clearances(&mut posted), clearances(&mut named));
-    assert_eq!(posted, named, "{name}");
-    let (a, b) = (a.as_array().unwrap(), b.as_array().unwrap());
-    assert_eq!(a.len(), b.len(), "{name}");
-    for (x, y) in a.iter().zip(b) {
-        let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
-        assert!((x - y).abs() < 1e-12, "{name}: clearance {x} against {y}");
+    let (posted, named) = (timeless(posted), timeless(named));
+    if let Some(at) = first_difference(&posted, &named, String::new()) {
+        panic!("{name}: the plans differ at {at}:\n{posted}\n{named}");
+    }
+}
+
+/// Where `a` and `b` first differ (a JSON path), numbers counting as equal within 1e-12.
+fn first_difference(a: &Value, b: &Value, at: String) -> Option<String> {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            ((x - y).abs() > 1e-12).then_some(format!("{at}: {x} against {y}"))
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .find_map(|(k, (x, y))| first_difference(x, y, format!("{at}[{k}]"))),
+        (Value::Object(x), Value::Object(y)) if x.len() == y.len() => {
+            x.iter().find_map(|(k, v)| {
+                y.get(k).map_or(Some(format!("{at}.{k}: missing")), |w| {
+                    first_difference(v, w, format!("{at}.{k}"))
+                })
+            })
+        }
+        _ => (a != b).then(|| format!("{at}: {a} against {b}")),
     }
 }
 
