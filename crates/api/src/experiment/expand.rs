@@ -302,9 +302,16 @@ impl Experiment {
         let robot = robot_profile("robot", fixed.robot.as_deref())?;
         let scene = scene(map, self.limits.max_boxes).map_err(in_problem)?;
         let scene = scene.with_floor(floor(fixed.floor.as_ref(), self.limits.default_floor)?);
-        let model = LinkModel::new(LinkShape::Capsules, fixed.link_radius.unwrap_or(0.0))
-            .unwrap_or(LinkModel::CAPSULES);
-        let pairs = random_pairs(&robot, &scene, model, count as usize, seed).map_err(|e| {
+        // Free for the capsules (which contain the segments) and, when loaded, for the
+        // meshes (which the capsules do not contain), whichever the cells plan with.
+        let margin = fixed.link_radius.unwrap_or(0.0);
+        let capsules = LinkModel::new(LinkShape::Capsules, margin).unwrap_or(LinkModel::CAPSULES);
+        let meshes = self
+            .limits
+            .arm_meshes
+            .and_then(|meshes| LinkModel::with_meshes(meshes, margin).ok());
+        let models: Vec<LinkModel> = std::iter::once(capsules).chain(meshes).collect();
+        let pairs = random_pairs(&robot, &scene, &models, count as usize, seed).map_err(|e| {
             ApiError::invalid(format!("problems[{i}].random_pairs: {e} on this map"))
         })?;
         let prefix = match map {

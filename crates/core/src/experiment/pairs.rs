@@ -4,8 +4,10 @@
 //! # Behaviour
 //! Draws come from a ChaCha8 stream seeded by `seed`, start then goal, in pairs; a pair is
 //! kept when neither configuration touches the scene's boxes, its floor or the arm itself
-//! with the given link model (the checks a [`PlanningProblem`](crate::planner::PlanningProblem)
-//! makes). The same arguments always give the same pairs.
+//! with any of the given link models (the checks a
+//! [`PlanningProblem`](crate::planner::PlanningProblem) makes), so that the pair is a valid
+//! problem for every model the experiment plans with. The same arguments always give the
+//! same pairs.
 //!
 //! # Cost
 //! One validity check per drawn configuration; at most `MAX_DRAWS_PER_PAIR` draws per kept
@@ -31,15 +33,19 @@ pub struct NoValidPair {
     pub draws: usize,
 }
 
-/// `count` valid (start, goal) pairs for `robot` in `scene` with `link_model`, from `seed`.
+/// `count` (start, goal) pairs for `robot` in `scene` valid with every one of `link_models`,
+/// from `seed`.
 pub fn random_pairs(
     robot: &RobotProfile,
     scene: &Scene,
-    link_model: LinkModel,
+    link_models: &[LinkModel],
     count: usize,
     seed: u64,
 ) -> Result<Vec<(JointVector, JointVector)>, NoValidPair> {
-    let checker = ValidityChecker::new(scene, link_model);
+    let checkers: Vec<ValidityChecker> = link_models
+        .iter()
+        .map(|&model| ValidityChecker::new(scene, model))
+        .collect();
     let limits = &robot.limits;
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut draw =
@@ -57,7 +63,11 @@ pub fn random_pairs(
         }
         draws += 1;
         let (start, goal) = (draw(), draw());
-        let free = |q: &JointVector| checker.check_state(q).contact().is_none();
+        let free = |q: &JointVector| {
+            checkers
+                .iter()
+                .all(|checker| checker.check_state(q).contact().is_none())
+        };
         if free(&start) && free(&goal) {
             pairs.push((start, goal));
         }
@@ -75,7 +85,7 @@ mod tests {
     fn pairs_are_valid_problems_and_follow_the_seed() {
         let robot = RobotProfile::panda();
         let scene = builtin_map("map1").unwrap().scene();
-        let pairs = random_pairs(&robot, &scene, LinkModel::CAPSULES, 5, 3).unwrap();
+        let pairs = random_pairs(&robot, &scene, &[LinkModel::CAPSULES], 5, 3).unwrap();
         assert_eq!(pairs.len(), 5);
         for (start, goal) in &pairs {
             PlanningProblem::new(
@@ -89,11 +99,11 @@ mod tests {
         }
         assert_eq!(
             pairs,
-            random_pairs(&robot, &scene, LinkModel::CAPSULES, 5, 3).unwrap()
+            random_pairs(&robot, &scene, &[LinkModel::CAPSULES], 5, 3).unwrap()
         );
         assert_ne!(
             pairs,
-            random_pairs(&robot, &scene, LinkModel::CAPSULES, 5, 4).unwrap()
+            random_pairs(&robot, &scene, &[LinkModel::CAPSULES], 5, 4).unwrap()
         );
     }
 
@@ -103,7 +113,7 @@ mod tests {
         let everywhere =
             crate::scene::BoxObstacle::from_bounds([-2.0, -2.0, -2.0, 2.0, 2.0, 2.0]).unwrap();
         let scene = Scene::new(vec![everywhere]);
-        let error = random_pairs(&robot, &scene, LinkModel::CAPSULES, 2, 0).unwrap_err();
+        let error = random_pairs(&robot, &scene, &[LinkModel::CAPSULES], 2, 0).unwrap_err();
         assert_eq!(
             error,
             NoValidPair {
