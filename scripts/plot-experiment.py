@@ -8,7 +8,8 @@ grid keys (the other keys pooled).
     python3 scripts/plot-experiment.py CELLS.jsonl OUT_PREFIX [--title TEXT] [--heatmap X Y]
 
 writes OUT_PREFIX-reach.svg, OUT_PREFIX-convergence.svg and OUT_PREFIX-heatmap.svg. The SVG
-carries no date and fixed ids, so the same cells always give the same files.
+carries no date and fixed ids, so the same cells always give the same files. Needs
+matplotlib (`python3 -m pip install matplotlib`); the tests do not run it.
 """
 
 import argparse
@@ -37,8 +38,20 @@ def wilson(reached, total):
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
-def label(values):
-    return ", ".join(f"{k}={v}" for k, v in values.items()) or "defaults"
+def label(values, keys=None):
+    """The setting's values, only those of `keys` (the ones that vary) when given."""
+    shown = {k: v for k, v in values.items() if keys is None or k in keys}
+    return ", ".join(f"{k}={v}" for k, v in shown.items()) or "defaults"
+
+
+def varying_keys(settings):
+    """The grid keys whose value differs between settings."""
+    values = [cells[0]["values"] for cells in settings.values()]
+    return {k for k in values[0] if len({str(v.get(k)) for v in values}) > 1}
+
+
+# More settings than this get no quartile bands: they would hide each other.
+MAX_BANDS = 6
 
 
 def quantile(sorted_values, q):
@@ -65,12 +78,13 @@ def settings_of(cells):
 
 
 def plot_reach(settings, title, path):
+    keys = varying_keys(settings)
     names, rates, lows, highs = [], [], [], []
     for cells in settings.values():
         reached = sum(cell["status"] == "reached" for cell in cells)
         low, high = wilson(reached, len(cells))
         rate = reached / len(cells)
-        names.append(f"{label(cells[0]['values'])}\n{reached}/{len(cells)}")
+        names.append(f"{label(cells[0]['values'], keys)}\n{reached}/{len(cells)}")
         rates.append(rate)
         lows.append(rate - low)
         highs.append(high - rate)
@@ -86,7 +100,8 @@ def plot_reach(settings, title, path):
 
 
 def plot_convergence(settings, title, path):
-    figure, axes = plt.subplots(figsize=(6, 3.4))
+    keys = varying_keys(settings)
+    figure, axes = plt.subplots(figsize=(9, 4))
     for cells in settings.values():
         curves = [cell["convergence"] for cell in cells if cell.get("convergence")]
         if not curves:
@@ -95,7 +110,9 @@ def plot_convergence(settings, title, path):
         grid = [round(last * k / 100) for k in range(101)]
         at = [sorted(error_at(curve, i) for curve in curves) for i in grid]
         median = [quantile(values, 0.5) for values in at]
-        line = axes.plot(grid, median, label=label(cells[0]["values"]), linewidth=1.2)[0]
+        line = axes.plot(grid, median, label=label(cells[0]["values"], keys), linewidth=1.2)[0]
+        if len(settings) > MAX_BANDS:
+            continue
         axes.fill_between(
             grid,
             [quantile(values, 0.25) for values in at],
@@ -106,7 +123,7 @@ def plot_convergence(settings, title, path):
     axes.set_xlabel("iteration")
     axes.set_ylabel("‖q − q_goal‖ (rad)")
     axes.set_title(title, fontsize=9)
-    axes.legend(fontsize=7)
+    axes.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     figure.tight_layout()
     figure.savefig(path, metadata={"Date": None})
     plt.close(figure)
