@@ -6,7 +6,8 @@
 //! seed) and a start and goal that are the first two [`super::PickPoses`] of that scene
 //! drawn from the same seed with the Panda's limits and the installed collision meshes
 //! (`tests/lab_scenes.rs` draws them again and checks they are these numbers, free for the
-//! meshes). Each seed is the first (from 0) whose two poses the default capsule model accepts.
+//! meshes). Each seed is the first (from 0) whose two poses the capsule model also accepts,
+//! so every link model (segments, capsules, meshes) takes them.
 //! The start and goal are offered as a pair too, named after the example (`lab-shelf-demo`),
 //! as each course map has its `-demo` pair.
 //!
