@@ -330,8 +330,17 @@ async fn experiments_hold_at_most_half_the_workers_so_plans_find_one_free() {
     response.chunk().await.unwrap();
     until_busy(&server.addr.to_string(), 1).await;
     tokio::time::sleep(Duration::from_millis(300)).await;
-    let ready: Value = server.get("/readyz").await.json().await.unwrap();
-    assert_eq!(ready["busy"], 1, "one of two workers for the experiment");
+    // A cell's slot is freed when its job returns, a moment before the pool counts its
+    // worker idle, so a snapshot can count the next cell's worker too; an experiment that
+    // held both workers would show 2 busy for its 10 s cells, which this poll would see.
+    let one = readyz_until(&server.addr.to_string(), Duration::from_secs(2), |_, r| {
+        r["busy"] == 1
+    })
+    .await;
+    assert!(
+        one.is_ok(),
+        "one of two workers for the experiment: {one:?}"
+    );
     let started = std::time::Instant::now();
     let plan = server
         .plan_ok(&json!({"map": "map3", "start": crate::util::MAP3_START, "goal": crate::util::MAP3_GOAL}))
