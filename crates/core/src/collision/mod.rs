@@ -9,7 +9,9 @@
 //! capsule arm model can use them); [`point_box`] and [`point_obstacle`] for the repulsive
 //! field; [`arm_boxes`] for the whole arm against every obstacle, [`arm_arm`] for the arm
 //! against itself (through [`segment_segment`]) and [`link_floor`] for the links against the
-//! floor. Scenes of [`BROAD_PHASE_MIN_BOXES`] obstacles or more also get a [`broad_phase`]
+//! floor. [`arm_spheres`] covers the capsules with spheres and [`spheres_obstacles`] bounds
+//! their clearance from below, eight spheres per SIMD instruction, so that the checks can
+//! skip an exact query wherever the cheap bound already proves enough. Scenes of [`BROAD_PHASE_MIN_BOXES`] obstacles or more also get a [`broad_phase`]
 //! (parry's BVH over the obstacles' bounding boxes), which the arm queries and the repulsive
 //! field use instead of visiting every obstacle, with identical results.
 //!
@@ -24,6 +26,7 @@ pub mod arm_arm;
 pub mod arm_boxes;
 pub mod arm_meshes;
 pub mod arm_part;
+pub mod arm_spheres;
 pub mod broad_phase;
 pub mod link_box;
 pub mod link_floor;
@@ -38,6 +41,7 @@ pub mod segment_segment;
 pub mod segment_sphere;
 pub mod self_capsules;
 pub mod shape_obstacle;
+pub mod spheres_obstacles;
 pub mod stl;
 
 pub use arm_arm::{
