@@ -24,7 +24,7 @@
 
 use super::arm_meshes::ArmMeshes;
 use super::broad_phase::BroadPhase;
-use super::link_box::{Clearance, LinkVolume, NearPairs};
+use super::link_box::{Clearance, LinkVolume, NearPairs, gjk_margin};
 use super::segment_obstacle::{segment_distance, segment_touches};
 use super::{ArmPart, LinkModel, Obstacles};
 use crate::robot::{ArmState, LINKS};
@@ -148,6 +148,43 @@ pub fn arm_clearance_broad_phase(
         });
     }
     best
+}
+
+/// A lower bound on [`arm_clearance`]'s distance that skips its GJK step: the least
+/// closed-form clearance less [`gjk_margin`](super::link_box::gjk_margin), which covers how
+/// far GJK may lie from the closed form. Infinite without obstacles; `None` for the meshes,
+/// whose only query is GJK.
+pub fn arm_clearance_lower_bound(
+    arm: &ArmState,
+    obstacles: &Obstacles,
+    model: LinkModel,
+) -> Option<f64> {
+    if model.meshes().is_some() {
+        return None;
+    }
+    let mut near = NearPairs::new();
+    match obstacles.broad_phase() {
+        Some(broad_phase) => {
+            for link in links(arm, model) {
+                broad_phase.offer_near_pairs(&obstacles.shapes, &link, &mut near);
+            }
+        }
+        None => {
+            for link in links(arm, model) {
+                for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
+                    if link.may_reach(shape, near.reach()) {
+                        near.offer(link.index, obstacle, link.closed_form(shape));
+                    }
+                }
+            }
+        }
+    }
+    let bound = near.bound();
+    Some(if bound.is_finite() {
+        bound - gjk_margin(bound)
+    } else {
+        bound
+    })
 }
 
 /// The meshes' clearance from the scene at `arm`'s configuration, less `margin`: the exact

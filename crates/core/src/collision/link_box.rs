@@ -120,6 +120,12 @@ impl NearPairs {
         }
     }
 
+    /// The smallest closed-form clearance offered.
+    #[inline]
+    pub fn bound(&self) -> f64 {
+        self.bound
+    }
+
     /// The largest closed-form clearance a pair may have and still need its GJK value.
     #[inline]
     pub fn reach(&self) -> f64 {

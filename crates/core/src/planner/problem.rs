@@ -159,6 +159,15 @@ impl PlanningProblem {
         self.goal
     }
 
+    /// The same problem with its checker measuring every step exactly
+    /// ([`ValidityChecker::exact_only`]), to compare the two.
+    pub fn with_exact_checks(self) -> Self {
+        PlanningProblem {
+            checker: self.checker.exact_only(),
+            ..self
+        }
+    }
+
     /// The validity checker of the problem's scene and link model, shared by every stage.
     pub fn checker(&self) -> &ValidityChecker {
         &self.checker

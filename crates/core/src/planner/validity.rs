@@ -23,13 +23,26 @@
 //! motion from it; any other state (measured by [`ValidityChecker::check_state`], or rebuilt
 //! from a tree) starts with its self-clearance as every pair's bound.
 //!
+//! Between a motion's ends the box clearance a step divides need not be exact, only a lower
+//! bound: where the sphere cover of the capsules ([`crate::collision::arm_spheres`]) is
+//! clear of every obstacle by [`CHEAP_STEP_MIN`] or more, that bound stands in for the exact
+//! query; nearer, and at the motion's end, the exact clearance is measured. Contact is only
+//! ever decided by an exact query, so a motion is refused exactly where it was before, and
+//! the state a check returns carries the exact clearances of its configuration. The meshes
+//! have no cover and are always measured exactly.
+//!
 //! # Cost
-//! Far from obstacles a step costs one forward kinematics and one clearance query, plus a
-//! self-collision query when the bound has run down, and a few operations per checked
-//! pair; near them one of each per `MOTION_RESOLUTION` of displacement.
+//! Far from obstacles a step costs one forward kinematics and the sphere cover's SIMD bound
+//! (about 30 spheres against each obstacle, eight per instruction), plus a self-collision
+//! query when the bound has run down, and a few operations per checked pair; within
+//! `CHEAP_STEP_MIN` of an obstacle the exact clearance query replaces the bound, one per
+//! `MOTION_RESOLUTION` of displacement at the closest.
 
 use crate::collision::arm_arm::pair_sweep_radii;
+use crate::collision::arm_boxes::arm_clearance_lower_bound;
+use crate::collision::arm_spheres::{COVER_SLACK, SphereCover};
 use crate::collision::self_capsules::{SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS};
+use crate::collision::spheres_obstacles::ObstacleLanes;
 use crate::collision::{
     Clearance, FloorClearance, LinkModel, Obstacles, SelfClearance, SelfClearances, arm_clearance,
     floor_clearance, self_clearance_in, self_clearances_in,
@@ -40,6 +53,11 @@ use crate::scene::{Floor, Scene};
 
 /// The largest arm displacement (metres) a motion check steps over without looking.
 pub const MOTION_RESOLUTION: f64 = 0.0005;
+
+/// The least sphere-cover bound (metres) a motion check steps by instead of measuring the
+/// exact box clearance: twice the cover's slack, so such a step is at least two thirds of
+/// the one the exact clearance would allow.
+pub const CHEAP_STEP_MIN: f64 = 2.0 * COVER_SLACK;
 
 /// How many link pairs the self-collision check measures.
 const PAIRS: usize = SELF_COLLISION_PAIRS.len();
@@ -230,18 +248,48 @@ pub struct ValidityChecker {
     model: LinkModel,
     sweep_radii: [f64; DOF],
     pair_sweep_radii: [[f64; DOF]; PAIRS],
+    /// Per joint, the most of any pair's sweep radius.
+    self_sweep_radii: [f64; DOF],
+    /// The link model's sphere cover and the scene's obstacles in its lanes, when both exist.
+    sphere_bound: Option<(SphereCover, ObstacleLanes)>,
+    /// Whether motion steps may stand on a lower bound instead of the exact clearance.
+    step_bounds: bool,
 }
 
 impl ValidityChecker {
     pub fn new(scene: &Scene, model: LinkModel) -> Self {
+        let obstacles = Obstacles::new(scene);
+        let sphere_bound = SphereCover::new(model).zip(ObstacleLanes::new(&obstacles));
+        let pair_sweep_radii = pair_sweep_radii();
+        let self_sweep_radii = std::array::from_fn(|j| {
+            pair_sweep_radii
+                .iter()
+                .map(|radii| radii[j])
+                .fold(0.0, f64::max)
+        });
         ValidityChecker {
-            obstacles: Obstacles::new(scene),
+            sphere_bound,
+            step_bounds: true,
+            obstacles,
             floor: scene.floor,
             model,
             sweep_radii: model
                 .meshes()
                 .map_or_else(sweep_radii, |meshes| meshes.sweep_radii()),
-            pair_sweep_radii: pair_sweep_radii(),
+            pair_sweep_radii,
+            self_sweep_radii,
+        }
+    }
+
+    /// The same checker without the lower bounds: every motion step measured exactly, as
+    /// before the bounds existed (to compare the two, as [`Obstacles::with_broad_phase`]
+    /// does for the broad phase). The final check still skips the samples its propagated
+    /// bounds prove free, but takes no sphere-cover bound.
+    pub fn exact_only(self) -> Self {
+        ValidityChecker {
+            sphere_bound: None,
+            step_bounds: false,
+            ..self
         }
     }
 
@@ -257,32 +305,69 @@ impl ValidityChecker {
 
     /// Forward kinematics and clearance at `q`.
     pub fn check_state(&self, q: &JointVector) -> CheckedState {
-        self.state_with(q, |arm| {
-            let nearest = self_clearance_in(&arm.franka_frames(), SELF_COLLISION_MARGIN);
-            (nearest, SelfBounds::nearest_only(&nearest))
-        })
+        let arm = forward_kinematics(q);
+        let nearest = self_clearance_in(&arm.franka_frames(), SELF_COLLISION_MARGIN);
+        self.state_at(q, arm, (nearest, SelfBounds::nearest_only(&nearest)))
     }
 
-    /// The state at `q` with its box and floor clearances measured and its self-clearance
-    /// and per-pair bounds from `self_clearance`.
-    fn state_with(
+    /// The state at `q` with arm `arm`, its box and floor clearances measured and its
+    /// self-clearance and per-pair bounds as given.
+    fn state_at(
         &self,
         q: &JointVector,
-        self_clearance: impl FnOnce(&ArmState) -> (SelfClearance, SelfBounds),
+        arm: ArmState,
+        (self_clearance, self_bounds): (SelfClearance, SelfBounds),
     ) -> CheckedState {
-        let arm = forward_kinematics(q);
-        let clearance = arm_clearance(&arm, &self.obstacles, self.model);
-        let (self_clearance, self_bounds) = self_clearance(&arm);
         CheckedState {
             q: *q,
+            clearance: arm_clearance(&arm, &self.obstacles, self.model),
             self_clearance,
             self_bounds,
-            floor: self
-                .floor
-                .map(|floor| floor_clearance(&arm, self.model, floor)),
+            floor: self.floor_clearance(&arm),
             arm,
-            clearance,
         }
+    }
+
+    /// The floor clearance at `arm`, infinite without a floor.
+    pub fn floor_at(&self, arm: &ArmState) -> f64 {
+        self.floor_clearance(arm)
+            .map_or(f64::INFINITY, |c| c.distance)
+    }
+
+    /// The nearest checked pair of self-collision capsules at `arm`, measured.
+    pub fn self_clearance_at(&self, arm: &ArmState) -> SelfClearance {
+        self_clearance_in(&arm.franka_frames(), SELF_COLLISION_MARGIN)
+    }
+
+    /// The lowest link above the floor at `arm`; `None` without a floor.
+    pub fn floor_clearance(&self, arm: &ArmState) -> Option<FloorClearance> {
+        self.floor
+            .map(|floor| floor_clearance(arm, self.model, floor))
+    }
+
+    /// A lower bound above zero on the box clearance at `arm` from the sphere cover
+    /// ([`crate::collision::spheres_obstacles`]), infinite without boxes; `None` when the
+    /// bound proves nothing or the model or scene has no cover.
+    pub fn box_bound(&self, arm: &ArmState) -> Option<f64> {
+        let (cover, lanes) = self.sphere_bound.as_ref()?;
+        let bound = lanes.lower_bound(cover.place(arm));
+        (bound > 0.0).then_some(bound)
+    }
+
+    /// A lower bound above zero on the box clearance at `arm`, for a motion step whose last
+    /// bound was `last`: the sphere cover's when at least [`CHEAP_STEP_MIN`] (tried only when
+    /// `last` was, since near obstacles it rarely is), else the closed forms' when above zero.
+    fn step_bound(&self, arm: &ArmState, last: f64) -> Option<f64> {
+        if !self.step_bounds {
+            return None;
+        }
+        let cover = (last >= CHEAP_STEP_MIN)
+            .then(|| self.box_bound(arm))
+            .flatten()
+            .filter(|&bound| bound >= CHEAP_STEP_MIN);
+        cover.or_else(|| {
+            arm_clearance_lower_bound(arm, &self.obstacles, self.model).filter(|&b| b > 0.0)
+        })
     }
 
     /// Checks the straight joint-space motion from the (free) state `from` to `to`.
@@ -297,28 +382,50 @@ impl ValidityChecker {
         let delta = to - from.q;
         let sweep = self.sweep(&delta);
         let mut pairs = PairBounds::starting_at(from, self.pair_sweeps(&delta));
-        let mut state = *from;
+        // A lower bound on the box and floor clearance where the check stands.
+        let mut distance = from.box_or_floor_distance();
         let mut t = 0.0;
-        while t < 1.0 {
-            let safe_advance = (state.box_or_floor_distance().max(MOTION_RESOLUTION) / sweep)
-                .min(pairs.safe_advance(t));
+        loop {
+            let safe_advance = (distance.max(MOTION_RESOLUTION) / sweep).min(pairs.safe_advance(t));
             t = if safe_advance.is_finite() {
                 (t + safe_advance).min(1.0)
             } else {
                 1.0
             };
             let q = if t < 1.0 { from.q + delta * t } else { *to };
+            let arm = forward_kinematics(&q);
             let bound = pairs.nearest_at(t);
-            state = if pairs.stands_in(&bound) {
-                self.state_with(&q, |_| (bound, pairs.bounds_at(t)))
+            let self_clearance = if pairs.stands_in(&bound) {
+                (bound, pairs.bounds_at(t))
             } else {
-                self.state_with(&q, |arm| pairs.measure(arm, t))
+                pairs.measure(&arm, t)
             };
+            // On the way, a lower bound stands in for the exact box clearance: the sphere
+            // cover's where it allows a step nearly as long, else the closed forms' (no GJK)
+            // where it is above zero; the end state is always measured.
+            let cheap = (t < 1.0).then(|| self.step_bound(&arm, distance)).flatten();
+            if let Some(boxes) = cheap {
+                let floor = self.floor_clearance(&arm);
+                let contact = if self_clearance.0.distance <= 0.0 {
+                    Some(Hazard::SelfCollision(self_clearance.0))
+                } else {
+                    floor.filter(|c| c.distance <= 0.0).map(Hazard::Floor)
+                };
+                if let Some(contact) = contact {
+                    return Err(Blocked { q, contact });
+                }
+                distance = boxes.min(floor.map_or(f64::INFINITY, |c| c.distance));
+                continue;
+            }
+            let state = self.state_at(&q, arm, self_clearance);
             if let Some(contact) = state.contact() {
                 return Err(Blocked { q, contact });
             }
+            if t >= 1.0 {
+                return Ok(state);
+            }
+            distance = state.box_or_floor_distance();
         }
-        Ok(state)
     }
 
     /// How far each checked pair's links can close in over the motion `delta`.
@@ -326,6 +433,14 @@ impl ValidityChecker {
     /// bound conservative advancement divides a clearance by.
     pub fn sweep(&self, delta: &JointVector) -> f64 {
         (0..DOF).map(|j| delta[j].abs() * self.sweep_radii[j]).sum()
+    }
+
+    /// How far (metres) any checked pair's links can close in on each other over the
+    /// joint-space motion `delta`: the bound a self-clearance shrinks by at most.
+    pub fn self_sweep(&self, delta: &JointVector) -> f64 {
+        (0..DOF)
+            .map(|j| delta[j].abs() * self.self_sweep_radii[j])
+            .sum()
     }
 
     fn pair_sweeps(&self, delta: &JointVector) -> [f64; PAIRS] {
