@@ -15,21 +15,37 @@
 //! and between the self-collision capsules over every sample, so it runs to the end even
 //! after a failure: the closest pairs it reports are those of the whole trajectory.
 //!
+//! Every sample is checked, but not every sample needs a query. A clearance measured at one
+//! sample, less how far any arm point can have moved since ([`ValidityChecker::sweep`],
+//! [`ValidityChecker::self_sweep`]), bounds it at every later sample; the box, floor and
+//! self-clearances are measured again only where their bound falls to half its last value
+//! or to zero, the boxes through the sphere cover's SIMD bound
+//! ([`ValidityChecker::box_bound`]). A sample whose bounds stay above zero is free; every
+//! other sample is measured exactly ([`ValidityChecker::check_state`]), so each sample in
+//! contact is found and reported as an exhaustive check would. The closest pairs are exact
+//! too: each sample whose bound does not exceed the least value found so far gets a fresh
+//! bound and, where that does not prove it larger, the exact query; no sample passed over can
+//! hold the least. A test compares the whole answer with measuring every sample, bit for bit.
+//!
 //! The planner's checks and the time law make a failure impossible by construction (the arm
 //! moves only on motion-checked segments, under limits with Franka's margins below the
 //! robot's); this check is there so that a broken assumption is never returned as success.
 //!
 //! # Cost
-//! One state check (forward kinematics, box clearance, self-clearance, floor) and a few
-//! vector differences per millisecond of motion.
+//! A few vector differences per millisecond of motion, a forward kinematics and a bound
+//! wherever a bound has run down (every few samples far from obstacles, every sample in
+//! contact), and an exact state check where the bounds prove nothing; the closest pairs
+//! add a handful of exact queries near each closest approach.
 
 use super::CONTROL_PERIOD;
 pub use super::command_stream::Quantity;
 use super::command_stream::{CommandStream, HOLD_CYCLES, LimitBreach};
 use super::timing::Trajectory;
+use crate::collision::arm_clearance;
 use crate::collision::{Clearance, FloorClearance, Obstacles, SelfClearance};
 use crate::planner::{Hazard, ValidityChecker};
-use crate::robot::JointLimits;
+use crate::robot::{ArmState, JointLimits, JointVector, forward_kinematics};
+use std::collections::BTreeMap;
 
 /// A clearance and the sample where it was smallest.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -177,21 +193,6 @@ impl FinalCheck {
     }
 }
 
-fn keep_smaller<T: Copy>(
-    best: &mut Option<AtSample<T>>,
-    candidate: Option<T>,
-    sample: usize,
-    distance: impl Fn(&T) -> f64,
-) {
-    if let Some(value) = candidate
-        && best
-            .as_ref()
-            .is_none_or(|b| distance(&value) < distance(&b.value))
-    {
-        *best = Some(AtSample { value, sample });
-    }
-}
-
 /// Checks every 1 ms sample of `trajectory` ([`Trajectory::samples`] at the control period,
 /// the command stream the robot client streams) with `checker` and against `limits`. The
 /// caller bounds the count ([`Trajectory::commands`]).
@@ -200,53 +201,425 @@ pub fn final_check(
     checker: &ValidityChecker,
     limits: &JointLimits,
 ) -> FinalCheck {
-    let commands = trajectory.samples(CONTROL_PERIOD);
-    let samples = commands.len();
-    let mut check = FinalCheck {
-        samples,
-        min_clearance: None,
-        min_self_clearance: None,
-        min_floor_clearance: None,
-        failure: None,
+    let positions: Vec<JointVector> = trajectory
+        .samples(CONTROL_PERIOD)
+        .map(|command| command.position)
+        .collect();
+    let bounds = SampleBounds::measure(&positions, checker);
+    let collision = bounds.first_contact();
+    let limit = first_limit_breach(&positions, trajectory.start(), limits);
+    let failure = match (collision, limit) {
+        (Some(c), Some(l)) => Some(if c.sample <= l.sample { c } else { l }),
+        (c, l) => c.or(l),
     };
-    // Before the motion the robot holds the start, at rest.
-    let mut stream = CommandStream::at_rest(trajectory.start());
-    for (sample, command) in commands.enumerate() {
-        let q = command.position;
-        let state = checker.check_state(&q);
-        keep_smaller(&mut check.min_clearance, state.clearance, sample, |c| {
-            c.distance
-        });
-        keep_smaller(
-            &mut check.min_self_clearance,
-            Some(state.self_clearance),
-            sample,
+    FinalCheck {
+        samples: positions.len(),
+        min_clearance: bounds.least(
+            ClearanceKind::Boxes,
+            |e| e.clearance,
+            |checker, arm| arm_clearance(arm, checker.obstacles(), checker.link_model()),
             |c| c.distance,
-        );
-        keep_smaller(&mut check.min_floor_clearance, state.floor, sample, |c| {
-            c.distance
-        });
-        if let Some(contact) = state.contact() {
-            check.failure.get_or_insert(Failure {
-                sample,
-                violation: Violation::Collision(contact),
-            });
-        }
+        ),
+        min_self_clearance: bounds.least(
+            ClearanceKind::SelfCollision,
+            |e| Some(e.self_clearance),
+            |checker, arm| Some(checker.self_clearance_at(arm)),
+            |c| c.distance,
+        ),
+        min_floor_clearance: bounds.least(
+            ClearanceKind::Floor,
+            |e| e.floor,
+            ValidityChecker::floor_clearance,
+            |c| c.distance,
+        ),
+        failure,
+    }
+}
+
+/// The first sample whose command the robot would refuse: out of range, or moving faster,
+/// accelerating or jerking more than the limits by its own 1 ms differences, with the robot at
+/// rest at the start before the motion and holding the last command after it.
+fn first_limit_breach(
+    positions: &[JointVector],
+    start: JointVector,
+    limits: &JointLimits,
+) -> Option<Failure> {
+    let mut stream = CommandStream::at_rest(start);
+    let motion = positions.iter().copied().enumerate();
+    for (sample, q) in motion {
         if let Err(breach) = stream.command(&q, limits) {
-            check.failure.get_or_insert(Failure {
+            return Some(Failure {
                 sample,
                 violation: breach.into(),
             });
         }
     }
-    // After it the robot holds the last command.
-    for sample in samples..samples + HOLD_CYCLES {
-        if let Err(breach) = stream.command(&stream.last(), limits) {
-            check.failure.get_or_insert(Failure {
+    (positions.len()..positions.len() + HOLD_CYCLES).find_map(|sample| {
+        stream
+            .command(&stream.last(), limits)
+            .err()
+            .map(|breach| Failure {
                 sample,
                 violation: breach.into(),
-            });
-        }
+            })
+    })
+}
+
+/// The three clearances the check keeps the least of.
+#[derive(Debug, Clone, Copy)]
+enum ClearanceKind {
+    Boxes,
+    Floor,
+    SelfCollision,
+}
+
+/// A sample's exact clearances, as [`ValidityChecker::check_state`] measures them.
+#[derive(Debug, Clone, Copy)]
+struct Exact {
+    clearance: Option<Clearance>,
+    self_clearance: SelfClearance,
+    floor: Option<FloorClearance>,
+    contact: Option<Hazard>,
+}
+
+impl Exact {
+    /// The clearances as bounds: box, floor, self (infinite where the scene has no boxes or
+    /// no floor).
+    fn bounds(&self) -> [f64; 3] {
+        [
+            self.clearance.map_or(f64::INFINITY, |c| c.distance),
+            self.floor.map_or(f64::INFINITY, |c| c.distance),
+            self.self_clearance.distance,
+        ]
     }
-    check
+}
+
+/// Where a lower bound was last taken, and its values there.
+#[derive(Debug, Clone, Copy)]
+struct Anchor {
+    q: JointVector,
+    /// Lower bounds at `q`: boxes and floor, or the self-clearance alone.
+    values: [f64; 2],
+}
+
+impl Anchor {
+    fn least(&self) -> f64 {
+        self.values[0].min(self.values[1])
+    }
+}
+
+/// Lower bounds on every sample's clearances, and the exact clearances of the samples that
+/// were measured.
+struct SampleBounds<'a> {
+    positions: &'a [JointVector],
+    checker: &'a ValidityChecker,
+    /// Per sample: lower bounds on the box, floor and self-clearance.
+    lower: Vec<[f64; 3]>,
+    exact: BTreeMap<usize, Exact>,
+}
+
+impl<'a> SampleBounds<'a> {
+    /// One pass over the samples. A sample's bounds are those of the last sample where they
+    /// were taken (its anchor) less how far the arm can have moved since ([`ValidityChecker::sweep`],
+    /// [`ValidityChecker::self_sweep`]); they are taken again where that falls to half the
+    /// anchor's value or to zero: the box bound from the sphere cover, the floor and the
+    /// self-clearance exactly, and every clearance exactly where the cover proves nothing.
+    fn measure(positions: &'a [JointVector], checker: &'a ValidityChecker) -> Self {
+        let mut bounds = SampleBounds {
+            positions,
+            checker,
+            lower: Vec::with_capacity(positions.len()),
+            exact: BTreeMap::new(),
+        };
+        let mut environment: Option<Anchor> = None;
+        let mut itself: Option<Anchor> = None;
+        let runs_down = |anchor: &Option<Anchor>, lower: &[f64]| {
+            anchor.is_none_or(|a| lower.iter().any(|&l| l <= 0.0 || l < 0.5 * a.least()))
+        };
+        for (sample, q) in positions.iter().enumerate() {
+            let moved = |anchor: &Option<Anchor>,
+                         sweep: fn(&ValidityChecker, &JointVector) -> f64| {
+                anchor.map_or([f64::NEG_INFINITY; 2], |a| {
+                    let d = sweep(checker, &(q - a.q));
+                    [a.values[0] - d, a.values[1] - d]
+                })
+            };
+            let [boxes, floor] = moved(&environment, ValidityChecker::sweep);
+            let [self_clearance, _] = moved(&itself, ValidityChecker::self_sweep);
+            let remeasure_environment = runs_down(&environment, &[boxes, floor]);
+            let remeasure_self = runs_down(&itself, &[self_clearance]);
+            if !(remeasure_environment || remeasure_self) {
+                bounds.lower.push([boxes, floor, self_clearance]);
+                continue;
+            }
+            let arm = forward_kinematics(q);
+            let cheap = if remeasure_environment {
+                checker.box_bound(&arm).map(|b| (b, checker.floor_at(&arm)))
+            } else {
+                Some((boxes, floor))
+            };
+            let measured_self = if remeasure_self {
+                checker.self_clearance_at(&arm).distance
+            } else {
+                self_clearance
+            };
+            let lower = match cheap {
+                Some((boxes, floor)) if floor > 0.0 && measured_self > 0.0 => {
+                    [boxes, floor, measured_self]
+                }
+                _ => bounds.exact_at(sample).bounds(),
+            };
+            if remeasure_environment || cheap.is_none() {
+                environment = Some(Anchor {
+                    q: *q,
+                    values: [lower[0], lower[1]],
+                });
+            }
+            if remeasure_self || cheap.is_none() {
+                itself = Some(Anchor {
+                    q: *q,
+                    values: [lower[2], f64::INFINITY],
+                });
+            }
+            bounds.lower.push(lower);
+        }
+        bounds
+    }
+
+    /// Measures sample `sample` exactly and keeps it.
+    fn exact_at(&mut self, sample: usize) -> Exact {
+        let state = self.checker.check_state(&self.positions[sample]);
+        let exact = Exact {
+            clearance: state.clearance,
+            self_clearance: state.self_clearance,
+            floor: state.floor,
+            contact: state.contact(),
+        };
+        self.exact.insert(sample, exact);
+        exact
+    }
+
+    /// The first sample in contact. Every sample whose bounds did not prove it free was
+    /// measured exactly, so this is the first contact of all the samples.
+    fn first_contact(&self) -> Option<Failure> {
+        self.exact.iter().find_map(|(&sample, exact)| {
+            exact.contact.map(|hazard| Failure {
+                sample,
+                violation: Violation::Collision(hazard),
+            })
+        })
+    }
+
+    /// The least exact value of one clearance over every sample, at the first sample that
+    /// has it. The samples are visited in order with the least found so far: a sample whose
+    /// lower bound (its own, or the last fresh one less how far the arm has moved since)
+    /// exceeds it cannot hold the least and is passed over; any other gets a fresh bound (the
+    /// sphere cover's for the boxes) and, where that does not exceed it either, that
+    /// clearance is measured exactly (`measure`, the query [`ValidityChecker::check_state`]
+    /// makes). The least found only falls, so no sample passed over can hold it; then the
+    /// least of the measured samples is taken, ties going to the first.
+    fn least<T: Copy>(
+        &self,
+        quantity: ClearanceKind,
+        of_exact: impl Fn(&Exact) -> Option<T>,
+        measure: impl Fn(&ValidityChecker, &ArmState) -> Option<T>,
+        distance: impl Fn(&T) -> f64,
+    ) -> Option<AtSample<T>> {
+        let column = quantity as usize;
+        let lowest_bound = (0..self.lower.len())
+            .min_by(|&a, &b| self.lower[a][column].total_cmp(&self.lower[b][column]))?;
+        if self.lower[lowest_bound][column].is_infinite() {
+            // Nothing of the kind in the scene (no boxes, or no floor).
+            return None;
+        }
+        let sweep = match quantity {
+            ClearanceKind::SelfCollision => ValidityChecker::self_sweep,
+            ClearanceKind::Boxes | ClearanceKind::Floor => ValidityChecker::sweep,
+        };
+        let mut measured: BTreeMap<usize, T> = self
+            .exact
+            .iter()
+            .filter_map(|(&sample, e)| of_exact(e).map(|v| (sample, v)))
+            .collect();
+        let measure_at =
+            |sample: usize| measure(self.checker, &forward_kinematics(&self.positions[sample]));
+        if !measured.contains_key(&lowest_bound) {
+            measured.extend(measure_at(lowest_bound).map(|v| (lowest_bound, v)));
+        }
+        let mut least = measured
+            .values()
+            .map(&distance)
+            .fold(f64::INFINITY, f64::min);
+        let mut fresh: Option<(JointVector, f64)> = None;
+        for (sample, q) in self.positions.iter().enumerate() {
+            let carried = fresh.map_or(f64::NEG_INFINITY, |(at, bound)| {
+                bound - sweep(self.checker, &(q - at))
+            });
+            if self.lower[sample][column].max(carried) > least {
+                continue;
+            }
+            if let Some(value) = measured.get(&sample) {
+                fresh = Some((*q, distance(value)));
+                continue;
+            }
+            let arm = forward_kinematics(q);
+            let cheap = matches!(quantity, ClearanceKind::Boxes)
+                .then(|| self.checker.box_bound(&arm))
+                .flatten()
+                .filter(|&bound| bound > least);
+            let bound = match cheap {
+                Some(bound) => bound,
+                None => {
+                    let Some(value) = measure(self.checker, &arm) else {
+                        continue;
+                    };
+                    measured.insert(sample, value);
+                    least = least.min(distance(&value));
+                    distance(&value)
+                }
+            };
+            fresh = Some((*q, bound));
+        }
+        measured
+            .into_iter()
+            .min_by(|a, b| {
+                distance(&a.1)
+                    .total_cmp(&distance(&b.1))
+                    .then(a.0.cmp(&b.0))
+            })
+            .map(|(sample, value)| AtSample { value, sample })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::{LinkModel, LinkShape};
+    use crate::robot::RobotProfile;
+    use crate::scene::{BoxObstacle, Cylinder, Floor, Obstacle, Scene, Sphere};
+    use crate::trajectory::MotionLimits;
+    use nalgebra::{Isometry3, Vector3};
+    use rand::{RngExt, SeedableRng};
+
+    /// What the check did before it took bounds: every sample measured exactly.
+    fn every_sample_measured(
+        trajectory: &Trajectory,
+        checker: &ValidityChecker,
+        limits: &JointLimits,
+    ) -> FinalCheck {
+        let positions: Vec<JointVector> = trajectory
+            .samples(CONTROL_PERIOD)
+            .map(|c| c.position)
+            .collect();
+        let mut check = FinalCheck {
+            samples: positions.len(),
+            min_clearance: None,
+            min_self_clearance: None,
+            min_floor_clearance: None,
+            failure: None,
+        };
+        fn keep<T: Copy>(
+            best: &mut Option<AtSample<T>>,
+            value: Option<T>,
+            sample: usize,
+            d: fn(&T) -> f64,
+        ) {
+            if let Some(value) = value
+                && best.as_ref().is_none_or(|b| d(&value) < d(&b.value))
+            {
+                *best = Some(AtSample { value, sample });
+            }
+        }
+        for (sample, q) in positions.iter().enumerate() {
+            let state = checker.check_state(q);
+            keep(&mut check.min_clearance, state.clearance, sample, |c| {
+                c.distance
+            });
+            keep(
+                &mut check.min_self_clearance,
+                Some(state.self_clearance),
+                sample,
+                |c| c.distance,
+            );
+            keep(&mut check.min_floor_clearance, state.floor, sample, |c| {
+                c.distance
+            });
+            if let Some(contact) = state.contact() {
+                check.failure.get_or_insert(Failure {
+                    sample,
+                    violation: Violation::Collision(contact),
+                });
+            }
+        }
+        if let Some(breach) = first_limit_breach(&positions, trajectory.start(), limits)
+            && check.failure.is_none_or(|f| breach.sample < f.sample)
+        {
+            check.failure = Some(breach);
+        }
+        check
+    }
+
+    /// Boxes, oriented boxes, cylinders and spheres around the arm, and sometimes a floor.
+    fn cluttered(rng: &mut impl rand::Rng) -> Scene {
+        let mut at = || {
+            let (radius, angle) = (rng.random_range(0.3..0.75), rng.random_range(-3.1..3.1));
+            let z = rng.random_range(0.0..0.9);
+            [radius * f64::cos(angle), radius * f64::sin(angle), z]
+        };
+        let (a, b, c, d) = (at(), at(), at(), at());
+        let turned = |p: [f64; 3]| Isometry3::new(Vector3::from(p), Vector3::new(0.4, 0.7, -0.2));
+        let mut scene = Scene::new(vec![
+            BoxObstacle::from_bounds([a[0], a[1], a[2], a[0] + 0.08, a[1] + 0.1, a[2] + 0.06])
+                .unwrap(),
+        ]);
+        scene.obstacles.extend([
+            Obstacle::posed_box([0.1, 0.05, 0.2], turned(b)).unwrap(),
+            Obstacle::Cylinder(Cylinder::new(0.2, 0.04, turned(c)).unwrap()),
+            Obstacle::Sphere(Sphere::new(0.05, d).unwrap()),
+        ]);
+        let floor = rng.random_bool(0.5).then(|| Floor::new(0.1).unwrap());
+        scene.with_floor(floor)
+    }
+
+    /// Taking bounds changes nothing the check answers: over trajectories that pass and that
+    /// fail (through obstacles, the floor, the arm itself, and limits made tighter than the
+    /// timing's), the answer is the same as measuring every sample, to the last bit.
+    #[test]
+    fn the_bounds_answer_exactly_what_measuring_every_sample_answers() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let profile = RobotProfile::panda();
+        let motion = MotionLimits::streaming(&profile.limits);
+        let ready = JointVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+        let padded = LinkModel::new(LinkShape::Capsules, 0.03).unwrap();
+        let (mut failed, mut passed) = (0, 0);
+        for round in 0..60 {
+            let scene = cluttered(&mut rng);
+            let model = [LinkModel::CAPSULES, LinkModel::SEGMENTS, padded][round % 3];
+            let checker = ValidityChecker::new(&scene, model);
+            let waypoints: Vec<JointVector> = (0..3)
+                .map(|_| {
+                    let mut q = ready + JointVector::from_fn(|_, _| rng.random_range(-0.8..=0.8));
+                    profile.limits.clamp(&mut q);
+                    q
+                })
+                .collect();
+            let trajectory = Trajectory::new(&waypoints, &motion);
+            let mut limits = profile.limits.clone();
+            if round % 4 == 0 {
+                limits.velocity = limits.velocity.map(|v| v * 0.5);
+            }
+            let fast = final_check(&trajectory, &checker, &limits);
+            let reference = every_sample_measured(&trajectory, &checker, &limits);
+            assert_eq!(fast, reference, "round {round}");
+            if fast.passed() {
+                passed += 1;
+            } else {
+                failed += 1;
+            }
+        }
+        assert!(
+            passed >= 10 && failed >= 10,
+            "{passed} passed, {failed} failed"
+        );
+    }
 }
