@@ -23,7 +23,7 @@
 //! accepts every pick pose; skipped like the lab rows without the meshes.
 //!
 //! `PLANNERS_QUICK=1` runs a tenth of the problems. Arguments after `--` pick sections by
-//! key (`course`, `generated`, `pipeline`, `lab`, `meshes`, `query`): `cargo bench --bench planners -- lab`. Run without `--bench` (as
+//! key (`course`, `generated`, `pipeline`, `checks`, `lab`, `meshes`, `query`): `cargo bench --bench planners -- lab`. Run without `--bench` (as
 //! `cargo test --all-targets` does), it only smoke-tests itself on a handful of problems.
 
 #[path = "common/seeded_problems.rs"]
@@ -34,7 +34,9 @@ use panda_planner::core::collision::arm_boxes::{
     arm_clearance_broad_phase, arm_clearance_exhaustive,
 };
 use panda_planner::core::collision::arm_meshes::{ArmMeshes, LoadedMeshes};
+use panda_planner::core::collision::arm_spheres::SphereCover;
 use panda_planner::core::collision::segment_obstacle::segment_distance;
+use panda_planner::core::collision::spheres_obstacles::ObstacleLanes;
 use panda_planner::core::collision::{Clearance, LinkModel, Obstacles};
 use panda_planner::core::lab::{PickPoses, SceneKind};
 use panda_planner::core::pipeline::{self, PlanJob};
@@ -46,7 +48,7 @@ use panda_planner::core::planner::{
 };
 use panda_planner::core::robot::{JointVector, LINKS, RobotProfile, forward_kinematics};
 use panda_planner::core::scene::{BUILTIN_MAPS, COURSE_PAIRS, Cylinder, Obstacle, Pose, Scene};
-use panda_planner::core::trajectory::TrajectoryOptions;
+use panda_planner::core::trajectory::{CONTROL_PERIOD, TrajectoryOptions};
 use panda_planner::robot_meshes::installed_arm_meshes;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -253,6 +255,80 @@ fn pipeline_stages(problems: usize) {
     );
 }
 
+/// The whole pipeline with the checks' lower bounds against the same pipeline with every
+/// motion step measured exactly ([`PlanningProblem::with_exact_checks`]), side by side on the
+/// generated 5-box problems (auto, capsules), and the final check against measuring every
+/// 1 ms sample of the same trajectory. The bounds change no decision (the tests prove it), so
+/// both pipelines plan the same paths; only the time differs.
+fn checks_with_and_without_bounds(problems: usize) {
+    let set = generated_problems(5, problems, LinkModel::CAPSULES, 5);
+    // planning, final check, whole: bounded then exact; then every sample measured.
+    let mut ms: [Vec<f64>; 7] = Default::default();
+    let mut same_paths = 0;
+    for (seed, problem) in set.into_iter().enumerate() {
+        let job = |problem: PlanningProblem| PlanJob {
+            problem,
+            planner: Planner::new(
+                PlannerChoice::Auto,
+                ApfParams::default(),
+                RrtParams::default(),
+            )
+            .unwrap(),
+            seed: seed as u64,
+            timeout: DEADLINE,
+            trajectory: TrajectoryOptions::default(),
+        };
+        let (bounded, exact) = (job(problem.clone()), job(problem.with_exact_checks()));
+        let mut run = |job: &PlanJob, column: usize| {
+            let started = Instant::now();
+            let result = pipeline::run(job, &Termination::with_timeout(DEADLINE), 100);
+            let whole = started.elapsed().as_secs_f64() * 1e3;
+            for (offset, value) in [
+                result.times.planning.as_secs_f64() * 1e3
+                    + result.times.shortcut.as_secs_f64() * 1e3,
+                result.times.final_check.as_secs_f64() * 1e3,
+                whole,
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                ms[column + 2 * offset].push(value);
+            }
+            result.trajectory.ok().map(|timed| timed.trajectory)
+        };
+        let (Some(trajectory), Some(exact_trajectory)) = (run(&bounded, 0), run(&exact, 1)) else {
+            continue;
+        };
+        same_paths += usize::from(trajectory.waypoints() == exact_trajectory.waypoints());
+        let checker = bounded.problem.checker();
+        let started = Instant::now();
+        let free: usize = trajectory
+            .samples(CONTROL_PERIOD)
+            .map(|c| usize::from(checker.check_state(&c.position).is_free()))
+            .sum();
+        black_box(free);
+        ms[6].push(started.elapsed().as_secs_f64() * 1e3);
+    }
+    println!(
+        "| problems | same path both ways | planning ms, bounds / exact | final check ms, bounds / exact / every sample measured | whole ms, bounds / exact | whole, exact ÷ bounds |"
+    );
+    println!("|---|---|---|---|---|---|");
+    let median = |v: &mut Vec<f64>| median_or_dash(v, 3);
+    let [pb, pe, cb, ce, wb, we, every] = &mut ms;
+    let ratio = quantile(we, 0.5) / quantile(wb, 0.5);
+    println!(
+        "| 5 boxes: {problems} problems | {same_paths}/{} | {} / {} | {} / {} / {} | {} / {} | {ratio:.2} |",
+        every.len(),
+        median(pb),
+        median(pe),
+        median(cb),
+        median(ce),
+        median(every),
+        median(wb),
+        median(we),
+    );
+}
+
 /// The planners that the lab rows compare: the field alone rarely gets out of a shelf, but
 /// its row shows how rarely.
 const LAB_CHOICES: [PlannerChoice; 3] = [
@@ -454,6 +530,31 @@ fn check_cost(count: usize, queries: usize) -> CheckCost {
     }
 }
 
+/// Forward kinematics alone, then with the exact capsule clearance (exhaustive) and with the
+/// sphere cover's SIMD bound, ns per query at random configurations among `count` boxes.
+fn cover_cost(count: usize, queries: usize) -> [f64; 3] {
+    let mut rng = ChaCha8Rng::seed_from_u64(2000 + count as u64);
+    let scene = generated_scene(&mut rng, count);
+    let obstacles = Obstacles::with_broad_phase(&scene, false);
+    let limits = RobotProfile::panda().limits;
+    let configurations: Vec<JointVector> = (0..queries)
+        .map(|_| JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j])))
+        .collect();
+    let model = LinkModel::CAPSULES;
+    let cover = SphereCover::new(model).unwrap();
+    let lanes = ObstacleLanes::new(&obstacles).unwrap();
+    [
+        time_per_query(&configurations, 10, &|q| forward_kinematics(q).points[9].x),
+        time_per_query(&configurations, 10, &|q| {
+            arm_clearance_exhaustive(&forward_kinematics(q), &obstacles, model)
+                .map_or(0.0, |c| c.distance)
+        }),
+        time_per_query(&configurations, 10, &|q| {
+            lanes.lower_bound(cover.place(&forward_kinematics(q)))
+        }),
+    ]
+}
+
 fn main() {
     let smoke = !std::env::args().any(|arg| arg == "--bench");
     let quick = std::env::var_os("PLANNERS_QUICK").is_some();
@@ -512,6 +613,13 @@ fn main() {
         pipeline_stages(scale(300));
     }
 
+    if wanted("checks") {
+        println!(
+            "\n## The pipeline with the checks' lower bounds and measured exactly, auto, capsule model, medians per plan\n"
+        );
+        checks_with_and_without_bounds(scale(300));
+    }
+
     if wanted("lab") {
         println!(
             "\n## Lab scenes, capsule model: posed primitives, and table / shelf / cage with pick poses free for the meshes\n"
@@ -553,6 +661,20 @@ fn main() {
             cost.exhaustive,
             cost.broad_phase,
             cost.exhaustive / cost.broad_phase
+        );
+    }
+    println!(
+        "\n## One clearance query, capsule model: the exact clearance against the sphere cover's SIMD bound\n"
+    );
+    println!(
+        "| boxes | forward kinematics alone ns | with the exact clearance ns | with the cover's bound ns | exact / bound |"
+    );
+    println!("|---|---|---|---|---|");
+    for count in [5, 10, 30, 100] {
+        let [fk, exact, bound] = cover_cost(count, scale(20_000));
+        println!(
+            "| {count} | {fk:.0} | {exact:.0} | {bound:.0} | {:.2} |",
+            exact / bound
         );
     }
     let (first, last) = (&costs[0].1, &costs[costs.len() - 1].1);
