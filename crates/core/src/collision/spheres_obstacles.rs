@@ -222,31 +222,9 @@ mod tests {
     use crate::collision::arm_spheres::SphereCover;
     use crate::collision::{LinkModel, LinkShape, arm_clearance};
     use crate::robot::{JointVector, forward_kinematics};
-    use crate::scene::{BoxObstacle, Cylinder, Obstacle, Scene, Sphere};
+    use crate::scene::cluttered::cluttered;
+    use crate::scene::{BoxObstacle, Obstacle, Scene};
     use rand::{RngExt, SeedableRng};
-
-    /// Every kind of obstacle, posed off the axes, near where the arm reaches.
-    fn mixed_scene(rng: &mut impl rand::Rng) -> Scene {
-        let mut centre = || {
-            [
-                rng.random_range(-0.7..=0.7),
-                rng.random_range(-0.7..=0.7),
-                rng.random_range(0.0..=1.0),
-            ]
-        };
-        let (a, b, c, d) = (centre(), centre(), centre(), centre());
-        let turned =
-            |at: [f64; 3], axis: [f64; 3]| Isometry3::new(Vector3::from(at), Vector3::from(axis));
-        let boxed =
-            BoxObstacle::from_bounds([a[0], a[1], a[2], a[0] + 0.1, a[1] + 0.2, a[2] + 0.05]);
-        let mut scene = Scene::new(vec![boxed.unwrap()]);
-        scene.obstacles.extend([
-            Obstacle::posed_box([0.16, 0.04, 0.3], turned(b, [0.3, -0.5, 0.9])).unwrap(),
-            Obstacle::Cylinder(Cylinder::new(0.24, 0.04, turned(c, [-0.7, 0.2, 0.4])).unwrap()),
-            Obstacle::Sphere(Sphere::new(0.06, d).unwrap()),
-        ]);
-        scene
-    }
 
     /// The bound never exceeds the exact clearance when it claims anything, and lies within
     /// the cover's slack and rounding of it far from contact.
@@ -258,7 +236,7 @@ mod tests {
         for model in [LinkModel::CAPSULES, LinkModel::SEGMENTS, padded] {
             let cover = SphereCover::new(model).unwrap();
             for _ in 0..40 {
-                let scene = mixed_scene(&mut rng);
+                let scene = cluttered(&mut rng);
                 let obstacles = Obstacles::new(&scene);
                 let lanes = ObstacleLanes::new(&obstacles).unwrap();
                 for _ in 0..50 {

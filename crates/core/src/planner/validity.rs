@@ -25,11 +25,14 @@
 //!
 //! Between a motion's ends the box clearance a step divides need not be exact, only a lower
 //! bound: where the sphere cover of the capsules ([`crate::collision::arm_spheres`]) is
-//! clear of every obstacle by [`CHEAP_STEP_MIN`] or more, that bound stands in for the exact
-//! query; nearer, and at the motion's end, the exact clearance is measured. Contact is only
-//! ever decided by an exact query, so a motion is refused exactly where it was before, and
-//! the state a check returns carries the exact clearances of its configuration. The meshes
-//! have no cover and are always measured exactly.
+//! clear of every obstacle by [`CHEAP_STEP_MIN`] or more, its SIMD bound stands in for the
+//! exact query; nearer, the closed forms' least clearance less GJK's tolerance
+//! ([`arm_clearance_lower_bound`]) does while above zero, without the GJK re-measure of the
+//! nearest pair. Only at or below zero, and at the motion's end, is the exact clearance
+//! measured. A bound never exceeds the exact clearance, so no step is longer than the exact
+//! one and the resolution guarantee holds; contact is only ever decided by the exact query,
+//! and the state a check returns carries the exact clearances of its configuration. The
+//! meshes have no cover and are always measured exactly.
 //!
 //! # Cost
 //! Far from obstacles a step costs one forward kinematics and the sphere cover's SIMD bound
@@ -555,6 +558,59 @@ mod tests {
     use crate::robot::RobotProfile;
     use crate::robot::link_frames::link_frames;
     use rand::{RngExt, SeedableRng};
+
+    /// Every motion the bounded check accepts is free at every configuration sampled at the
+    /// resolution, its end state is exactly the measured one, and it decides
+    /// as the exact-only check does on all but a few grazing motions.
+    #[test]
+    fn motions_checked_on_bounds_are_free_and_decided_as_the_exact_check_decides() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
+        let limits = RobotProfile::panda().limits;
+        let ready = JointVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+        let (mut motions, mut accepted, mut agreed) = (0, 0, 0);
+        for round in 0..24 {
+            let scene = crate::scene::cluttered::cluttered(&mut rng);
+            let model = [LinkModel::CAPSULES, LinkModel::SEGMENTS][round % 2];
+            let bounded = ValidityChecker::new(&scene, model);
+            let exact = bounded.clone().exact_only();
+            for _ in 0..10 {
+                let random = |rng: &mut rand_chacha::ChaCha8Rng| {
+                    let mut q = ready + JointVector::from_fn(|_, _| rng.random_range(-0.6..=0.6));
+                    limits.clamp(&mut q);
+                    q
+                };
+                let (from, to) = (random(&mut rng), random(&mut rng));
+                let start = bounded.check_state(&from);
+                if !start.is_free() {
+                    continue;
+                }
+                motions += 1;
+                let decided = bounded.check_motion(&start, &to);
+                agreed += usize::from(decided.is_ok() == exact.check_motion(&start, &to).is_ok());
+                let Ok(end) = decided else { continue };
+                accepted += 1;
+                let measured = bounded.check_state(&to);
+                assert_eq!(end.clearance, measured.clearance);
+                assert_eq!(end.floor, measured.floor);
+                let steps = (bounded.sweep(&(to - from)) / MOTION_RESOLUTION).ceil();
+                for k in 0..=steps as usize {
+                    let q = from + (to - from) * (k as f64 / steps);
+                    assert!(
+                        bounded.check_state(&q).is_free(),
+                        "{q:?} between {from:?} and {to:?}"
+                    );
+                }
+            }
+        }
+        assert!(
+            accepted >= 50 && accepted < motions,
+            "{accepted} of {motions} accepted"
+        );
+        assert!(
+            agreed * 100 >= motions * 98,
+            "{agreed} of {motions} decided alike"
+        );
+    }
 
     #[test]
     fn the_bounds_a_motion_check_carries_never_exceed_a_pairs_clearance() {

@@ -3,6 +3,8 @@
 //! the six built-in course maps, and the optional floor.
 
 pub mod builtin;
+#[cfg(test)]
+pub mod cluttered;
 pub mod course_pairs;
 pub mod floor;
 pub mod map_file;

@@ -496,9 +496,8 @@ mod tests {
     use super::*;
     use crate::collision::{LinkModel, LinkShape};
     use crate::robot::RobotProfile;
-    use crate::scene::{BoxObstacle, Cylinder, Floor, Obstacle, Scene, Sphere};
+    use crate::scene::cluttered::cluttered;
     use crate::trajectory::MotionLimits;
-    use nalgebra::{Isometry3, Vector3};
     use rand::{RngExt, SeedableRng};
 
     /// What the check did before it took bounds: every sample measured exactly.
@@ -557,28 +556,6 @@ mod tests {
             check.failure = Some(breach);
         }
         check
-    }
-
-    /// Boxes, oriented boxes, cylinders and spheres around the arm, and sometimes a floor.
-    fn cluttered(rng: &mut impl rand::Rng) -> Scene {
-        let mut at = || {
-            let (radius, angle) = (rng.random_range(0.3..0.75), rng.random_range(-3.1..3.1));
-            let z = rng.random_range(0.0..0.9);
-            [radius * f64::cos(angle), radius * f64::sin(angle), z]
-        };
-        let (a, b, c, d) = (at(), at(), at(), at());
-        let turned = |p: [f64; 3]| Isometry3::new(Vector3::from(p), Vector3::new(0.4, 0.7, -0.2));
-        let mut scene = Scene::new(vec![
-            BoxObstacle::from_bounds([a[0], a[1], a[2], a[0] + 0.08, a[1] + 0.1, a[2] + 0.06])
-                .unwrap(),
-        ]);
-        scene.obstacles.extend([
-            Obstacle::posed_box([0.1, 0.05, 0.2], turned(b)).unwrap(),
-            Obstacle::Cylinder(Cylinder::new(0.2, 0.04, turned(c)).unwrap()),
-            Obstacle::Sphere(Sphere::new(0.05, d).unwrap()),
-        ]);
-        let floor = rng.random_bool(0.5).then(|| Floor::new(0.1).unwrap());
-        scene.with_floor(floor)
     }
 
     /// Taking bounds changes nothing the check answers: over trajectories that pass and that
