@@ -19,10 +19,8 @@
 //! termination value stops the shortcuts early (the path is then as free, only longer).
 //!
 //! Why once: RRT-Connect used to run 10 random shortcuts on its raw branch and the pipeline
-//! then this whole pass with 100 more; on the 30 generated 5-box problems of
-//! `PLANNERS_QUICK=1 cargo bench --bench planners -- pipeline` (`auto`, capsules) that ended
-//! with a median path 0.8 % shorter than this pass alone on the raw branch (6.29 against
-//! 6.34 rad), for a second round of motion checks on every plan.
+//! then this whole pass with 100 more: a second round of motion checks on every plan. Now
+//! each path gets one pass, RRT-Connect's or, for the field's paths, the pipeline's.
 //!
 //! # Cost
 //! The greedy reduction's motion checks (logarithmic in the path's length per kept
