@@ -15,17 +15,15 @@
 //!
 //! # Cost
 //! The planner's, then for a path no planner shortened (the field's) the shortening (at most
-//! [`SHORTCUT_ATTEMPTS`] motion checks after the greedy reduction), timing, and one forward kinematics and clearance query per 1 ms sample
+//! [`SHORTCUT_ATTEMPTS`](crate::planner::simplify::SHORTCUT_ATTEMPTS) motion checks after the greedy reduction), timing, and one forward kinematics and clearance query per 1 ms sample
 //! of the final check, plus one per returned row.
 
 use crate::collision::arm_clearance;
-use crate::planner::simplify::{SHORTCUT_ATTEMPTS, simplify};
+use crate::planner::simplify::simplify_seeded;
 use crate::planner::{Outcome, Planner, PlanningProblem, Status, Termination};
 use crate::robot::{JointVector, forward_kinematics};
 use crate::trajectory::final_check::FinalCheck;
 use crate::trajectory::{TimedPath, TrajectoryError, TrajectoryOptions, final_check};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};
 
 /// A validated request: everything the pipeline needs.
@@ -73,8 +71,8 @@ pub struct CheckRun {
 pub struct StageTimes {
     /// The planner's whole run, its own shortcutting included.
     pub planning: Duration,
-    /// The trajectory stage's path shortening ([`simplify`]), zero for a path the planner
-    /// already shortened (its shortening is then part of `planning`).
+    /// The trajectory stage's path shortening ([`simplify_seeded`]), zero for a path the
+    /// planner already shortened (its shortening is then part of `planning`).
     pub shortcut: Duration,
     /// The time law, the 1 ms command count and the samples asked for.
     pub timing: Duration,
@@ -148,15 +146,12 @@ fn timed_and_checked(
             if outcome.is_shortened() {
                 return Ok(outcome.path.clone());
             }
-            let mut rng = ChaCha8Rng::seed_from_u64(job.seed);
-            Ok(simplify(
+            Ok(simplify_seeded(
                 &outcome.path,
                 problem.checker(),
-                &mut rng,
-                SHORTCUT_ATTEMPTS,
+                job.seed,
                 termination,
-            )?
-            .path)
+            )?)
         });
     times.shortcut = clock.elapsed();
     let clock = Instant::now();

@@ -31,6 +31,7 @@ use super::Termination;
 use super::shortcut::{ShortcutRun, shortcut};
 use super::validity::{CheckedState, ValidityChecker};
 use crate::robot::JointVector;
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use thiserror::Error;
 
@@ -86,6 +87,20 @@ pub fn simplify(
         path: merge_collinear(shortened, checker),
         shortcuts,
     })
+}
+
+/// Shortens a path no planner shortened: [`simplify`] with [`SHORTCUT_ATTEMPTS`] random
+/// shortcuts drawn from an RNG seeded with `seed`, the one shortening the trajectory stage
+/// gives such a path ([`TimedPath::new`](crate::trajectory::TimedPath::new) and the
+/// pipeline both run it).
+pub fn simplify_seeded(
+    path: &[JointVector],
+    checker: &ValidityChecker,
+    seed: u64,
+    termination: &Termination,
+) -> Result<Vec<JointVector>, PathError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    Ok(simplify(path, checker, &mut rng, SHORTCUT_ATTEMPTS, termination)?.path)
 }
 
 fn free_state(

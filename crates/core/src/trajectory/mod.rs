@@ -22,11 +22,9 @@ pub use limits::{CONTROL_PERIOD, MotionLimits, OptionError, Scaling, TrajectoryO
 pub use sample::{CommandCountError, MAX_SAMPLES, Sample, SampleError, SampledTrajectory};
 pub use timing::{JointMotion, Peaks, ProfileMismatch, Trajectory, limits_along};
 
-use crate::planner::simplify::{PathError, SHORTCUT_ATTEMPTS, simplify};
+use crate::planner::simplify::{PathError, simplify_seeded};
 use crate::planner::{Termination, ValidityChecker};
 use crate::robot::{JointLimits, JointVector};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use thiserror::Error;
 
 /// Why a path could not be turned into a trajectory.
@@ -64,8 +62,7 @@ impl TimedPath {
         termination: &Termination,
     ) -> Result<Self, TrajectoryError> {
         options.validate()?;
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let waypoints = simplify(path, checker, &mut rng, SHORTCUT_ATTEMPTS, termination)?.path;
+        let waypoints = simplify_seeded(path, checker, seed, termination)?;
         TimedPath::time(&waypoints, robot_limits, options)
     }
 
