@@ -19,18 +19,10 @@ SHARDS="${SHARDS:-3}"
 CONCURRENCY="${CONCURRENCY:-3}"
 STOP="${STOP:-1}"
 BASE_PORT="${BASE_PORT:-18200}"
-BIN="${PANDA_PLANNER_BIN:-target/release/panda-planner}"
-
-for tool in haproxy curl jq; do
-    command -v "$tool" >/dev/null || { echo "experiment-replicas-test: $tool is not installed" >&2; exit 2; }
-done
-[[ -n "${PANDA_PLANNER_BIN:-}" ]] || cargo build --release --quiet --bin panda-planner
-
-fail() { echo "experiment-replicas-test: FAIL: $*" >&2; exit 1; }
 
 # shellcheck source=deploy/replicas-lib.sh
 source deploy/replicas-lib.sh
-start_replicas || fail "the replicas did not all come up"
+prepare_replicas haproxy curl jq
 
 # Small, so that CI stays quick: 2 problems x 2 settings x 6 seeds = 24 cells. map2-demo's
 # cells run apf to its iteration cap (deterministic, unlike a deadline), long enough that a

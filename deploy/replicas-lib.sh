@@ -2,12 +2,19 @@
 # single-worker replicas of the service on loopback ports behind haproxy
 # (deploy/haproxy/haproxy.cfg), and haproxy's per-replica statistics.
 #
-# Needs BASE_PORT (the balancer; replicas on +1..+3, stats on +9) and BIN (the binary).
-# Sets LB_ADDR, STATS_ADDR, REPLICA1..3, work (a scratch directory, removed on exit),
-# pids (the processes stopped on exit) and replica_pid[replica1..3].
+# Needs BASE_PORT (the balancer; replicas on +1..+3, stats on +9). Sets BIN (the binary:
+# PANDA_PLANNER_BIN, or this checkout's release build), LB_ADDR, STATS_ADDR, REPLICA1..3,
+# work (a scratch directory, removed on exit), pids (the processes stopped on exit) and
+# replica_pid[replica1..3]. The caller's startup is prepare_replicas TOOL...; fail MESSAGE
+# ends the test, named after the calling script.
 # shellcheck shell=bash
 # The caller reads replica_pid:
 # shellcheck disable=SC2034
+
+BIN="${PANDA_PLANNER_BIN:-target/release/panda-planner}"
+test_name=$(basename "$0" .sh)
+
+fail() { echo "$test_name: FAIL: $*" >&2; exit 1; }
 
 export RETRY_ON="${RETRY_ON:-conn-failure empty-response response-timeout}"
 export LB_ADDR="127.0.0.1:$BASE_PORT" STATS_ADDR="127.0.0.1:$((BASE_PORT + 9))"
@@ -56,4 +63,16 @@ start_replicas() {
     done
     echo "the replicas did not all come up: $(stats)" >&2
     return 1
+}
+
+# The test's startup: exits 2 naming the first of TOOL... that is not installed, builds this
+# checkout's release binary (brought up to date) unless PANDA_PLANNER_BIN names one, then
+# starts the replicas and haproxy.
+prepare_replicas() {
+    local tool
+    for tool in "$@"; do
+        command -v "$tool" >/dev/null || { echo "$test_name: $tool is not installed" >&2; exit 2; }
+    done
+    [[ -n "${PANDA_PLANNER_BIN:-}" ]] || cargo build --release --quiet --bin panda-planner
+    start_replicas || fail "the replicas did not all come up"
 }

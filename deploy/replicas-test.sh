@@ -20,19 +20,10 @@ DURATION="${DURATION:-20}"
 KILL_AFTER="${KILL_AFTER:-8}"
 CONNECTIONS="${CONNECTIONS:-8}"
 BASE_PORT="${BASE_PORT:-18100}"
-BIN="${PANDA_PLANNER_BIN:-target/release/panda-planner}"
-
-for tool in haproxy wrk curl jq; do
-    command -v "$tool" >/dev/null || { echo "replicas-test: $tool is not installed" >&2; exit 2; }
-done
-# The binary named, or the release build of this checkout (brought up to date).
-[[ -n "${PANDA_PLANNER_BIN:-}" ]] || cargo build --release --quiet --bin panda-planner
-
-fail() { echo "replicas-test: FAIL: $*" >&2; exit 1; }
 
 # shellcheck source=deploy/replicas-lib.sh
 source deploy/replicas-lib.sh
-start_replicas || fail "the replicas did not all come up"
+prepare_replicas haproxy wrk curl jq
 echo "balancer http://$LB_ADDR (retry-on $RETRY_ON), replicas $REPLICA1 $REPLICA2 $REPLICA3 (1 worker each)"
 
 jq -c '.[].body' deploy/loadtest/plans.json >"$work/bodies.jsonl"
