@@ -6,7 +6,11 @@
 //! and setting) before the stream starts, so a bad document gets the usual problem answer.
 //! A driver task then starts cells while it holds permits of the experiments' share of the
 //! workers ([`AppState::experiment_slots`]), waits for a free place when the pool is full of
-//! plans, and sends the cells in index order whatever order they finish in. When the client
+//! plans, and sends the cells in index order whatever order they finish in. A cell's slot
+//! travels back with its answer and is released when the driver takes that answer (or, once
+//! the client is gone, when the pool drops it), always after the pool counted the cell's
+//! worker idle: the experiments never hold more workers than slots, not even for a moment,
+//! so `/readyz`'s busy count and the slots agree. When the client
 //! hangs up, the event channel closes: the driver raises the cells' cancel flag and starts
 //! no more. `from_cell` and `Last-Event-ID` skip the cells a client already has; `to_cell`
 //! stops before a cell, so that a client can spread one experiment's cells over several
@@ -33,13 +37,14 @@ use axum::extract::rejection::BytesRejection;
 use axum::http::{HeaderMap, Uri};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
-use std::collections::VecDeque;
+use futures_util::FutureExt;
+use futures_util::stream::{FuturesOrdered, StreamExt};
 use std::convert::Infallible;
 use std::ops::Range;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
-use tokio::sync::{mpsc, oneshot};
+use tokio::sync::{OwnedSemaphorePermit, mpsc, oneshot};
 
 /// Least time between two progress events.
 const PROGRESS_INTERVAL: Duration = Duration::from_millis(500);
@@ -191,6 +196,10 @@ fn event<T: serde::Serialize>(name: &str, data: &T) -> Event {
 /// A cell's answer from its pool job: the report, or why it could not run.
 type CellAnswer = Result<CellReport, ApiError>;
 
+/// What a cell's pool job hands back: its answer and the experiment slot it ran in, which
+/// the pool drops or passes on only after it counted the worker idle.
+type CellReturn = (CellAnswer, OwnedSemaphorePermit);
+
 /// Runs `cells` of `experiment`, sending their events to `events` until done, the client
 /// hangs up, or the service shuts down.
 async fn drive(
@@ -228,7 +237,7 @@ async fn drive(
     {
         return;
     }
-    let mut pending: VecDeque<oneshot::Receiver<CellAnswer>> = VecDeque::new();
+    let mut pending = FuturesOrdered::new();
     let mut reports: Vec<CellReport> = Vec::new();
     let mut next = first;
     let mut last_progress = Instant::now();
@@ -241,8 +250,9 @@ async fn drive(
         tokio::select! {
             biased;
             () = events.closed() => return,
-            answer = async { pending.front_mut().expect("a pending cell").await }, if !pending.is_empty() => {
-                pending.pop_front();
+            answer = pending.next(), if !pending.is_empty() => {
+                let answer: Result<CellAnswer, oneshot::error::RecvError> =
+                    answer.expect("a pending cell");
                 let report = match answer {
                     Ok(Ok(report)) => report,
                     Ok(Err(error)) => {
@@ -277,15 +287,14 @@ async fn drive(
                 let cancel = Arc::clone(&cancel);
                 let metrics_state = state.clone();
                 let job = move || {
-                    let _permit = permit;
-                    let (job, request) = experiment.cell_job(index)?;
-                    let termination = Termination::with_timeout(job.timeout).with_cancel_flag(cancel);
-                    let outcome = run_cell(&job, &termination);
-                    let report = experiment.report(index, &request, &outcome);
-                    metrics_state.metrics.record_plan(report.status, report.planning_time_ms / 1e3);
-                    Ok(report)
+                    (run_cell_job(&metrics_state, &experiment, index, cancel), permit)
                 };
-                pending.push_back(submit(&state, job).await);
+                // The slot is released as the answer is taken from the channel: polling
+                // `pending` polls every running cell's channel, not only the first.
+                let answer = submit(&state, job)
+                    .await
+                    .map(|returned| returned.map(|(answer, _slot)| answer));
+                pending.push_back(answer);
             }
         }
     }
@@ -302,10 +311,28 @@ async fn drive(
     let _ = events.send(event("end", &end)).await;
 }
 
+/// Runs cell `index` of `experiment` on the calling pool thread, until `cancel` is raised
+/// or the cell's deadline, and counts it in the plan metrics.
+fn run_cell_job(
+    state: &AppState,
+    experiment: &Experiment,
+    index: usize,
+    cancel: Arc<AtomicBool>,
+) -> CellAnswer {
+    let (job, request) = experiment.cell_job(index)?;
+    let termination = Termination::with_timeout(job.timeout).with_cancel_flag(cancel);
+    let outcome = run_cell(&job, &termination);
+    let report = experiment.report(index, &request, &outcome);
+    state
+        .metrics
+        .record_plan(report.status, report.planning_time_ms / 1e3);
+    Ok(report)
+}
+
 /// Submits `job` to the pool, waiting while the pool is full of plans.
-async fn submit<F>(state: &AppState, job: F) -> oneshot::Receiver<CellAnswer>
+async fn submit<F>(state: &AppState, job: F) -> oneshot::Receiver<CellReturn>
 where
-    F: FnOnce() -> CellAnswer + Send + 'static,
+    F: FnOnce() -> CellReturn + Send + 'static,
 {
     let job = Arc::new(std::sync::Mutex::new(Some(job)));
     loop {
