@@ -4,7 +4,8 @@
 use crate::util::{TestServer, problem, readyz_until, until_busy};
 use panda_planner::config::ServeConfig;
 use serde_json::{Value, json};
-use std::time::Duration;
+use std::time::{Duration, Instant};
+use tokio::sync::mpsc;
 
 /// One parsed SSE event.
 #[derive(Debug, Clone)]
@@ -283,23 +284,32 @@ async fn bad_experiments_are_refused_before_anything_runs() {
     server.stop().await;
 }
 
-/// Cells that plan until their 10 s deadline: the local-minimum test off, no iteration cap
-/// that matters, a tolerance the field never meets on map2.
-fn slow() -> Value {
+/// An experiment of `seeds` cells that each run the field for their whole `timeout_ms` (status
+/// `timeout`): an open scene with nothing to hit, no local-minimum test and a tolerance the
+/// field's fixed steps never meet.
+fn deadline_bound(timeout_ms: u64, seeds: u32) -> Value {
     json!({
-        "problems": [{"course_pair": "map2-demo"}],
+        "problems": [{"map": {"boxes": []}, "name": "open",
+                      "start": [0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.7],
+                      "goal": [0.5, 0.3, 0.0, -1.2, 0.0, 1.8, 0.7]}],
         "grid": {"tolerance": [1e-6]},
-        "seeds": 20,
-        "timeout_ms": 10000,
+        "seeds": seeds,
+        "timeout_ms": timeout_ms,
         "planner": "apf",
-        "params": {"minimum_progress": 0, "max_iterations": 1000000000u64}
+        "params": {"minimum_progress": 0, "max_iterations": 1000000000u64, "step_size": 0.03}
     })
 }
 
 #[tokio::test]
 async fn a_client_that_hangs_up_stops_its_experiment() {
     let server = TestServer::start().await;
-    let mut response = post(&server, "/v1/experiments", &slow(), None).await;
+    let mut response = post(
+        &server,
+        "/v1/experiments",
+        &deadline_bound(10_000, 20),
+        None,
+    )
+    .await;
     assert_eq!(response.status(), 200);
     let first = response.chunk().await.unwrap().unwrap();
     assert!(String::from_utf8_lossy(&first).contains("event: experiment"));
@@ -320,36 +330,83 @@ async fn a_client_that_hangs_up_stops_its_experiment() {
     server.stop().await;
 }
 
+/// The `cell` events of an experiment's stream as they arrive, read by a task of their own.
+fn cell_events(mut response: reqwest::Response) -> mpsc::UnboundedReceiver<SseEvent> {
+    let (cells, arrivals) = mpsc::unbounded_channel();
+    tokio::spawn(async move {
+        let mut text = String::new();
+        while let Ok(Some(chunk)) = response.chunk().await {
+            text.push_str(&String::from_utf8_lossy(&chunk));
+            let Some(complete) = text.rfind("\n\n") else {
+                continue;
+            };
+            for event in parse_events(&text[..complete]) {
+                if event.name == "cell" && cells.send(event).is_err() {
+                    return;
+                }
+            }
+            text.drain(..complete + 2);
+        }
+    });
+    arrivals
+}
+
 #[tokio::test]
 async fn experiments_hold_at_most_half_the_workers_so_plans_find_one_free() {
     let mut config = ServeConfig::for_tests();
     config.workers = Some(2);
     let server = TestServer::with_config(config).await;
-    let mut response = post(&server, "/v1/experiments", &slow(), None).await;
+    let addr = server.addr.to_string();
+    let response = post(&server, "/v1/experiments", &deadline_bound(1000, 8), None).await;
     assert_eq!(response.status(), 200);
-    response.chunk().await.unwrap();
-    until_busy(&server.addr.to_string(), 1).await;
-    tokio::time::sleep(Duration::from_millis(300)).await;
-    // A cell's slot is freed when its job returns, a moment before the pool counts its
-    // worker idle, so a snapshot can count the next cell's worker too; an experiment that
-    // held both workers would show 2 busy for its 10 s cells, which this poll would see.
-    let one = readyz_until(&server.addr.to_string(), Duration::from_secs(2), |_, r| {
-        r["busy"] == 1
-    })
-    .await;
-    assert!(
-        one.is_ok(),
-        "one of two workers for the experiment: {one:?}"
-    );
-    let started = std::time::Instant::now();
+    let mut cells = cell_events(response);
+
+    // Cell 0 ran its whole second; cell 1 takes the experiment's one slot.
+    let first = cells.recv().await.expect("cell 0");
+    assert_eq!(first.data["status"], "timeout", "{}", first.data);
+    assert!(first.data["planning_time_ms"].as_f64().unwrap() >= 1000.0);
+    until_busy(&addr, 1).await;
+
+    // A plan finds the other worker free: it is answered while cell 1 still runs.
     let plan = server
         .plan_ok(&json!({"map": "map3", "start": crate::util::MAP3_START, "goal": crate::util::MAP3_GOAL}))
         .await;
     assert!(plan["status"].is_string());
     assert!(
-        started.elapsed() < Duration::from_secs(9),
-        "the plan did not wait for the experiment's 10 s cell"
+        cells.try_recv().is_err(),
+        "the plan waited for the experiment's cell to end"
     );
-    drop(response);
+
+    // Through at least two cell turnovers, the experiment runs on one worker, never two.
+    let client = reqwest::Client::new();
+    let mut busy = Vec::new();
+    let watched = Instant::now();
+    while watched.elapsed() < Duration::from_millis(2500) {
+        let ready: Value = client
+            .get(format!("http://{addr}/readyz"))
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        busy.push(ready["busy"].as_u64().unwrap());
+        tokio::time::sleep(Duration::from_millis(2)).await;
+    }
+    let mut turned_over = 0;
+    while cells.try_recv().is_ok() {
+        turned_over += 1;
+    }
+    assert!(turned_over >= 2, "{turned_over} cells ended while looking");
+    let running = busy.iter().filter(|&&b| b == 1).count();
+    assert!(
+        busy.iter().all(|&b| b <= 1),
+        "the experiment held both workers: /readyz busy {busy:?}"
+    );
+    assert!(
+        running * 10 >= busy.len() * 9,
+        "a cell ran in only {running} of {} looks",
+        busy.len()
+    );
     server.stop().await;
 }
