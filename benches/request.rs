@@ -4,8 +4,8 @@
 //! one request at a time over one kept-alive connection: the course pairs of map3 and map1,
 //! in the default answer (waypoints and segment profiles) and with `sample_period` 0.001 (the
 //! 1 ms samples that were the default before), and the seeded 5-box problems of the planners
-//! bench (`benches/common/seeded_problems.rs`, posted as inline boxes, `auto` with
-//! capsules, the default answer), a different problem each request. Printed per body: the
+//! bench (`benches/common/seeded_bodies.rs`: inline boxes, `auto` with the capsules asked for,
+//! the default answer), a different problem each request. Printed per body: the
 //! median round trip as the client sees it, the answer's size, and the median of each stage
 //! the service reports in its `Server-Timing` header (validation, planning, shortcutting,
 //! timing, final check, serialisation); what the round trip spends beyond them is HTTP, the
@@ -14,10 +14,11 @@
 
 #[path = "../tests/common/process.rs"]
 mod process;
+#[path = "common/seeded_bodies.rs"]
+mod seeded_bodies;
 #[path = "common/seeded_problems.rs"]
 mod seeded_problems;
 
-use panda_planner::core::collision::LinkModel;
 use process::ServeProcess;
 use std::time::Instant;
 
@@ -62,24 +63,9 @@ fn bodies() -> Vec<Body> {
             });
         }
     }
-    let problems = seeded_problems::generated_problems(5, SEEDED_PROBLEMS, LinkModel::CAPSULES, 5);
-    let json = problems
-        .iter()
-        .enumerate()
-        .map(|(seed, problem)| {
-            let boxes: Vec<[f64; 6]> = problem.scene().boxes().map(|b| b.bounds()).collect();
-            serde_json::json!({
-                "map": {"boxes": boxes},
-                "start": problem.start().as_slice(),
-                "goal": problem.goal().as_slice(),
-                "seed": seed,
-            })
-            .to_string()
-        })
-        .collect();
     bodies.push(Body {
-        label: format!("seeded 5-box problems ({SEEDED_PROBLEMS}), default"),
-        json,
+        label: format!("seeded 5-box problems ({SEEDED_PROBLEMS}), capsules, default"),
+        json: seeded_bodies::seeded_plan_bodies(SEEDED_PROBLEMS),
     });
     bodies
 }
