@@ -17,6 +17,15 @@
 //! how the machine's idle CPUs wait (the cpuidle governor and, on a KVM guest, the haltpoll
 //! window), since a lone request on a VM pays for resuming the vCPUs that halted while it
 //! was being planned.
+//!
+//! Beside the one map3 body, the same servers are driven with the seeded 5-box problems of
+//! the request and planners benches (`benches/common/seeded_bodies.rs`: `auto`, the capsules
+//! asked for explicitly, a different problem each request, round-robin from wrk's Lua) at 1
+//! and 16 connections: plans/s, latency percentiles, the server's cores, and one core's
+//! planning rate, plans/s per server core, beside two workers' throughput.
+//!
+//! `SERVICE_QUICK=1` runs one round of 1 s runs, to try the bench out; its figures are one
+//! sample each, not medians.
 
 use panda_planner::api::{
     PlanJob, PlanResponse, PlanStatus, RequestLimits, parse_plan_request, plan_job,
@@ -25,9 +34,15 @@ use panda_planner::core::pipeline;
 use panda_planner::core::planner::Termination;
 #[path = "../tests/common/process.rs"]
 mod process;
+#[path = "common/seeded_bodies.rs"]
+mod seeded_bodies;
+#[path = "common/seeded_problems.rs"]
+mod seeded_problems;
 
 use process::ServeProcess;
+use std::path::Path;
 use std::process::Command;
+use std::sync::LazyLock;
 use std::time::{Duration, Instant};
 
 /// The service binary's allocator (`src/main.rs`), so that the in-process figure is the same
@@ -40,13 +55,30 @@ const BODY: &str = r#"{"map":"map3","start":[-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707],"
 /// (waypoints and segment profiles, a few kB); `cargo bench --bench request` compares the
 /// default with the 1 ms samples that used to be it.
 const SPARSE_BODY: &str = r#"{"map":"map3","start":[-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707],"goal":[1.2,0.4,-0.7,-1.5,0.2,1.8,0.707],"sample_period":1.0}"#;
-const ROUNDS: usize = 7;
-const RUN_FOR: Duration = Duration::from_secs(2);
+/// Rounds and seconds per run of a full run, and of a `SERVICE_QUICK=1` run.
+const ROUNDS: [usize; 2] = [7, 1];
+const RUN_SECONDS: [u64; 2] = [2, 1];
 const IN_PROCESS_PLANS: usize = 60;
 const WAKE_UPS: usize = 200;
 const WORKERS: [u16; 2] = [1, 2];
 const CLIENTS: [usize; 3] = [1, 2, 16];
+/// Connections the seeded problems are posted with: one request at a time, and saturation.
+const SEEDED_CLIENTS: [usize; 2] = [1, 16];
+/// Seeded 5-box problems the seeded rows cycle through.
+const SEEDED_PROBLEMS: usize = 50;
 const WRK_SCRIPT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/benches/wrk_report.lua");
+
+/// Whether `SERVICE_QUICK` is set: one round of shorter runs.
+static QUICK: LazyLock<bool> = LazyLock::new(|| std::env::var_os("SERVICE_QUICK").is_some());
+
+fn rounds() -> usize {
+    ROUNDS[usize::from(*QUICK)]
+}
+
+/// How long each wrk run and each in-process throughput run lasts.
+fn run_for() -> Duration {
+    Duration::from_secs(RUN_SECONDS[usize::from(*QUICK)])
+}
 
 fn median(values: &[f64]) -> f64 {
     let mut sorted = values.to_vec();
@@ -86,7 +118,7 @@ fn in_process(job: &PlanJob) -> (f64, usize) {
     (median(&seconds), bytes)
 }
 
-/// Plans per second of `threads` OS threads planning in-process for [`RUN_FOR`]: the
+/// Plans per second of `threads` OS threads planning in-process for [`run_for`]: the
 /// ceiling the machine itself puts on the service's scaling, with no HTTP at all.
 fn in_process_throughput(job: &PlanJob, threads: usize) -> f64 {
     let started = Instant::now();
@@ -95,7 +127,7 @@ fn in_process_throughput(job: &PlanJob, threads: usize) -> f64 {
             .map(|_| {
                 scope.spawn(|| {
                     let mut plans = 0;
-                    while started.elapsed() < RUN_FOR {
+                    while started.elapsed() < run_for() {
                         std::hint::black_box(plan_and_serialize(job));
                         plans += 1;
                     }
@@ -169,16 +201,33 @@ struct Run {
     load_generator_cores: f64,
 }
 
-/// `connections` wrk connections (one wrk thread) posting `body`, or GETting when it is
-/// `None`, for [`RUN_FOR`]. Panics on any error answer or socket error.
-fn wrk(url: &str, connections: usize, body: Option<&str>) -> Run {
+/// What wrk sends.
+#[derive(Clone, Copy)]
+enum Load<'a> {
+    /// Its plain GET.
+    Get,
+    /// One JSON body, POSTed again and again.
+    Post(&'a str),
+    /// The JSON bodies of a file, one a line, POSTed round-robin.
+    PostEach(&'a Path),
+}
+
+/// `connections` wrk connections (one wrk thread) sending `load` for [`run_for`]. Panics on
+/// any error answer or socket error.
+fn wrk(url: &str, connections: usize, load: Load) -> Run {
     let mut command = Command::new("wrk");
     command
         .args(["--threads", "1", "--connections", &connections.to_string()])
-        .args(["--duration", &format!("{}s", RUN_FOR.as_secs())])
+        .args(["--duration", &format!("{}s", run_for().as_secs())])
         .args(["--timeout", "10s", "--script", WRK_SCRIPT, url]);
-    if let Some(body) = body {
-        command.args(["--", body]);
+    match load {
+        Load::Get => {}
+        Load::Post(body) => {
+            command.args(["--", body]);
+        }
+        Load::PostEach(bodies) => {
+            command.args(["--", "--bodies"]).arg(bodies);
+        }
     }
     let children_cpu_before = proc_cpu_seconds("self", true);
     let output = command.output().unwrap_or_else(|e| {
@@ -226,6 +275,54 @@ struct Cell {
     server_cores: Vec<f64>,
 }
 
+impl Cell {
+    /// Runs wrk against `server` and keeps the run and the server's cores over it.
+    fn measure(&mut self, server: &ServeProcess, clients: usize, load: Load) -> Run {
+        let url = format!("http://{}/v1/plan", server.addr);
+        let cpu_before = server_cpu_seconds(server);
+        let run = wrk(&url, clients, load);
+        self.plans_per_second.push(run.plans_per_second);
+        for (all, latency) in self.latency_seconds.iter_mut().zip(run.latency_seconds) {
+            all.push(latency);
+        }
+        self.load_generator_cores.push(run.load_generator_cores);
+        self.server_cores
+            .push((server_cpu_seconds(server) - cpu_before) / run_for().as_secs_f64());
+        run
+    }
+
+    /// Median plans/s, p50 / p90 / p99 ms, server cores and wrk cores over the rounds.
+    fn medians(&self) -> (f64, [f64; 3], f64, f64) {
+        (
+            median(&self.plans_per_second),
+            self.latency_seconds.each_ref().map(|l| median(l) * 1e3),
+            median(&self.server_cores),
+            median(&self.load_generator_cores),
+        )
+    }
+}
+
+/// The seeded bodies in a file of the system's temporary directory, one a line, for wrk;
+/// removed when dropped.
+struct BodiesFile(std::path::PathBuf);
+
+impl BodiesFile {
+    fn write(bodies: &[String]) -> Self {
+        let path = std::env::temp_dir().join(format!(
+            "panda-planner-service-bench-{}.jsonl",
+            std::process::id()
+        ));
+        std::fs::write(&path, bodies.join("\n") + "\n").expect("write the seeded bodies");
+        BodiesFile(path)
+    }
+}
+
+impl Drop for BodiesFile {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.0);
+    }
+}
+
 fn main() {
     if !std::env::args().any(|a| a == "--bench") {
         println!(
@@ -241,6 +338,7 @@ fn main() {
         )
         .unwrap()
     });
+    let seeded = BodiesFile::write(&seeded_bodies::seeded_plan_bodies(SEEDED_PROBLEMS));
     let servers = WORKERS.map(server);
     in_process(&job);
     let mut in_process_medians = Vec::new();
@@ -254,8 +352,11 @@ fn main() {
     let mut cells: Vec<Cell> = (0..WORKERS.len() * CLIENTS.len())
         .map(|_| Cell::default())
         .collect();
+    let mut seeded_cells: Vec<Cell> = (0..WORKERS.len() * SEEDED_CLIENTS.len())
+        .map(|_| Cell::default())
+        .collect();
     let mut body_bytes = 0;
-    for _ in 0..ROUNDS {
+    for _ in 0..rounds() {
         let (seconds, bytes) = in_process(&job);
         body_bytes = bytes;
         in_process_medians.push(seconds);
@@ -267,15 +368,13 @@ fn main() {
         let sparse = wrk(
             &format!("http://{}/v1/plan", servers[0].addr),
             1,
-            Some(SPARSE_BODY),
+            Load::Post(SPARSE_BODY),
         );
         sparse_overheads.push(sparse.latency_seconds[0] / sparse_seconds - 1.0);
         let mut at_16 = [0.0; 2];
         for (w, server) in servers.iter().enumerate() {
-            let url = format!("http://{}/v1/plan", server.addr);
             for (c, &clients) in CLIENTS.iter().enumerate() {
-                let cpu_before = server_cpu_seconds(server);
-                let run = wrk(&url, clients, Some(BODY));
+                let run = cells[w * CLIENTS.len() + c].measure(server, clients, Load::Post(BODY));
                 if w == 0 && clients == 1 {
                     overheads.push(run.latency_seconds[0] / seconds - 1.0);
                 }
@@ -285,14 +384,13 @@ fn main() {
                         saturated_shares.push(run.plans_per_second / one_thread);
                     }
                 }
-                let cell = &mut cells[w * CLIENTS.len() + c];
-                cell.plans_per_second.push(run.plans_per_second);
-                for (all, latency) in cell.latency_seconds.iter_mut().zip(run.latency_seconds) {
-                    all.push(latency);
-                }
-                cell.load_generator_cores.push(run.load_generator_cores);
-                cell.server_cores
-                    .push((server_cpu_seconds(server) - cpu_before) / RUN_FOR.as_secs_f64());
+            }
+            for (c, &clients) in SEEDED_CLIENTS.iter().enumerate() {
+                seeded_cells[w * SEEDED_CLIENTS.len() + c].measure(
+                    server,
+                    clients,
+                    Load::PostEach(&seeded.0),
+                );
             }
         }
         scalings.push(at_16[1] / at_16[0]);
@@ -300,8 +398,9 @@ fn main() {
     if let Some(policy) = idle_policy() {
         println!("idle CPUs: {policy}");
     }
+    let rounds = rounds();
     println!(
-        "in-process map3 plan (pipeline + JSON, {} kB body): median {:.3} ms over {ROUNDS} rounds",
+        "in-process map3 plan (pipeline + JSON, {} kB body): median {:.3} ms over {rounds} rounds",
         body_bytes / 1000,
         median(&in_process_medians) * 1e3
     );
@@ -310,18 +409,42 @@ fn main() {
     );
     for (w, workers) in WORKERS.iter().enumerate() {
         for (c, clients) in CLIENTS.iter().enumerate() {
-            let cell = &cells[w * CLIENTS.len() + c];
-            let [p50, p90, p99] = cell.latency_seconds.each_ref().map(|l| median(l) * 1e3);
+            let (rate, [p50, p90, p99], server_cores, wrk_cores) =
+                cells[w * CLIENTS.len() + c].medians();
             println!(
-                "| {workers} | {clients} | {:.1} | {p50:.2} | {p90:.2} | {p99:.2} | {:.2} | {:.3} |",
-                median(&cell.plans_per_second),
-                median(&cell.server_cores),
-                median(&cell.load_generator_cores),
+                "| {workers} | {clients} | {rate:.1} | {p50:.2} | {p90:.2} | {p99:.2} | {server_cores:.2} | {wrk_cores:.3} |"
             );
         }
     }
-    println!("(every figure is the median over the rounds)");
-    let health = wrk(&format!("http://{}/healthz", servers[0].addr), 1, None);
+    println!(
+        "\nseeded 5-box problems ({SEEDED_PROBLEMS}, auto, capsules, default answer), round-robin:\n\n| workers | clients | plans/s | p50 ms | p90 ms | p99 ms | server cores | plans/s per server core | wrk cores |\n|---|---|---|---|---|---|---|---|---|"
+    );
+    for (w, workers) in WORKERS.iter().enumerate() {
+        for (c, clients) in SEEDED_CLIENTS.iter().enumerate() {
+            let (rate, [p50, p90, p99], server_cores, wrk_cores) =
+                seeded_cells[w * SEEDED_CLIENTS.len() + c].medians();
+            println!(
+                "| {workers} | {clients} | {rate:.1} | {p50:.2} | {p90:.2} | {p99:.2} | {server_cores:.2} | {:.1} | {wrk_cores:.3} |",
+                rate / server_cores
+            );
+        }
+    }
+    println!("(every figure is the median over the {rounds} rounds)");
+    // The most connections, which keep every worker busy.
+    let most = SEEDED_CLIENTS.len() - 1;
+    let saturated = |w: usize| seeded_cells[w * SEEDED_CLIENTS.len() + most].medians();
+    let (one_rate, _, one_cores, _) = saturated(0);
+    let (two_rate, _, two_cores, _) = saturated(1);
+    let clients = SEEDED_CLIENTS[most];
+    println!(
+        "one core's planning rate, seeded problems, 1 worker at {clients} clients: {:.1} plans/s per server core ({one_rate:.1} plans/s on {one_cores:.2} cores)",
+        one_rate / one_cores
+    );
+    println!(
+        "two workers' throughput, seeded problems at {clients} clients: {two_rate:.1} plans/s on {two_cores:.2} server cores ({:.2}× one worker)",
+        two_rate / one_rate
+    );
+    let health = wrk(&format!("http://{}/healthz", servers[0].addr), 1, Load::Get);
     println!(
         "fixed cost: a loopback GET /healthz round trip, p50 {:.3} ms",
         health.latency_seconds[0] * 1e3
