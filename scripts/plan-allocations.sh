@@ -37,13 +37,13 @@ bench=$(grep -o 'target/release/deps/planners-[0-9a-f]*' "$work/build.log" | tai
 # Instructions of a callgrind profile: all, pipeline::run's, the allocator's entry points'.
 summarise() {
     callgrind_annotate --inclusive=yes --auto=no --threshold=100 "$1" 2>/dev/null | awk '
-        { gsub(",", "", $1) }
-        /PROGRAM TOTALS/ { total = $1 }
-        /panda_planner_core::pipeline::run/ && $1 > pipeline { pipeline = $1 }
-        /:__rustc::__rust_(alloc|dealloc|realloc|alloc_zeroed) \[/ { allocator += $1 }
+        { count = $1; gsub(",", "", count); count += 0 }
+        /PROGRAM TOTALS/ { total = count }
+        /panda_planner_core::pipeline::run/ && count > pipeline { pipeline = count }
+        /:__rustc::__rust_(alloc|dealloc|realloc|alloc_zeroed) \[/ { allocator += count }
         END {
-            printf "  instructions: %d; core::pipeline::run %d (%.2f%%)\n", total, pipeline, 100 * pipeline / total
-            printf "  allocator entry points, inclusive: %d (%.3f%% of all)\n", allocator, 100 * allocator / total
+            printf "  instructions: %.0f; core::pipeline::run %.0f (%.2f%%)\n", total, pipeline, 100 * pipeline / total
+            printf "  allocator entry points, inclusive: %.0f (%.3f%% of all)\n", allocator, 100 * allocator / total
         }'
 }
 
