@@ -323,6 +323,23 @@ impl Drop for BodiesFile {
     }
 }
 
+/// The median figures of `cells`, one row per [`WORKERS`] × `clients`, in that order.
+fn print_table(cells: &[Cell], clients: &[usize]) {
+    println!(
+        "| workers | clients | plans/s | p50 ms | p90 ms | p99 ms | server cores | plans/s per server core | wrk cores |\n|---|---|---|---|---|---|---|---|---|"
+    );
+    for (w, workers) in WORKERS.iter().enumerate() {
+        for (c, clients_here) in clients.iter().enumerate() {
+            let (rate, [p50, p90, p99], server_cores, wrk_cores) =
+                cells[w * clients.len() + c].medians();
+            println!(
+                "| {workers} | {clients_here} | {rate:.1} | {p50:.2} | {p90:.2} | {p99:.2} | {server_cores:.2} | {:.1} | {wrk_cores:.3} |",
+                rate / server_cores
+            );
+        }
+    }
+}
+
 fn main() {
     if !std::env::args().any(|a| a == "--bench") {
         println!(
@@ -404,31 +421,12 @@ fn main() {
         body_bytes / 1000,
         median(&in_process_medians) * 1e3
     );
+    println!();
+    print_table(&cells, &CLIENTS);
     println!(
-        "\n| workers | clients | plans/s | p50 ms | p90 ms | p99 ms | server cores | wrk cores |\n|---|---|---|---|---|---|---|---|"
+        "\nseeded 5-box problems ({SEEDED_PROBLEMS}, auto, capsules, default answer), round-robin:\n"
     );
-    for (w, workers) in WORKERS.iter().enumerate() {
-        for (c, clients) in CLIENTS.iter().enumerate() {
-            let (rate, [p50, p90, p99], server_cores, wrk_cores) =
-                cells[w * CLIENTS.len() + c].medians();
-            println!(
-                "| {workers} | {clients} | {rate:.1} | {p50:.2} | {p90:.2} | {p99:.2} | {server_cores:.2} | {wrk_cores:.3} |"
-            );
-        }
-    }
-    println!(
-        "\nseeded 5-box problems ({SEEDED_PROBLEMS}, auto, capsules, default answer), round-robin:\n\n| workers | clients | plans/s | p50 ms | p90 ms | p99 ms | server cores | plans/s per server core | wrk cores |\n|---|---|---|---|---|---|---|---|---|"
-    );
-    for (w, workers) in WORKERS.iter().enumerate() {
-        for (c, clients) in SEEDED_CLIENTS.iter().enumerate() {
-            let (rate, [p50, p90, p99], server_cores, wrk_cores) =
-                seeded_cells[w * SEEDED_CLIENTS.len() + c].medians();
-            println!(
-                "| {workers} | {clients} | {rate:.1} | {p50:.2} | {p90:.2} | {p99:.2} | {server_cores:.2} | {:.1} | {wrk_cores:.3} |",
-                rate / server_cores
-            );
-        }
-    }
+    print_table(&seeded_cells, &SEEDED_CLIENTS);
     println!("(every figure is the median over the {rounds} rounds)");
     // The most connections, which keep every worker busy.
     let most = SEEDED_CLIENTS.len() - 1;
