@@ -14,9 +14,9 @@
 //! placement, so the cover stays a cover whatever the length.
 //!
 //! # Cost
-//! Placing the spheres is a few multiply-adds per sphere: about 30 spheres for Franka's
-//! capsules, about 140 for the course's zero-thickness segments (a radius of zero needs a
-//! spacing of twice the slack).
+//! Placing the spheres is three multiply-adds per lane group, after eight link ends and
+//! radii: 35 spheres in 7 groups for Franka's capsules, 151 in 27 groups for the course's
+//! zero-thickness segments (a radius of zero needs a spacing of twice the slack).
 
 use super::link_model::{LINK_COUNT, LinkModel, LinkShape};
 use crate::robot::{ArmState, JointVector, LINKS, forward_kinematics};
@@ -27,21 +27,25 @@ use wide::f32x8;
 /// most the bound can lie below the capsule's true clearance there.
 pub const COVER_SLACK: f64 = 0.005;
 
-/// Spheres per SIMD lane group.
+/// Spheres per SIMD lane group: one per link.
 pub const LANES: usize = 8;
+const _: () = assert!(LINK_COUNT == LANES, "one lane per link");
 
-/// How many spheres cover each link, for one link model, and how they are packed into lane
+/// How many spheres cover each link, for one link model, and how they are laid out in lane
 /// groups.
+///
+/// Lane `l` of every group holds a sphere of link `l` (eight links, eight lanes), so that
+/// placing a group is three multiply-adds on whole lanes: group `g` holds each link's sphere
+/// `g`, or its last one again where the link has fewer (a repeat cannot lower the least
+/// distance).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SphereCover {
     /// Spheres on each link in [`LINKS`] order (2 or more).
     per_link: [usize; LINK_COUNT],
     /// Each link's capsule radius, metres.
     radii: [f64; LINK_COUNT],
-    /// Per lane group, each lane's link and position along it (0 at `from`, 1 at `to`); the
-    /// last group's spare lanes repeat the first sphere, which cannot lower the least
-    /// distance.
-    groups: Vec<[(usize, f64); LANES]>,
+    /// Per group, each lane's position along its link (0 at `from`, 1 at `to`).
+    fractions: Vec<f32x8>,
 }
 
 impl SphereCover {
@@ -59,54 +63,48 @@ impl SphereCover {
             let spacing = 2.0 * ((r + COVER_SLACK).powi(2) - r * r).sqrt();
             ((a - b).norm() / spacing).ceil() as usize + 1
         });
-        let mut spheres: Vec<(usize, f64)> = (0..LINK_COUNT)
-            .flat_map(|link| {
-                let n = per_link[link];
-                (0..n).map(move |k| (link, k as f64 / (n - 1) as f64))
+        let groups = per_link.iter().copied().max().unwrap_or(0);
+        let fractions = (0..groups)
+            .map(|group| {
+                f32x8::new(std::array::from_fn(|link| {
+                    let last = per_link[link] - 1;
+                    (group.min(last) as f64 / last as f64) as f32
+                }))
             })
-            .collect();
-        let first = spheres[0];
-        spheres.resize(spheres.len().next_multiple_of(LANES), first);
-        let groups = spheres
-            .chunks_exact(LANES)
-            .map(|group| std::array::from_fn(|lane| group[lane]))
             .collect();
         Some(SphereCover {
             per_link,
             radii,
-            groups,
+            fractions,
         })
     }
 
-    /// How many spheres the cover places.
+    /// How many distinct spheres the cover places.
     pub fn spheres(&self) -> usize {
         self.per_link.iter().sum()
     }
 
-    /// The spheres at the arm's pose `arm`, one lane group at a time, in single precision:
-    /// centres rounded to the nearest `f32`, radii rounded up.
+    /// The spheres at the arm's pose `arm`, one lane group at a time, in single precision
+    /// (centres within a few `f32` roundings, radii rounded up).
     pub fn place<'a>(&'a self, arm: &ArmState) -> impl Iterator<Item = SphereGroup> + 'a {
         let ends: [(Vector3<f64>, Vector3<f64>); LINK_COUNT] = std::array::from_fn(|link| {
             let (a, b) = link_ends(arm, link);
             (a, b - a)
         });
-        let radius: [f32; LINK_COUNT] = std::array::from_fn(|link| {
+        let lanes = |value: &dyn Fn(usize) -> f64| {
+            f32x8::new(std::array::from_fn(|link| value(link) as f32))
+        };
+        let start = [0, 1, 2].map(|axis| lanes(&|link| ends[link].0[axis]));
+        let along = [0, 1, 2].map(|axis| lanes(&|link| ends[link].1[axis]));
+        let radius = f32x8::new(std::array::from_fn(|link| {
             let spacing = ends[link].1.norm() / (self.per_link[link] - 1) as f64;
             round_up((self.radii[link].powi(2) + (spacing / 2.0).powi(2)).sqrt())
-        });
-        self.groups.iter().map(move |group| {
-            let centre = |axis: usize| {
-                f32x8::new(group.map(|(link, t)| {
-                    let (a, d) = &ends[link];
-                    (a[axis] + d[axis] * t) as f32
-                }))
-            };
-            SphereGroup {
-                x: centre(0),
-                y: centre(1),
-                z: centre(2),
-                radius: f32x8::new(group.map(|(link, _)| radius[link])),
-            }
+        }));
+        self.fractions.iter().map(move |&t| SphereGroup {
+            x: t.mul_add(along[0], start[0]),
+            y: t.mul_add(along[1], start[1]),
+            z: t.mul_add(along[2], start[2]),
+            radius,
         })
     }
 }

@@ -10,7 +10,9 @@
 //! cleared by the first advancement step skips the probes.
 //!
 //! # Cost
-//! At most eight state checks before the motion check; none for short motions. Eight is what
+//! At most eight state checks before the motion check ([`ValidityChecker::is_free`], which
+//! measures the box clearance exactly only where its bounds prove nothing); none for short
+//! motions. Eight is what
 //! measured cheapest on the generated 5-box problems of `benches/planners.rs` (instruction
 //! counts under callgrind: 4 probes +6 %, 2 probes +26 %, 16 probes +14 %).
 
@@ -30,7 +32,7 @@ pub fn probed_motion(
     let delta = to - from.q;
     if checker.sweep(&delta) > from.distance() {
         for t in PROBES {
-            if !checker.check_state(&(from.q + delta * t)).is_free() {
+            if !checker.is_free(&(from.q + delta * t)) {
                 return None;
             }
         }

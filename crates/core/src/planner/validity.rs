@@ -313,6 +313,20 @@ impl ValidityChecker {
         self.state_at(q, arm, (nearest, SelfBounds::nearest_only(&nearest)))
     }
 
+    /// Whether `q` is free, as [`ValidityChecker::check_state`]`(q).is_free()` decides, but
+    /// measuring the box clearance exactly only where neither the sphere cover's bound nor
+    /// the closed forms' prove it above zero.
+    pub fn is_free(&self, q: &JointVector) -> bool {
+        let arm = forward_kinematics(q);
+        let boxes_free = || {
+            self.box_bound(&arm).is_some()
+                || arm_clearance_lower_bound(&arm, &self.obstacles, self.model)
+                    .is_some_and(|bound| bound > 0.0)
+                || arm_clearance(&arm, &self.obstacles, self.model).is_none_or(|c| c.distance > 0.0)
+        };
+        self.floor_at(&arm) > 0.0 && self.self_clearance_at(&arm).distance > 0.0 && boxes_free()
+    }
+
     /// The state at `q` with arm `arm`, its box and floor clearances measured and its
     /// self-clearance and per-pair bounds as given.
     fn state_at(
@@ -558,6 +572,30 @@ mod tests {
     use crate::robot::RobotProfile;
     use crate::robot::link_frames::link_frames;
     use rand::{RngExt, SeedableRng};
+
+    #[test]
+    fn is_free_decides_as_the_exact_state_check_does() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(29);
+        let limits = RobotProfile::panda().limits;
+        let (mut free, mut blocked) = (0, 0);
+        for round in 0..40 {
+            let scene = crate::scene::cluttered::cluttered(&mut rng);
+            let model = [LinkModel::CAPSULES, LinkModel::SEGMENTS][round % 2];
+            let checker = ValidityChecker::new(&scene, model);
+            for _ in 0..100 {
+                let q = JointVector::from_fn(|j, _| {
+                    rng.random_range(limits.lower[j]..=limits.upper[j])
+                });
+                let exact = checker.check_state(&q).is_free();
+                assert_eq!(checker.is_free(&q), exact, "{q:?}");
+                if exact { free += 1 } else { blocked += 1 }
+            }
+        }
+        assert!(
+            free >= 500 && blocked >= 500,
+            "{free} free, {blocked} blocked"
+        );
+    }
 
     /// Every motion the bounded check accepts is free at every configuration sampled at the
     /// resolution, its end state is exactly the measured one, and it decides
