@@ -2,6 +2,9 @@
 //! interfaces: the service on a loopback port with a real HTTP client, and the
 //! `panda-planner plan` process.
 
+mod common;
+
+use common::dense_check::plan::recheck_plan;
 use panda_planner::config::ServeConfig;
 use panda_planner::http::{AppState, serve};
 use panda_planner::robot_meshes::installed_mesh_dir;
@@ -36,7 +39,9 @@ async fn post_plan(base: &str, body: &Value) -> (u16, Value) {
         .await
         .unwrap();
     let status = response.status().as_u16();
-    (status, response.json().await.unwrap())
+    let plan = response.json().await.unwrap();
+    recheck_plan(body, &plan, &ServeConfig::for_tests().assets_dir);
+    (status, plan)
 }
 
 fn stage_names(diagnostics: &Value) -> Vec<&str> {

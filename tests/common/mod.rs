@@ -3,6 +3,7 @@
 
 #![allow(dead_code)] // each test crate uses its own subset
 
+pub mod dense_check;
 pub mod detours;
 pub mod panda_stream;
 pub mod service;

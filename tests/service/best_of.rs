@@ -255,12 +255,17 @@ async fn a_best_of_n_request_holds_at_most_half_the_workers_and_others_are_serve
         .expect("the best-of-N request runs");
     // A plan that arrives meanwhile finds the other worker free: it is answered while the
     // best-of-N request still runs.
-    let single = server.plan_ok(&sampled_request(1)).await;
+    let request = sampled_request(1);
+    let response = server.post_plan(&request).await;
+    assert_eq!(response.status(), 200);
+    let single: Value = response.json().await.unwrap();
     assert_eq!(single["status"], "reached");
     assert!(
         !greedy.is_finished(),
         "the plan waited for the best-of-N request"
     );
+    // Re-checked once the timing is taken: the check is the test's time, not the service's.
+    server.recheck(&request, &single).expect("a reached plan");
     let greedy: Value = greedy.await.unwrap().json().await.unwrap();
     let report = &greedy["diagnostics"]["attempts"];
     assert_eq!(

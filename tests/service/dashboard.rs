@@ -225,8 +225,7 @@ async fn without_assets_the_page_names_the_install_command_and_the_api_works() {
     let (status, _) = problem(server.get("/assets/app/main.js").await).await;
     assert_eq!(status, 404);
     assert_eq!(server.get("/v1/maps").await.status(), 200);
-    let plan = server.post_plan(&crate::util::map3_request()).await;
-    assert_eq!(plan.status(), 200);
+    server.plan_ok(&crate::util::map3_request()).await;
     server.stop().await;
 }
 

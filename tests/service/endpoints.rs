@@ -11,6 +11,7 @@ async fn map3_course_pair_reaches_the_goal_with_path_and_diagnostics() {
     assert_eq!(response.headers()["content-type"], "application/json");
     let body: Value = response.json().await.unwrap();
     assert_eq!(body["status"], "reached", "{}", body["message"]);
+    server.recheck(&map3_request(), &body);
     let path = body["path"].as_array().unwrap();
     assert_eq!(path.first().unwrap(), &json!(MAP3_START));
     assert_eq!(path.last().unwrap(), &json!(MAP3_GOAL));
@@ -43,6 +44,7 @@ async fn each_stage_of_a_plan_is_timed_in_diagnostics_and_the_server_timing_head
     let timing = server_timing(response.headers()["server-timing"].to_str().unwrap());
     let body: Value = response.json().await.unwrap();
     assert_eq!(body["status"], "reached", "{}", body["message"]);
+    server.recheck(&map3_request(), &body);
     let names: Vec<&str> = timing.iter().map(|(name, _)| name.as_str()).collect();
     assert_eq!(
         names,
@@ -100,6 +102,10 @@ async fn the_default_answer_carries_the_trajectory_without_samples_and_is_small(
         serde_json::from_slice(&compact).unwrap(),
         serde_json::from_slice(&sampled).unwrap(),
     );
+    server.recheck(&map3_request(), &c).expect("a reached plan");
+    server
+        .recheck(&sampled_request, &s)
+        .expect("a reached plan");
     let trajectory = &c["trajectory"];
     assert_eq!(
         (&trajectory["samples"], &trajectory["sample_period"]),
@@ -247,12 +253,7 @@ async fn health_readiness_and_openapi() {
 #[tokio::test(flavor = "multi_thread")]
 async fn metrics_count_requests_plans_and_pool_state() {
     let server = TestServer::start().await;
-    server
-        .post_plan(&map3_request())
-        .await
-        .bytes()
-        .await
-        .unwrap();
+    server.plan_ok(&map3_request()).await;
     server.get("/v1/maps/nope").await.bytes().await.unwrap();
     let response = server.get("/metrics").await;
     assert!(

@@ -3,6 +3,8 @@
 
 mod access;
 mod best_of;
+#[path = "../common/mod.rs"]
+mod common;
 mod concurrency;
 mod dashboard;
 mod endpoints;

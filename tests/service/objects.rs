@@ -136,10 +136,9 @@ async fn a_turned_object_pose_carries_its_primitives_as_moveit_composes_them() {
     );
     // Composed the wrong way round (offset along the base's x) it would sit 0.1 m away
     // along x; there the goal is free.
-    let response = server
-        .post_plan(&with_capsules(ball_at([0.1, 0.0, 0.0])))
+    server
+        .plan_ok(&with_capsules(ball_at([0.1, 0.0, 0.0])))
         .await;
-    assert_eq!(response.status(), 200);
     server.stop().await;
 }
 
@@ -285,11 +284,11 @@ async fn every_bad_object_is_refused_naming_the_object_field_and_rule() {
     // A near-unit quaternion is normalised, an all-zero MoveIt quaternion is the identity
     // (as MoveIt reads it), and a malformed object is a 400.
     let near_unit = object(json!({ "orientation": [0.0, 0.0, 0.0, 1.0009] }));
-    assert_eq!(server.post_plan(&near_unit).await.status(), 200);
+    server.plan_ok(&near_unit).await;
     let zero = collision_object(
         json!({ "pose": { "orientation": { "x": 0.0, "y": 0.0, "z": 0.0, "w": 0.0 } } }),
     );
-    assert_eq!(server.post_plan(&zero).await.status(), 200);
+    server.plan_ok(&zero).await;
     // A value of the wrong type is a 400 naming its path inside the map.
     let malformed = object(json!({ "size": "big" }));
     let (code, body) = problem(server.post_plan(&malformed).await).await;
@@ -300,7 +299,7 @@ async fn every_bad_object_is_refused_naming_the_object_field_and_rule() {
         "{detail}"
     );
     let ros1_stamp = collision_object(json!({ "header": { "stamp": { "secs": 7, "nsecs": 9 } } }));
-    assert_eq!(server.post_plan(&ros1_stamp).await.status(), 200);
+    server.plan_ok(&ros1_stamp).await;
     let (code, body) = problem(
         server
             .post_plan(&collision_object(json!({ "header": { "stamp": 3 } })))

@@ -1,9 +1,11 @@
 //! Helpers: start a server on 127.0.0.1:0 with a given configuration, and request bodies.
 
+use crate::common::dense_check::plan::{Rechecked, recheck_plan};
 use panda_planner::config::ServeConfig;
 use panda_planner::http::{AppState, serve};
 use serde_json::{Value, json};
 use std::net::SocketAddr;
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use tokio::net::TcpListener;
 use tokio::sync::oneshot;
@@ -20,6 +22,8 @@ pub const SELF_COLLIDING: [f64; 7] = [-0.083, -1.557, 2.457, -2.755, 1.098, 1.03
 pub struct TestServer {
     pub addr: SocketAddr,
     pub client: reqwest::Client,
+    /// Where the server finds the robot's meshes, for the dense re-check.
+    assets_dir: PathBuf,
     stop: Option<oneshot::Sender<()>>,
     task: Option<JoinHandle<std::io::Result<()>>>,
 }
@@ -33,6 +37,7 @@ impl TestServer {
         let listener = TcpListener::bind(config.addr).await.expect("bind loopback");
         let addr = listener.local_addr().unwrap();
         let state = AppState::new(&config);
+        let assets_dir = config.assets_dir.clone();
         let (stop, stopped) = oneshot::channel::<()>();
         let task = tokio::spawn(serve(listener, state.clone(), async move {
             let _ = stopped.await;
@@ -41,6 +46,7 @@ impl TestServer {
         TestServer {
             addr,
             client: reqwest::Client::new(),
+            assets_dir,
             stop: Some(stop),
             task: Some(task),
         }
@@ -59,11 +65,20 @@ impl TestServer {
             .expect("request sent")
     }
 
-    /// Posts a plan request that must be answered `200`, and returns the response body.
+    /// Posts a plan request that must be answered `200`, and returns the response body, whose
+    /// path and trajectory, when it reached, have passed the dense re-check.
     pub async fn plan_ok(&self, body: &Value) -> Value {
         let response = self.post_plan(body).await;
         assert_eq!(response.status(), 200, "plan request {body}");
-        response.json().await.expect("a JSON plan response")
+        let plan = response.json().await.expect("a JSON plan response");
+        self.recheck(body, &plan);
+        plan
+    }
+
+    /// The dense re-check of the plan this server answered to `request`
+    /// ([`recheck_plan`]: nothing unless it reached).
+    pub fn recheck(&self, request: &Value, plan: &Value) -> Option<Rechecked> {
+        recheck_plan(request, plan, &self.assets_dir)
     }
 
     pub async fn get(&self, path: &str) -> reqwest::Response {
