@@ -41,11 +41,13 @@ pub enum Volumes {
     Meshes { parts: Vec<MeshSolid>, margin: f64 },
 }
 
-/// One mesh part as a convex solid in its Franka link's frame.
+/// One mesh part as a convex solid in its Franka link's frame, with a sphere around it.
 pub struct MeshSolid {
     pub link: usize,
     pub name: &'static str,
     pub solid: ConvexPolyhedron,
+    centre: Vector,
+    radius: f64,
 }
 
 /// A capsule as its axis and its radius. parry's distance from a `Capsule` runs GJK on a
@@ -72,7 +74,7 @@ impl RoundSegment {
 /// mesh part's solid at its link's pose.
 pub enum Placed<'a> {
     Capsule(RoundSegment),
-    Mesh(Pose, &'a ConvexPolyhedron),
+    Mesh(Pose, &'a MeshSolid),
 }
 
 impl Placed<'_> {
@@ -87,7 +89,18 @@ impl Placed<'_> {
     pub fn shape(&self) -> &dyn Shape {
         match self {
             Placed::Capsule(capsule) => &capsule.axis,
-            Placed::Mesh(_, solid) => *solid,
+            Placed::Mesh(_, part) => &part.solid,
+        }
+    }
+
+    /// A ball around the solid parry measures: its centre and radius.
+    pub fn bounding_ball(&self) -> (Vector, f64) {
+        match self {
+            Placed::Capsule(capsule) => {
+                let (a, b) = (capsule.axis.a, capsule.axis.b);
+                ((a + b) / 2.0, a.distance(b) / 2.0)
+            }
+            Placed::Mesh(pose, part) => (pose * part.centre, part.radius),
         }
     }
 
@@ -137,11 +150,18 @@ impl Arm {
             .iter()
             .map(|part| {
                 let points: Vec<Vector> = part.vertices.iter().map(vector).collect();
+                let centre = points.iter().copied().sum::<Vector>() / points.len() as f64;
+                let radius = points
+                    .iter()
+                    .map(|p| p.distance(centre))
+                    .fold(0.0, f64::max);
                 MeshSolid {
                     link: part.link,
                     name: part.name,
                     solid: ConvexPolyhedron::from_convex_hull(&points)
                         .expect("every mesh part spans a solid"),
+                    centre,
+                    radius,
                 }
             })
             .collect();
@@ -205,7 +225,7 @@ impl Arm {
             Volumes::Capsules(radii) => capsules_at(&arm, radii),
             Volumes::Meshes { parts, .. } => parts
                 .iter()
-                .map(|part| Placed::Mesh(link_pose(&frames, part.link), &part.solid))
+                .map(|part| Placed::Mesh(link_pose(&frames, part.link), part))
                 .collect(),
         };
         let self_capsules = SELF_CAPSULES

@@ -247,6 +247,32 @@ impl DenseCheck {
         ) - volume.inflation(self.arm.mesh_margin())
     }
 
+    /// The first volume–obstacle pair in contact at `posed`, if any: only the pairs whose
+    /// bounding ball reaches the obstacle's bounding box are measured.
+    fn obstacle_contact(&self, posed: &Posed) -> Option<Nearest> {
+        for (v, volume) in posed.volumes.iter().enumerate() {
+            let (centre, radius) = volume.bounding_ball();
+            let inflation = volume.inflation(self.arm.mesh_margin());
+            for (o, solid) in self.world.solids.iter().enumerate() {
+                if solid.ball_distance_bound(centre, radius) - inflation > 0.0 {
+                    continue;
+                }
+                let distance = self.obstacle_clearance(volume, o);
+                if distance <= 0.0 {
+                    return Some(Nearest {
+                        distance,
+                        hit: Hit::Obstacle {
+                            volume: self.arm.name(v).to_string(),
+                            index: o,
+                            obstacle: solid.label.clone(),
+                        },
+                    });
+                }
+            }
+        }
+        None
+    }
+
     /// The clearance of a placed volume from the floor at `height`.
     fn floor_clearance(&self, volume: &Placed, height: f64, floor: &HalfSpace) -> f64 {
         distance(
@@ -257,10 +283,18 @@ impl DenseCheck {
         ) - volume.inflation(self.arm.mesh_margin())
     }
 
+    /// The nearest volume–obstacle pair, exactly: a pair whose bounding ball lies no nearer
+    /// than the best so far cannot be nearer and is not measured.
     fn nearest_obstacle(&self, posed: &Posed) -> Option<Nearest> {
         let mut best: Option<(f64, usize, usize)> = None;
         for (v, volume) in posed.volumes.iter().enumerate() {
-            for o in 0..self.world.solids.len() {
+            let (centre, radius) = volume.bounding_ball();
+            let inflation = volume.inflation(self.arm.mesh_margin());
+            for (o, solid) in self.world.solids.iter().enumerate() {
+                let bound = solid.ball_distance_bound(centre, radius) - inflation;
+                if best.is_some_and(|b| bound >= b.0) {
+                    continue;
+                }
                 let d = self.obstacle_clearance(volume, o);
                 if best.is_none_or(|b| d < b.0) {
                     best = Some((d, v, o));
@@ -357,13 +391,31 @@ impl DenseCheck {
         Ok(minimums)
     }
 
+    /// A contact at `q`, if any, as [`Measured::contact`] finds it, measuring only what can
+    /// be in contact (the segments' states need no nearest pair).
+    fn contact_only(&self, q: &JointVector, place: Place) -> Result<(), Finding> {
+        let posed = self.arm.posed(q);
+        let contact = self
+            .obstacle_contact(&posed)
+            .or_else(|| self.lowest(&posed).filter(|n| n.distance <= 0.0))
+            .or_else(|| Some(self.nearest_self(&posed)).filter(|n| n.distance <= 0.0));
+        match contact {
+            Some(nearest) => Err(Finding {
+                place,
+                hit: nearest.hit,
+                distance: nearest.distance,
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// Checks the straight segments through `waypoints` at [`RESOLUTION`]; the number of
     /// states checked.
     pub fn check_segments(&self, waypoints: &[JointVector]) -> Result<usize, Finding> {
         let radii = self.arm.sweep_radii();
         let mut states = 0;
         if let Some(first) = waypoints.first() {
-            self.contact_at(first, Place::Segment { index: 0, s: 0.0 })?;
+            self.contact_only(first, Place::Segment { index: 0, s: 0.0 })?;
             states += 1;
         }
         for (index, pair) in waypoints.windows(2).enumerate() {
@@ -372,7 +424,7 @@ impl DenseCheck {
             let steps = (sweep / RESOLUTION).ceil().max(1.0) as usize;
             for k in 1..=steps {
                 let s = k as f64 / steps as f64;
-                self.contact_at(&(pair[0] + delta * s), Place::Segment { index, s })?;
+                self.contact_only(&(pair[0] + delta * s), Place::Segment { index, s })?;
             }
             states += steps;
         }

@@ -34,6 +34,16 @@ pub struct Solid {
     pub curved: bool,
     pub pose: Pose,
     pub shape: Box<dyn Shape>,
+    /// Its bounding box's corners in the base frame.
+    pub aabb: (Vector, Vector),
+}
+
+impl Solid {
+    /// A lower bound on the distance from a ball (centre, radius) to the solid.
+    pub fn ball_distance_bound(&self, centre: Vector, radius: f64) -> f64 {
+        let (mins, maxs) = self.aabb;
+        centre.distance(centre.clamp(mins, maxs)) - radius
+    }
 }
 
 /// Every obstacle of a scene and its floor.
@@ -52,7 +62,9 @@ impl World {
             .enumerate()
             .map(|(index, obstacle)| {
                 let (pose, shape) = solid(obstacle);
+                let aabb = shape.compute_aabb(&pose);
                 Solid {
+                    aabb: (aabb.mins, aabb.maxs),
                     label: scene.label(index),
                     curved: matches!(obstacle, Obstacle::Cylinder(_)),
                     pose,
