@@ -6,8 +6,11 @@
 
 mod common;
 
-use common::{SELF_COLLIDING, assert_every_sample_free, assert_within_robot_limits};
+use common::dense_check::plan::recheck_plan;
+use common::dense_check::problem::problem_check;
+use common::{SELF_COLLIDING, assert_within_robot_limits};
 use panda_planner::api::{PlanJob, PlanResponse, RequestLimits, parse_plan_request, plan_job};
+use panda_planner::config::ServeConfig;
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::pipeline;
 use panda_planner::core::planner::{Hazard, PlanningProblem, Termination, ValidityChecker};
@@ -61,31 +64,16 @@ fn generated_boxes(rng: &mut ChaCha8Rng, count: usize) -> Value {
     json!({ "boxes": boxes })
 }
 
-/// Checks a reached response's trajectory independently of the final check: every 1 ms
-/// sample inside the profile's limits by the robot's backward differences, and free of
-/// boxes, the floor and self-collision by the plan's own checker. The samples are the
-/// returned waypoints timed again at 1 ms and, when the response is sampled at 1 ms (what
-/// a robot client streams), the response's own samples too.
-fn recheck(job: &PlanJob, body: &Value, label: &str) {
-    let trajectory = body["trajectory"].clone();
-    let waypoints: Vec<JointVector> =
-        serde_json::from_value::<Vec<[f64; 7]>>(trajectory["waypoints"].clone())
-            .unwrap()
-            .into_iter()
-            .map(JointVector::from)
-            .collect();
+/// Checks a reached response's trajectory independently of the final check: the dense
+/// re-check of the request and the response (every 1 ms command integrated from the
+/// response's segments, the robot's backward differences, every segment at 0.5 mm of arm
+/// motion, the reported clearances) and, when the response is sampled at 1 ms (what a robot
+/// client streams), the response's own samples too, within the limits and free by the same
+/// re-check.
+fn recheck(job: &PlanJob, request: &Value, body: &Value, label: &str) {
+    recheck_plan(request, body, &ServeConfig::for_tests().assets_dir).expect("a reached plan");
+    let trajectory = &body["trajectory"];
     let limits = &job.problem.robot().limits;
-    let checker = job.problem.checker();
-    let timed = Trajectory::new(
-        &waypoints,
-        &MotionLimits::streaming(limits).scaled(job.trajectory.scaling),
-    );
-    let count = (timed.duration() / CONTROL_PERIOD).ceil() as usize + 1;
-    let positions: Vec<JointVector> = (0..count)
-        .map(|k| timed.at(k as f64 * CONTROL_PERIOD).position)
-        .collect();
-    assert_within_robot_limits(label, &positions, limits);
-    assert_every_sample_free(label, &positions, checker);
     if trajectory["sample_period"] == CONTROL_PERIOD {
         let returned: Vec<JointVector> = trajectory["samples"]
             .as_array()
@@ -101,7 +89,9 @@ fn recheck(job: &PlanJob, body: &Value, label: &str) {
         );
         let label = format!("{label}, returned 1 ms samples");
         assert_within_robot_limits(&label, &returned, limits);
-        assert_every_sample_free(&label, &returned, checker);
+        problem_check(&job.problem)
+            .check_samples(&returned)
+            .unwrap_or_else(|finding| panic!("{label}: {finding}"));
     }
 }
 
@@ -119,6 +109,7 @@ struct Tally {
 /// returns none; no plan fails the check. Returns whether it reached.
 fn assert_never_returned_failing(
     job: &PlanJob,
+    request: &Value,
     response: &Value,
     robot: &str,
     label: &str,
@@ -150,7 +141,7 @@ fn assert_never_returned_failing(
         "{label}: {}",
         response["trajectory_error"]
     );
-    recheck(job, response, label);
+    recheck(job, request, response, label);
     true
 }
 
@@ -198,7 +189,7 @@ fn no_returned_trajectory_fails_the_final_check() {
             "round {round} ({}, {robot}, floor {floor}, sample period {sample_period})",
             PLANNERS[planner]
         );
-        if assert_never_returned_failing(&job, &response, robot, &label) {
+        if assert_never_returned_failing(&job, &body, &response, robot, &label) {
             tallies[planner].reached += 1;
             fine_sampled += usize::from(sample_period == CONTROL_PERIOD);
         }

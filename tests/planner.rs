@@ -1,6 +1,9 @@
 //! The potential-field planner on the course pairs and the seed report's pairs: each test
 //! asserts what happens and why, plus determinism and stopping at a deadline.
 
+mod common;
+
+use common::dense_check::problem::problem_check;
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::apf::{ApfParams, ApfPlanner};
 use panda_planner::core::planner::{
@@ -33,16 +36,12 @@ fn course(name: &str) -> PlanningProblem {
     PlanningProblem::course(course_pair(name).unwrap()).unwrap()
 }
 
-/// Every row of the path is free and every step between rows is a free motion.
+/// Every row of the path is free and every step between rows is a free motion, by the
+/// tests' dense re-check (states at most 0.5 mm of arm motion apart).
 fn assert_path_is_free(problem: &PlanningProblem, outcome: &Outcome) {
-    let checker = problem.checker();
-    let mut state = checker.check_state(&outcome.path[0]);
-    assert!(state.is_free());
-    for (i, q) in outcome.path.iter().enumerate().skip(1) {
-        state = checker
-            .check_motion(&state, q)
-            .unwrap_or_else(|b| panic!("step into row {i} is blocked: {b:?}"));
-    }
+    problem_check(problem)
+        .check_segments(&outcome.path)
+        .unwrap_or_else(|finding| panic!("{finding}"));
 }
 
 #[test]

@@ -4,15 +4,17 @@
 //! gives the same path, and the outcome says which planner produced the path and where the
 //! time went.
 
-use panda_planner::core::collision::{LinkModel, LinkShape, Obstacles, first_contact};
+mod common;
+
+use common::dense_check::problem::problem_check;
+use panda_planner::core::collision::{LinkModel, LinkShape};
 use panda_planner::core::planner::apf::{ApfParams, ApfPlanner};
 use panda_planner::core::planner::auto::{AUTO_FIELD_ITERATIONS, AUTO_RANDOM_WALKS};
 use panda_planner::core::planner::rrt::{RrtConnect, RrtParams};
 use panda_planner::core::planner::{
     Method, Outcome, Planner, PlannerChoice, PlanningProblem, StageKind, Status, Termination,
 };
-use panda_planner::core::robot::kinematics::sweep_radii;
-use panda_planner::core::robot::{DOF, JointVector, RobotProfile, forward_kinematics};
+use panda_planner::core::robot::{DOF, JointVector, RobotProfile};
 use panda_planner::core::scene::{BoxObstacle, Scene, builtin_map, course_pair};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -36,10 +38,6 @@ fn pairs() -> impl Iterator<Item = (&'static str, [f64; 7], [f64; 7])> {
     (0..PAIR_NAMES.len()).map(pair)
 }
 
-/// Largest arm displacement between two configurations the dense re-check looks at, metres:
-/// well under map1's 6.35 mm plate, the thinnest box of the course maps.
-const DENSE_STEP: f64 = 0.001;
-
 fn problem(map: &str, start: [f64; 7], goal: [f64; 7], model: LinkModel) -> PlanningProblem {
     let scene = builtin_map(map).unwrap().scene();
     let (start, goal) = (JointVector::from(start), JointVector::from(goal));
@@ -56,21 +54,10 @@ fn plan(choice: PlannerChoice, problem: &PlanningProblem, seed: u64) -> Outcome 
     )
 }
 
-/// Checks every row against the limits and every segment at [`DENSE_STEP`] of arm motion
-/// with the course-style contact test of the problem's link model.
+/// Checks every row against the limits and every segment with the tests' dense re-check
+/// (its own shapes of the problem's link model, states at most 0.5 mm of arm motion apart,
+/// well under map1's 6.35 mm plate, the thinnest box of the course maps).
 fn assert_collision_free(problem: &PlanningProblem, path: &[JointVector], what: &str) {
-    assert_collision_free_at(problem, path, DENSE_STEP, what);
-}
-
-/// [`assert_collision_free`] with samples at most `step` metres of arm motion apart.
-fn assert_collision_free_at(
-    problem: &PlanningProblem,
-    path: &[JointVector],
-    step: f64,
-    what: &str,
-) {
-    let obstacles = Obstacles::new(problem.scene());
-    let radii = sweep_radii();
     let limits = &problem.robot().limits;
     for (row, q) in path.iter().enumerate() {
         for j in 0..DOF {
@@ -81,19 +68,9 @@ fn assert_collision_free_at(
             );
         }
     }
-    for (segment, pair) in path.windows(2).enumerate() {
-        let delta = pair[1] - pair[0];
-        let sweep: f64 = (0..DOF).map(|j| delta[j].abs() * radii[j]).sum();
-        let steps = (sweep / step).ceil().max(1.0) as usize;
-        for k in 0..=steps {
-            let q = pair[0] + delta * (k as f64 / steps as f64);
-            let contact = first_contact(&forward_kinematics(&q), &obstacles, problem.link_model());
-            assert!(
-                contact.is_none(),
-                "{what}: segment {segment} at {k}/{steps} touches {contact:?}"
-            );
-        }
-    }
+    problem_check(problem)
+        .check_segments(path)
+        .unwrap_or_else(|finding| panic!("{what}: {finding}"));
 }
 
 fn assert_reaches(problem: &PlanningProblem, outcome: &Outcome, what: &str) {
@@ -382,8 +359,7 @@ fn auto_solves_a_thousand_box_scene_on_a_collision_free_path() {
         (outcome.path.first(), outcome.path.last()),
         (Some(&problem.start()), Some(&problem.goal()))
     );
-    // The boxes are at least 1 cm thick: samples 3 mm apart cannot step over one.
-    assert_collision_free_at(&problem, &outcome.path, 0.003, "auto among 1000 boxes");
+    assert_collision_free(&problem, &outcome.path, "auto among 1000 boxes");
 }
 
 #[test]

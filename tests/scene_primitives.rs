@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::assert_every_sample_free;
+use common::dense_check::problem::recheck_trajectory;
 use nalgebra::{UnitQuaternion, Vector3};
 use panda_planner::core::collision::arm_boxes::{
     arm_clearance_broad_phase, arm_clearance_exhaustive,
@@ -306,10 +306,7 @@ fn plans_among_primitives_pass_the_final_check_for_both_profiles_and_the_floor()
         let nearest = check.min_clearance.unwrap().value;
         assert!(nearest.distance > 0.0 && nearest.obstacle < 3);
         let timed = result.trajectory.as_ref().unwrap();
-        let samples: Vec<JointVector> = (0..check.samples)
-            .map(|k| timed.trajectory.at(k as f64 * 0.001).position)
-            .collect();
-        assert_every_sample_free(name, &samples, job.problem.checker());
+        recheck_trajectory(name, &job.problem, &timed.trajectory);
         // The same request gives the same plan, bit for bit.
         let again = pipeline::run(&job, &Termination::with_timeout(job.timeout), 100_000);
         assert_eq!(again.outcome.path, result.outcome.path);

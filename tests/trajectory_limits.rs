@@ -11,7 +11,8 @@ use panda_planner::core::scene::builtin_map;
 use panda_planner::core::trajectory::{Scaling, TimedPath, TrajectoryOptions};
 mod common;
 
-use common::{assert_every_sample_free, assert_within_robot_limits};
+use common::assert_within_robot_limits;
+use common::dense_check::problem::recheck_trajectory;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -192,7 +193,7 @@ fn shortcuts_never_cut_through_map1s_plate() {
         .map(|s| s.position)
         .collect();
     assert_within_robot_limits("map1 detour", &positions, &limits);
-    assert_every_sample_free("map1 detour", &positions, checker);
+    recheck_trajectory("map1 detour", &problem, &timed.trajectory);
 }
 
 #[test]

@@ -1,5 +1,6 @@
-//! Helpers shared by the trajectory and client tests: the robot's backward-difference check,
-//! written independently of the code under test, and plans made from hand-picked waypoints.
+//! Helpers shared by the trajectory and client tests: the robot's backward-difference check and
+//! the dense re-check of paths and trajectories ([`dense_check`]), written independently of the
+//! code under test, and plans made from hand-picked waypoints.
 
 #![allow(dead_code)] // each test crate uses its own subset
 
@@ -10,20 +11,9 @@ pub mod service;
 
 use panda_planner::api::PlanStatus;
 use panda_planner::api::trajectory::TrajectoryReport;
-use panda_planner::core::planner::ValidityChecker;
 use panda_planner::core::robot::{DOF, JointLimits, JointVector, RobotProfile};
 use panda_planner::core::trajectory::{MotionLimits, Trajectory};
 use panda_planner_client::plan::ReceivedPlan;
-
-/// Checks that `checker` finds every one of `positions` free (no box, floor or self contact).
-pub fn assert_every_sample_free(label: &str, positions: &[JointVector], checker: &ValidityChecker) {
-    for (k, q) in positions.iter().enumerate() {
-        assert!(
-            checker.check_state(q).is_free(),
-            "{label}: sample {k} is in contact"
-        );
-    }
-}
 
 /// Checks what the robot checks on a 1 kHz command stream, which holds the first command
 /// before it and the last after it: positions within range, and backward-difference
