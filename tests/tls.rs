@@ -3,12 +3,13 @@
 //! streaming a plan it fetched over HTTPS only from a server its trust verifies (its CA, the
 //! URL's host), sending its token over TLS; and its refusal of plain HTTP beyond loopback.
 
-#[path = "common/panda_stream.rs"]
-mod panda_stream;
+mod common;
 #[path = "common/process.rs"]
 mod process;
 
-use panda_stream::{joints, panda_stream};
+use common::dense_check::plan::recheck_plan;
+use common::panda_stream::{joints, panda_stream};
+use panda_planner::config::ServeConfig;
 use process::ServeProcess;
 use rcgen::{BasicConstraints, CertificateParams, DnType, IsCa, Issuer, KeyPair};
 use serde_json::{Value, json};
@@ -149,6 +150,9 @@ async fn https_answers_a_plan_to_a_client_trusting_the_ca_and_refuses_one_that_d
     assert!(answer.starts_with("HTTP/1.1 200 "), "{answer}");
     let plan: Value = serde_json::from_str(answer.split("\r\n\r\n").nth(1).unwrap()).unwrap();
     assert_eq!(plan["status"], "reached", "{}", plan["message"]);
+    // The real binary finds its meshes where the tests' configuration does.
+    recheck_plan(&plan_body(), &plan, &ServeConfig::for_tests().assets_dir)
+        .expect("a reached plan");
 
     let refused = lab
         .exchange(
