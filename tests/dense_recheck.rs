@@ -15,11 +15,14 @@ use common::{
     GOAL, SELF_COLLIDING, START, VIA, assert_within_robot_limits, panda_with, plan_through,
 };
 use nalgebra::Vector3;
+use panda_planner::config::DEFAULT_ASSETS_DIR;
 use panda_planner::core::collision::link_model::{LinkShape, PANDA_CAPSULE_RADII};
 use panda_planner::core::robot::{JointVector, LINKS, RobotProfile, forward_kinematics};
 use panda_planner::core::scene::{BoxObstacle, Scene, builtin_map, course_pair};
+use panda_planner::robot_meshes::installed_arm_meshes;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::path::Path;
 
 fn panda() -> panda_planner::core::robot::JointLimits {
     RobotProfile::panda().limits
@@ -226,17 +229,47 @@ fn the_wire_integration_gives_the_cores_commands() {
     }
 }
 
+/// `count` random motions of up to 0.05 rad per joint inside the Panda's ranges: start,
+/// motion, and the bound `radii` gives for it.
+fn random_motions(radii: [f64; 7], count: usize) -> Vec<(JointVector, JointVector, f64)> {
+    let limits = panda();
+    let mut rng = ChaCha8Rng::seed_from_u64(14);
+    (0..count)
+        .map(|_| {
+            let q: JointVector =
+                std::array::from_fn(|j| rng.random_range(limits.lower[j]..limits.upper[j])).into();
+            let delta: JointVector = std::array::from_fn(|_| rng.random_range(-0.05..0.05)).into();
+            let bound: f64 = (0..7).map(|j| delta[j].abs() * radii[j]).sum();
+            (q, delta, bound)
+        })
+        .collect()
+}
+
+#[test]
+fn no_mesh_vertex_moves_farther_than_the_meshes_sweep_bound() {
+    let Ok(meshes) = installed_arm_meshes(Path::new(DEFAULT_ASSETS_DIR))
+        .inspect_err(|error| eprintln!("skipped: {error}"))
+    else {
+        return;
+    };
+    let meshes = meshes.meshes();
+    let arm = Arm::meshes(meshes, 0.0);
+    for (q, delta, bound) in random_motions(arm.sweep_radii(), 300) {
+        let a = forward_kinematics(&q).franka_frames();
+        let b = forward_kinematics(&(q + delta)).franka_frames();
+        for part in &meshes.parts {
+            for v in &part.vertices {
+                let moved = (a.to_base(part.link, v) - b.to_base(part.link, v)).norm();
+                assert!(moved <= bound, "{}: {moved} > {bound} at {q}", part.name);
+            }
+        }
+    }
+}
+
 #[test]
 fn no_arm_point_moves_farther_than_the_sweep_bound() {
     let arm = Arm::capsules(LinkShape::Capsules, 0.0);
-    let radii = arm.sweep_radii();
-    let limits = panda();
-    let mut rng = ChaCha8Rng::seed_from_u64(14);
-    for _ in 0..2000 {
-        let q: JointVector =
-            std::array::from_fn(|j| rng.random_range(limits.lower[j]..limits.upper[j])).into();
-        let delta: JointVector = std::array::from_fn(|_| rng.random_range(-0.05..0.05)).into();
-        let bound: f64 = (0..7).map(|j| delta[j].abs() * radii[j]).sum();
+    for (q, delta, bound) in random_motions(arm.sweep_radii(), 2000) {
         let (a, b) = (forward_kinematics(&q), forward_kinematics(&(q + delta)));
         let moved = (0..a.points.len())
             .map(|p| (a.points[p] - b.points[p]).norm())
