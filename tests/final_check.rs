@@ -71,7 +71,10 @@ fn generated_boxes(rng: &mut ChaCha8Rng, count: usize) -> Value {
 /// client streams), the response's own samples too, within the limits and free by the same
 /// re-check.
 fn recheck(job: &PlanJob, request: &Value, body: &Value, label: &str) {
-    recheck_plan(request, body, &ServeConfig::for_tests().assets_dir).expect("a reached plan");
+    assert!(
+        recheck_plan(request, body, &ServeConfig::for_tests().assets_dir),
+        "a reached plan"
+    );
     let trajectory = &body["trajectory"];
     let limits = &job.problem.robot().limits;
     if trajectory["sample_period"] == CONTROL_PERIOD {

@@ -151,8 +151,10 @@ async fn https_answers_a_plan_to_a_client_trusting_the_ca_and_refuses_one_that_d
     let plan: Value = serde_json::from_str(answer.split("\r\n\r\n").nth(1).unwrap()).unwrap();
     assert_eq!(plan["status"], "reached", "{}", plan["message"]);
     // The real binary finds its meshes where the tests' configuration does.
-    recheck_plan(&plan_body(), &plan, &ServeConfig::for_tests().assets_dir)
-        .expect("a reached plan");
+    assert!(
+        recheck_plan(&plan_body(), &plan, &ServeConfig::for_tests().assets_dir),
+        "a reached plan"
+    );
 
     let refused = lab
         .exchange(

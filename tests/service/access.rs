@@ -107,9 +107,7 @@ async fn a_token_is_served_within_its_scopes_and_refused_403_beyond_them() {
     let planned = plan_with(&server, &bearer(PLANNER)).await;
     assert_eq!(planned.status(), 200);
     let plan: serde_json::Value = planned.json().await.unwrap();
-    server
-        .recheck(&map3_request(), &plan)
-        .expect("a reached plan");
+    assert!(server.recheck(&map3_request(), &plan), "a reached plan");
     let maps = get_with(&server, "/v1/maps", Some(&bearer(VIEWER))).await;
     assert_eq!(maps.status(), 200);
     // The scheme is case-insensitive.

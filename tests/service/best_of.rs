@@ -265,7 +265,7 @@ async fn a_best_of_n_request_holds_at_most_half_the_workers_and_others_are_serve
         "the plan waited for the best-of-N request"
     );
     // Re-checked once the timing is taken: the check is the test's time, not the service's.
-    server.recheck(&request, &single).expect("a reached plan");
+    assert!(server.recheck(&request, &single), "a reached plan");
     let greedy: Value = greedy.await.unwrap().json().await.unwrap();
     let report = &greedy["diagnostics"]["attempts"];
     assert_eq!(

@@ -95,9 +95,7 @@ async fn more_clients_than_workers_are_all_served() {
         assert_eq!(response.status(), 200);
         let body: Value = response.json().await.unwrap();
         assert_eq!(body["status"], "reached");
-        server
-            .recheck(&map3_request(), &body)
-            .expect("a reached plan");
+        assert!(server.recheck(&map3_request(), &body), "a reached plan");
     }
     assert!(pool_drains(&server, Duration::from_secs(1)).await);
     server.stop().await;

@@ -102,10 +102,8 @@ async fn the_default_answer_carries_the_trajectory_without_samples_and_is_small(
         serde_json::from_slice(&compact).unwrap(),
         serde_json::from_slice(&sampled).unwrap(),
     );
-    server.recheck(&map3_request(), &c).expect("a reached plan");
-    server
-        .recheck(&sampled_request, &s)
-        .expect("a reached plan");
+    assert!(server.recheck(&map3_request(), &c), "a reached plan");
+    assert!(server.recheck(&sampled_request, &s), "a reached plan");
     let trajectory = &c["trajectory"];
     assert_eq!(
         (&trajectory["samples"], &trajectory["sample_period"]),

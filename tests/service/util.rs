@@ -1,6 +1,6 @@
 //! Helpers: start a server on 127.0.0.1:0 with a given configuration, and request bodies.
 
-use crate::common::dense_check::plan::{Rechecked, recheck_plan};
+use crate::common::dense_check::plan::recheck_plan;
 use panda_planner::config::ServeConfig;
 use panda_planner::http::{AppState, serve};
 use serde_json::{Value, json};
@@ -76,8 +76,8 @@ impl TestServer {
     }
 
     /// The dense re-check of the plan this server answered to `request`
-    /// ([`recheck_plan`]: nothing unless it reached).
-    pub fn recheck(&self, request: &Value, plan: &Value) -> Option<Rechecked> {
+    /// ([`recheck_plan`]: nothing unless it reached); whether it re-checked.
+    pub fn recheck(&self, request: &Value, plan: &Value) -> bool {
         recheck_plan(request, plan, &self.assets_dir)
     }
 

@@ -67,9 +67,7 @@ pub fn commands(trajectory: &TrajectoryReport) -> Vec<JointVector> {
     (0..=last)
         .map(|k| {
             let t = k as f64 * PERIOD;
-            let segment = segments
-                .iter()
-                .position(|s| t < s.end && !s.starts.is_empty());
+            let segment = segments.iter().position(|s| t < s.end);
             match segment {
                 Some(i) => waypoints[i] + (waypoints[i + 1] - waypoints[i]) * segments[i].s(t),
                 None => goal,

@@ -25,19 +25,11 @@ use panda_planner::robot_meshes::installed_arm_meshes;
 use serde_json::Value;
 use std::path::Path;
 
-/// What one re-check did, for tests that look at it.
-#[derive(Debug)]
-pub struct Rechecked {
-    pub samples: usize,
-    pub segment_states: usize,
-    pub minimums: Minimums,
-}
-
 /// Re-checks the plan `response` answered to `request` by a server whose assets are under
-/// `assets`; `None` when the plan is not a reached one with a trajectory.
-pub fn recheck_plan(request: &Value, response: &Value, assets: &Path) -> Option<Rechecked> {
+/// `assets`; whether it did (only a reached plan with a trajectory is checked).
+pub fn recheck_plan(request: &Value, response: &Value, assets: &Path) -> bool {
     if response["status"] != "reached" || response["trajectory"].is_null() {
-        return None;
+        return false;
     }
     let label = format!("dense re-check of the plan for {}", short(request));
     let check = plan_check(request, response, assets, &label);
@@ -54,7 +46,7 @@ pub fn recheck_plan(request: &Value, response: &Value, assets: &Path) -> Option<
     let fail = |finding: super::Finding| -> ! { panic!("{label}: {finding}") };
     let minimums = check.check_samples(&samples).unwrap_or_else(|f| fail(f));
     assert_within_robot_limits(&label, &samples, &check.limits);
-    let segment_states = check.check_segments(&waypoints).unwrap_or_else(|f| fail(f));
+    check.check_segments(&waypoints).unwrap_or_else(|f| fail(f));
     let rows: Vec<JointVector> = response["path"]
         .as_array()
         .expect("a path")
@@ -75,11 +67,7 @@ pub fn recheck_plan(request: &Value, response: &Value, assets: &Path) -> Option<
     agree_with_final_check(&check, &samples, &minimums, final_check, &label);
     let tolerance = check.world.any_tolerance();
     agree_with_rows(&row_minimums, &rows_measured, response, tolerance, &label);
-    Some(Rechecked {
-        samples: samples.len(),
-        segment_states,
-        minimums,
-    })
+    true
 }
 
 /// The check of the plan's scene, link model, floor and robot.
