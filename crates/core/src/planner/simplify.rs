@@ -19,10 +19,8 @@
 //! termination value stops the shortcuts early (the path is then as free, only longer).
 //!
 //! Why once: RRT-Connect used to run 10 random shortcuts on its raw branch and the pipeline
-//! then this whole pass with 100 more; on the 30 generated 5-box problems of
-//! `PLANNERS_QUICK=1 cargo bench --bench planners -- pipeline` (`auto`, capsules) that ended
-//! with a median path 0.8 % shorter than this pass alone on the raw branch (6.29 against
-//! 6.34 rad), for a second round of motion checks on every plan.
+//! then this whole pass with 100 more: a second round of motion checks on every plan. Now
+//! each path gets one pass, RRT-Connect's or, for the field's paths, the pipeline's.
 //!
 //! # Cost
 //! The greedy reduction's motion checks (logarithmic in the path's length per kept
@@ -33,6 +31,7 @@ use super::Termination;
 use super::shortcut::{ShortcutRun, shortcut};
 use super::validity::{CheckedState, ValidityChecker};
 use crate::robot::JointVector;
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use thiserror::Error;
 
@@ -88,6 +87,20 @@ pub fn simplify(
         path: merge_collinear(shortened, checker),
         shortcuts,
     })
+}
+
+/// Shortens a path no planner shortened: [`simplify`] with [`SHORTCUT_ATTEMPTS`] random
+/// shortcuts drawn from an RNG seeded with `seed`, the one shortening the trajectory stage
+/// gives such a path ([`TimedPath::new`](crate::trajectory::TimedPath::new) and the
+/// pipeline both run it).
+pub fn simplify_seeded(
+    path: &[JointVector],
+    checker: &ValidityChecker,
+    seed: u64,
+    termination: &Termination,
+) -> Result<Vec<JointVector>, PathError> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    Ok(simplify(path, checker, &mut rng, SHORTCUT_ATTEMPTS, termination)?.path)
 }
 
 fn free_state(
