@@ -47,7 +47,9 @@ use panda_planner::core::planner::{
     Outcome, Planner, PlannerChoice, PlanningProblem, StageKind, Status, Termination,
 };
 use panda_planner::core::robot::{JointVector, LINKS, RobotProfile, forward_kinematics};
-use panda_planner::core::scene::{BUILTIN_MAPS, COURSE_PAIRS, Cylinder, Obstacle, Pose, Scene};
+use panda_planner::core::scene::{
+    BUILTIN_MAPS, COURSE_PAIRS, Cylinder, Obstacle, Pose, Scene, builtin_map, course_pair,
+};
 use panda_planner::core::trajectory::{CONTROL_PERIOD, TrajectoryOptions};
 use panda_planner::robot_meshes::installed_arm_meshes;
 use rand::{RngExt, SeedableRng};
@@ -256,24 +258,54 @@ fn pipeline_stages(problems: usize) {
 }
 
 /// The whole pipeline with the checks' lower bounds against the same pipeline with every
-/// motion step measured exactly ([`PlanningProblem::with_exact_checks`]), side by side on the
-/// generated 5-box problems (auto, capsules), and the final check against measuring every
-/// 1 ms sample of the same trajectory. The bounds change no decision (the tests prove it), so
-/// both pipelines plan the same paths; only the time differs.
+/// motion step measured exactly ([`PlanningProblem::with_exact_checks`]), side by side, and
+/// the final check against measuring every 1 ms sample of the same trajectory: on the
+/// generated 5-box problems (`auto`, capsules) and on the map3 course pair (`apf`, the
+/// course's segments, 20 seeds). The bounds change no decision on these problems (the row
+/// counts the paths that came out the same both ways); only the time differs.
 fn checks_with_and_without_bounds(problems: usize) {
-    let set = generated_problems(5, problems, LinkModel::CAPSULES, 5);
+    println!(
+        "| problems | planner | same path both ways | planning ms, bounds / exact | final check ms, bounds / exact / every sample measured | whole ms, bounds / exact | whole, exact ÷ bounds |"
+    );
+    println!("|---|---|---|---|---|---|---|");
+    let generated = generated_problems(5, problems, LinkModel::CAPSULES, 5);
+    let label = format!("5 boxes: {problems} problems");
+    compare_checks(
+        &label,
+        PlannerChoice::Auto,
+        generated.into_iter().enumerate(),
+    );
+    let pair = course_pair("map3-demo").expect("map3's course pair");
+    let map3 = PlanningProblem::new(
+        RobotProfile::panda(),
+        builtin_map("map3").expect("map3").scene(),
+        LinkModel::SEGMENTS,
+        pair.start.into(),
+        pair.goal.into(),
+    )
+    .expect("map3's pair is valid");
+    let seeds = (problems / 15).max(1);
+    let label = format!("map3 pair × {seeds} seeds");
+    compare_checks(
+        &label,
+        PlannerChoice::Apf,
+        (0..seeds).map(|seed| (seed, map3.clone())),
+    );
+}
+
+/// One row of [`checks_with_and_without_bounds`]: `choice` on each (seed, problem).
+fn compare_checks(
+    label: &str,
+    choice: PlannerChoice,
+    problems: impl Iterator<Item = (usize, PlanningProblem)>,
+) {
     // planning, final check, whole: bounded then exact; then every sample measured.
     let mut ms: [Vec<f64>; 7] = Default::default();
     let mut same_paths = 0;
-    for (seed, problem) in set.into_iter().enumerate() {
+    for (seed, problem) in problems {
         let job = |problem: PlanningProblem| PlanJob {
             problem,
-            planner: Planner::new(
-                PlannerChoice::Auto,
-                ApfParams::default(),
-                RrtParams::default(),
-            )
-            .unwrap(),
+            planner: Planner::new(choice, ApfParams::default(), RrtParams::default()).unwrap(),
             seed: seed as u64,
             timeout: DEADLINE,
             trajectory: TrajectoryOptions::default(),
@@ -283,10 +315,10 @@ fn checks_with_and_without_bounds(problems: usize) {
             let started = Instant::now();
             let result = pipeline::run(job, &Termination::with_timeout(DEADLINE), 100);
             let whole = started.elapsed().as_secs_f64() * 1e3;
+            let times = result.times;
             for (offset, value) in [
-                result.times.planning.as_secs_f64() * 1e3
-                    + result.times.shortcut.as_secs_f64() * 1e3,
-                result.times.final_check.as_secs_f64() * 1e3,
+                (times.planning + times.shortcut).as_secs_f64() * 1e3,
+                times.final_check.as_secs_f64() * 1e3,
                 whole,
             ]
             .into_iter()
@@ -309,15 +341,12 @@ fn checks_with_and_without_bounds(problems: usize) {
         black_box(free);
         ms[6].push(started.elapsed().as_secs_f64() * 1e3);
     }
-    println!(
-        "| problems | same path both ways | planning ms, bounds / exact | final check ms, bounds / exact / every sample measured | whole ms, bounds / exact | whole, exact ÷ bounds |"
-    );
-    println!("|---|---|---|---|---|---|");
     let median = |v: &mut Vec<f64>| median_or_dash(v, 3);
     let [pb, pe, cb, ce, wb, we, every] = &mut ms;
     let ratio = quantile(we, 0.5) / quantile(wb, 0.5);
     println!(
-        "| 5 boxes: {problems} problems | {same_paths}/{} | {} / {} | {} / {} / {} | {} / {} | {ratio:.2} |",
+        "| {label} | {} | {same_paths}/{} | {} / {} | {} / {} / {} | {} / {} | {ratio:.2} |",
+        choice.as_str(),
         every.len(),
         median(pb),
         median(pe),
