@@ -50,11 +50,14 @@ use std::time::{Duration, Instant};
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
-const BODY: &str = r#"{"map":"map3","start":[-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707],"goal":[1.2,0.4,-0.7,-1.5,0.2,1.8,0.707]}"#;
+/// The map3 course pair with the default planner, asking for the capsules as the seeded
+/// bodies do: the meshes are the default where they are installed, and plan this pair about
+/// six times slower, so a row's figure would depend on the machine's installation.
+const BODY: &str = r#"{"map":"map3","start":[-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707],"goal":[1.2,0.4,-0.7,-1.5,0.2,1.8,0.707],"link_model":"capsules"}"#;
 /// The same plan answered with 1 s trajectory samples on top of the default answer
 /// (waypoints and segment profiles, a few kB); `cargo bench --bench request` compares the
 /// default with the 1 ms samples that used to be it.
-const SPARSE_BODY: &str = r#"{"map":"map3","start":[-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707],"goal":[1.2,0.4,-0.7,-1.5,0.2,1.8,0.707],"sample_period":1.0}"#;
+const SPARSE_BODY: &str = r#"{"map":"map3","start":[-1.2,0.4,0.7,-1.5,-0.2,1.8,0.707],"goal":[1.2,0.4,-0.7,-1.5,0.2,1.8,0.707],"link_model":"capsules","sample_period":1.0}"#;
 /// Rounds and seconds per run of a full run, and of a `SERVICE_QUICK=1` run.
 const ROUNDS: [usize; 2] = [7, 1];
 const RUN_SECONDS: [u64; 2] = [2, 1];

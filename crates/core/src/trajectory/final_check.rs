@@ -201,10 +201,7 @@ pub fn final_check(
     checker: &ValidityChecker,
     limits: &JointLimits,
 ) -> FinalCheck {
-    let positions: Vec<JointVector> = trajectory
-        .samples(CONTROL_PERIOD)
-        .map(|command| command.position)
-        .collect();
+    let positions = command_positions(trajectory);
     let bounds = SampleBounds::measure(&positions, checker);
     let collision = bounds.first_contact();
     let limit = first_limit_breach(&positions, trajectory.start(), limits);
@@ -234,6 +231,14 @@ pub fn final_check(
         ),
         failure,
     }
+}
+
+/// The positions the robot is commanded, one per 1 ms from t = 0.
+fn command_positions(trajectory: &Trajectory) -> Vec<JointVector> {
+    trajectory
+        .samples(CONTROL_PERIOD)
+        .map(|command| command.position)
+        .collect()
 }
 
 /// The first sample whose command the robot would refuse: out of range, or moving faster,
@@ -506,10 +511,7 @@ mod tests {
         checker: &ValidityChecker,
         limits: &JointLimits,
     ) -> FinalCheck {
-        let positions: Vec<JointVector> = trajectory
-            .samples(CONTROL_PERIOD)
-            .map(|c| c.position)
-            .collect();
+        let positions = command_positions(trajectory);
         let mut check = FinalCheck {
             samples: positions.len(),
             min_clearance: None,
