@@ -23,7 +23,7 @@
 //! accepts every pick pose; skipped like the lab rows without the meshes.
 //!
 //! `PLANNERS_QUICK=1` runs a tenth of the problems. Arguments after `--` pick sections by
-//! key (`course`, `generated`, `pipeline`, `checks`, `lab`, `meshes`, `query`): `cargo bench --bench planners -- lab`. Run without `--bench` (as
+//! key (`course`, `generated`, `pipeline`, `checks`, `shortcuts`, `lab`, `meshes`, `query`): `cargo bench --bench planners -- lab`. Run without `--bench` (as
 //! `cargo test --all-targets` does), it only smoke-tests itself on a handful of problems.
 
 #[path = "common/seeded_problems.rs"]
@@ -358,6 +358,37 @@ fn compare_checks(
     );
 }
 
+/// What RRT-Connect's random shortcuts buy: `auto` on the generated 5-box problems
+/// (capsules) with 0, 25, 50 and 100 (the default) shortcut attempts after the greedy
+/// reduction, the planning time and the path length of each.
+fn shortcut_attempts(problems: usize) {
+    let set = generated_problems(5, problems, LinkModel::CAPSULES, 5);
+    println!("| attempts | solved | planning ms | path length (rad) |");
+    println!("|---|---|---|---|");
+    for attempts in [0, 25, 50, 100] {
+        let (mut ms, mut lengths) = (Vec::new(), Vec::new());
+        for (seed, problem) in set.iter().enumerate() {
+            let rrt = RrtParams {
+                shortcut_attempts: attempts,
+                ..RrtParams::default()
+            };
+            let planner = Planner::new(PlannerChoice::Auto, ApfParams::default(), rrt).unwrap();
+            let started = Instant::now();
+            let outcome = planner.solve(problem, seed as u64, &Termination::with_timeout(DEADLINE));
+            ms.push(started.elapsed().as_secs_f64() * 1e3);
+            if outcome.status == Status::Reached {
+                lengths.push(outcome.diagnostics.path_length);
+            }
+        }
+        println!(
+            "| {attempts} | {}/{problems} | {} | {} |",
+            lengths.len(),
+            median_or_dash(&mut ms, 3),
+            median_or_dash(&mut lengths, 3),
+        );
+    }
+}
+
 /// The planners that the lab rows compare: the field alone rarely gets out of a shelf, but
 /// its row shows how rarely.
 const LAB_CHOICES: [PlannerChoice; 3] = [
@@ -640,6 +671,13 @@ fn main() {
             "\n## The whole pipeline, auto, capsule model: stage medians and what the trajectory stage's shortening takes off\n"
         );
         pipeline_stages(scale(300));
+    }
+
+    if wanted("shortcuts") {
+        println!(
+            "\n## What RRT-Connect's random shortcuts buy: auto, capsule model, 5 boxes, medians\n"
+        );
+        shortcut_attempts(scale(300));
     }
 
     if wanted("checks") {
