@@ -179,12 +179,46 @@ pub fn arm_clearance_lower_bound(
             }
         }
     }
-    let bound = near.bound();
-    Some(if bound.is_finite() {
+    Some(less_gjk_margin(near.bound()))
+}
+
+/// Per link, a lower bound on its clearance from the scene that skips GJK, as
+/// [`arm_clearance_lower_bound`] gives for the whole arm: the link's least closed-form
+/// clearance less [`gjk_margin`](super::link_box::gjk_margin). Infinite for a link with no
+/// obstacle; `None` for the meshes. Each link searches the pairs with its own nearest so far,
+/// so it visits more pairs than the whole arm's bound, which prunes by the nearest link.
+pub fn link_clearance_lower_bounds(
+    arm: &ArmState,
+    obstacles: &Obstacles,
+    model: LinkModel,
+) -> Option<[f64; LINKS.len()]> {
+    if model.meshes().is_some() {
+        return None;
+    }
+    Some(std::array::from_fn(|index| {
+        let link = LinkVolume::new(arm, index, model);
+        let mut near = NearPairs::new();
+        match obstacles.broad_phase() {
+            Some(broad_phase) => broad_phase.offer_near_pairs(&obstacles.shapes, &link, &mut near),
+            None => {
+                for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
+                    if link.may_reach(shape, near.reach()) {
+                        near.offer(index, obstacle, link.closed_form(shape));
+                    }
+                }
+            }
+        }
+        less_gjk_margin(near.bound())
+    }))
+}
+
+/// A closed-form clearance less how far GJK may lie below it.
+fn less_gjk_margin(bound: f64) -> f64 {
+    if bound.is_finite() {
         bound - gjk_margin(bound)
     } else {
         bound
-    })
+    }
 }
 
 /// The meshes' clearance from the scene at `arm`'s configuration, less `margin`: the exact
@@ -202,4 +236,53 @@ pub fn mesh_clearance(
             part: ArmPart::Mesh(c.part),
             obstacle: c.obstacle,
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::LinkShape;
+    use crate::robot::{JointVector, forward_kinematics};
+    use crate::scene::cluttered::cluttered;
+    use rand::{RngExt, SeedableRng};
+
+    /// Each link's bound lies below its exact (GJK) clearance from every obstacle and within
+    /// GJK's margin of it, with and without the broad phase, and the least of them is the
+    /// whole arm's bound.
+    #[test]
+    fn each_links_bound_lies_just_below_its_exact_clearance() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
+        let padded = LinkModel::new(LinkShape::Capsules, 0.02).unwrap();
+        for round in 0..30 {
+            let scene = cluttered(&mut rng);
+            let model = [LinkModel::CAPSULES, LinkModel::SEGMENTS, padded][round % 3];
+            let obstacles = Obstacles::with_broad_phase(&scene, round % 2 == 0);
+            for _ in 0..40 {
+                let q = JointVector::from_fn(|_, _| rng.random_range(-2.5..=2.5));
+                let arm = forward_kinematics(&q);
+                let bounds = link_clearance_lower_bounds(&arm, &obstacles, model).unwrap();
+                for (index, &bound) in bounds.iter().enumerate() {
+                    let link = LinkVolume::new(&arm, index, model);
+                    let exact = obstacles
+                        .shapes
+                        .iter()
+                        .enumerate()
+                        .map(|(obstacle, shape)| link.clearance(shape, obstacle).distance)
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(bound <= exact, "link {index}: {bound} > {exact} at {q:?}");
+                    // GJK's tolerance, and parry's cylinders, which it places up to 10 µm
+                    // too far.
+                    assert!(
+                        exact - bound <= 2.0 * gjk_margin(exact) + 1e-5,
+                        "link {index}: {bound} far below {exact}"
+                    );
+                }
+                let least = bounds.into_iter().fold(f64::INFINITY, f64::min);
+                assert_eq!(
+                    Some(least),
+                    arm_clearance_lower_bound(&arm, &obstacles, model)
+                );
+            }
+        }
+    }
 }

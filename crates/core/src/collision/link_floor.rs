@@ -42,14 +42,13 @@ pub fn floor_clearance(arm: &ArmState, model: LinkModel, floor: Floor) -> FloorC
             floor_height: floor.height(),
         };
     }
+    let heights = link_floor_clearances(arm, model, floor);
     let mut best = FloorClearance {
         distance: f64::INFINITY,
         part: ArmPart::Link(FIRST_MOVING_LINK),
         floor_height: floor.height(),
     };
-    for (index, link) in LINKS.iter().enumerate().skip(FIRST_MOVING_LINK) {
-        let lowest = arm.points[link.from].z.min(arm.points[link.to].z);
-        let distance = lowest - model.radius(index) - floor.height();
+    for (index, &distance) in heights.iter().enumerate().skip(FIRST_MOVING_LINK) {
         if distance < best.distance {
             best = FloorClearance {
                 distance,
@@ -59,4 +58,21 @@ pub fn floor_clearance(arm: &ArmState, model: LinkModel, floor: Floor) -> FloorC
         }
     }
     best
+}
+
+/// Per link of [`LINKS`], its lowest surface point's height above `floor`, of which
+/// [`floor_clearance`] takes the least; infinite for the exempt base column. With the meshes,
+/// whose parts are not the links, every link gets the meshes' clearance.
+pub fn link_floor_clearances(arm: &ArmState, model: LinkModel, floor: Floor) -> [f64; LINKS.len()] {
+    if model.meshes().is_some() {
+        return [floor_clearance(arm, model, floor).distance; LINKS.len()];
+    }
+    std::array::from_fn(|index| {
+        if index < FIRST_MOVING_LINK {
+            return f64::INFINITY;
+        }
+        let link = &LINKS[index];
+        let lowest = arm.points[link.from].z.min(arm.points[link.to].z);
+        lowest - model.radius(index) - floor.height()
+    })
 }

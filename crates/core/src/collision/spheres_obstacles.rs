@@ -24,7 +24,7 @@
 //! per operation where the build enables AVX, and to two SSE2 (x86-64) or NEON (aarch64)
 //! instructions otherwise, so the same code runs on every target.
 
-use super::arm_spheres::SphereGroup;
+use super::arm_spheres::{LANES, SphereGroup};
 use super::{Geometry, Obstacles};
 use nalgebra::{Isometry3, Vector3};
 use wide::f32x8;
@@ -134,6 +134,14 @@ impl ObstacleLanes {
     /// A lower bound on the clearance of the solid covered by `spheres` from every obstacle,
     /// metres, valid when above zero (see the module doc); infinite without obstacles.
     pub fn lower_bound(&self, spheres: impl Iterator<Item = SphereGroup>) -> f64 {
+        self.lower_bounds(spheres)
+            .into_iter()
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// [`ObstacleLanes::lower_bound`] per lane: with [`SphereCover`](super::arm_spheres::SphereCover)'s
+    /// spheres, lane `i` bounds link `i`'s clearance.
+    pub fn lower_bounds(&self, spheres: impl Iterator<Item = SphereGroup>) -> [f64; LANES] {
         let mut least = f32x8::splat(f32::INFINITY);
         for group in spheres {
             let (x, y, z) = (group.x, group.y, group.z);
@@ -172,11 +180,14 @@ impl ObstacleLanes {
             }
             least = least.fast_min(nearest - group.radius);
         }
-        let least = least.to_array().into_iter().fold(f32::INFINITY, f32::min) as f64;
-        if least.is_infinite() {
-            return least;
-        }
-        least - 1e-5 * least.abs() - ROUNDING_ALLOWANCE
+        least.to_array().map(|lane| {
+            let lane = f64::from(lane);
+            if lane.is_infinite() {
+                lane
+            } else {
+                lane - 1e-5 * lane.abs() - ROUNDING_ALLOWANCE
+            }
+        })
     }
 }
 
@@ -220,6 +231,7 @@ fn squared(x: f32x8, y: f32x8, z: f32x8) -> f32x8 {
 mod tests {
     use super::*;
     use crate::collision::arm_spheres::SphereCover;
+    use crate::collision::link_box::LinkVolume;
     use crate::collision::{LinkModel, LinkShape, arm_clearance};
     use crate::robot::{JointVector, forward_kinematics};
     use crate::scene::cluttered::cluttered;
@@ -227,7 +239,8 @@ mod tests {
     use rand::{RngExt, SeedableRng};
 
     /// The bound never exceeds the exact clearance when it claims anything, and lies within
-    /// the cover's slack and rounding of it far from contact.
+    /// the cover's slack and rounding of it far from contact; nor does any lane's bound exceed
+    /// its link's exact clearance.
     #[test]
     fn the_bound_is_below_the_exact_clearance_and_close_to_it() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
@@ -244,6 +257,23 @@ mod tests {
                     let arm = forward_kinematics(&q);
                     let bound = lanes.lower_bound(cover.place(&arm));
                     let exact = arm_clearance(&arm, &obstacles, model).unwrap().distance;
+                    for (link, lane) in lanes
+                        .lower_bounds(cover.place(&arm))
+                        .into_iter()
+                        .enumerate()
+                    {
+                        let volume = LinkVolume::new(&arm, link, model);
+                        let link_exact = obstacles
+                            .shapes
+                            .iter()
+                            .enumerate()
+                            .map(|(obstacle, shape)| volume.clearance(shape, obstacle).distance)
+                            .fold(f64::INFINITY, f64::min);
+                        assert!(
+                            lane <= 0.0 || lane <= link_exact,
+                            "link {link}: {lane} > {link_exact} at {q:?}"
+                        );
+                    }
                     if bound > 0.0 {
                         claimed += 1;
                         assert!(bound <= exact, "{bound} > {exact} at {q:?}");
