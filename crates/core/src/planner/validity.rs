@@ -7,10 +7,11 @@
 //! one, and when no checked pair of Franka's self-collision capsules touches
 //! ([`self_clearance_in`], margin [`SELF_COLLISION_MARGIN`]). A motion is checked by
 //! conservative advancement, link by link: a link with clearance `c` from every box and the
-//! floor cannot reach them before it has moved `c`, and [`link_sweep_radii`] bounds how far
-//! each link moves per radian of each joint (a link near the base moves far less than the
-//! hand, so its own bound lets the check step farther than the whole arm's [`sweep_radii`]
-//! would; with the meshes model, whose parts are not the links, every link takes
+//! floor cannot reach them before it has moved `c`, and [`LinkSweeps`] bounds how far
+//! each link moves along the motion, from its ends' distances to the joint axes where the
+//! step starts (a link near the base moves far less than the hand, and the hand is seldom
+//! as far from the shoulder's axes as the whole arm's [`sweep_radii`] assume; with the
+//! meshes model, whose parts are not the links, every link takes
 //! [`ArmMeshes::sweep_radii`](crate::collision::arm_meshes::ArmMeshes::sweep_radii) from the
 //! hull vertices of every part and the nearest part's clearance); the two links of a checked
 //! pair with clearance `s` cannot touch before the far one has moved `s` relative to the
@@ -38,9 +39,12 @@
 //! carries the exact clearances of its configuration. The meshes have no cover and are
 //! always measured exactly.
 //!
-//! On the seeded 5-box problems of `cargo bench --bench planners` (capsules, `auto`, 30 of
-//! them) the per-link steps took 36 % fewer steps than the whole arm's bound (90,698 against
-//! 142,158) and planned the same paths with as many motion checks.
+//! Each link's advance is the larger of its static bound and the one from the configuration
+//! where the step starts ([`crate::robot::link_sweep`]). On 30 of the seeded 5-box problems
+//! of `cargo bench --bench planners` (capsules, `auto`, 100 shortcuts) the per-link static
+//! bounds took 36 % fewer steps than the whole arm's (90,698 against 142,158), and with the
+//! configuration's bound 67 % fewer (47,444); all three planned the same paths with as many
+//! motion checks.
 //!
 //! # Cost
 //! Far from obstacles a step costs one forward kinematics and the sphere cover's SIMD bound
@@ -60,7 +64,8 @@ use crate::collision::{
     Clearance, FloorClearance, LinkModel, Obstacles, SelfClearance, SelfClearances, arm_clearance,
     floor_clearance, self_clearance_in, self_clearances_in,
 };
-use crate::robot::kinematics::{link_sweep_radii, sweep_radii};
+use crate::robot::kinematics::sweep_radii;
+use crate::robot::link_sweep::LinkSweeps;
 use crate::robot::{ArmState, DOF, JointVector, forward_kinematics};
 use crate::scene::{Floor, Scene};
 
@@ -260,9 +265,9 @@ pub struct ValidityChecker {
     floor: Option<Floor>,
     model: LinkModel,
     sweep_radii: [f64; DOF],
-    /// Per link, how far it moves per radian of each joint ([`link_sweep_radii`]; the
-    /// meshes' whole-arm radii for every link with the meshes, whose parts are not links).
-    link_sweep_radii: [[f64; DOF]; LINK_COUNT],
+    /// How far each link can move along a motion ([`LinkSweeps::segments`]; the meshes'
+    /// whole-arm radii for every link with the meshes, whose parts are not links).
+    link_sweeps: LinkSweeps,
     pair_sweep_radii: [[f64; DOF]; PAIRS],
     /// Per joint, the most of any pair's sweep radius.
     self_sweep_radii: [f64; DOF],
@@ -283,12 +288,12 @@ impl ValidityChecker {
                 .map(|radii| radii[j])
                 .fold(0.0, f64::max)
         });
-        let (sweep_radii, link_sweep_radii) = match model.meshes() {
+        let (sweep_radii, link_sweeps) = match model.meshes() {
             Some(meshes) => {
                 let radii = meshes.sweep_radii();
-                (radii, [radii; LINK_COUNT])
+                (radii, LinkSweeps::uniform(radii))
             }
-            None => (sweep_radii(), link_sweep_radii()),
+            None => (sweep_radii(), LinkSweeps::segments()),
         };
         ValidityChecker {
             sphere_bound,
@@ -297,7 +302,7 @@ impl ValidityChecker {
             floor: scene.floor,
             model,
             sweep_radii,
-            link_sweep_radii,
+            link_sweeps,
             pair_sweep_radii,
             self_sweep_radii,
         }
@@ -428,13 +433,18 @@ impl ValidityChecker {
         to: &JointVector,
     ) -> Result<CheckedState, Blocked> {
         let delta = to - from.q;
-        let link_sweeps = self.link_sweeps(&delta);
+        let link_sweeps = self.link_sweeps.along(&delta);
         let mut pairs = PairBounds::starting_at(from, self.pair_sweeps(&delta));
         // Per link, a lower bound on its box and floor clearance where the check stands.
         let mut bounds = [from.box_or_floor_distance(); LINK_COUNT];
         let mut t = 0.0;
+        // The arm where the bounds were taken.
+        let mut at = from.arm;
         loop {
-            let safe_advance = links_advance(&bounds, &link_sweeps).min(pairs.safe_advance(t));
+            let least_distances = bounds.map(|bound| bound.max(MOTION_RESOLUTION));
+            let safe_advance = link_sweeps
+                .advance(&at, &least_distances)
+                .min(pairs.safe_advance(t));
             t = if safe_advance.is_finite() {
                 (t + safe_advance).min(1.0)
             } else {
@@ -467,6 +477,7 @@ impl ValidityChecker {
                     return Err(Blocked { q, contact });
                 }
                 bounds = std::array::from_fn(|link| boxes[link].min(floors[link]));
+                at = arm;
                 continue;
             }
             let state = self.state_at(&q, arm, self_clearance);
@@ -477,6 +488,7 @@ impl ValidityChecker {
                 return Ok(state);
             }
             bounds = [state.box_or_floor_distance(); LINK_COUNT];
+            at = state.arm;
         }
     }
 
@@ -493,12 +505,6 @@ impl ValidityChecker {
         (0..DOF)
             .map(|j| delta[j].abs() * self.self_sweep_radii[j])
             .sum()
-    }
-
-    /// How far (metres) each link can move over the joint-space motion `delta`.
-    fn link_sweeps(&self, delta: &JointVector) -> [f64; LINK_COUNT] {
-        self.link_sweep_radii
-            .map(|radii| (0..DOF).map(|j| delta[j].abs() * radii[j]).sum())
     }
 
     fn pair_sweeps(&self, delta: &JointVector) -> [f64; PAIRS] {
@@ -600,17 +606,6 @@ impl PairBounds {
 /// The least of per-link bounds.
 fn least(bounds: &[f64; LINK_COUNT]) -> f64 {
     bounds.iter().copied().fold(f64::INFINITY, f64::min)
-}
-
-/// How far along a motion, from where per-link `bounds` on the box and floor clearance were
-/// taken, no link can reach a box or the floor: per link, its bound (at least
-/// [`MOTION_RESOLUTION`]) over how far it moves over the whole motion, the least of those;
-/// infinite when no link moves.
-fn links_advance(bounds: &[f64; LINK_COUNT], sweeps: &[f64; LINK_COUNT]) -> f64 {
-    (0..LINK_COUNT)
-        .filter(|&link| sweeps[link] > 0.0)
-        .map(|link| bounds[link].max(MOTION_RESOLUTION) / sweeps[link])
-        .fold(f64::INFINITY, f64::min)
 }
 
 /// The index in [`SELF_COLLISION_PAIRS`] of `clearance`'s pair; the first pair for a

@@ -11,7 +11,7 @@
 //! cross products and never builds the 3×7 matrices.
 
 use super::link_frames::{FLANGE_OFFSET, FRANKA_LINK_COUNT, HAND, LinkFrames};
-use super::panda::{CONTROL_POINT_COUNT, ControlPoint, DH, DOF, JointVector, LINKS, MOUNTS};
+use super::panda::{CONTROL_POINT_COUNT, ControlPoint, DH, DOF, JointVector, MOUNTS};
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 /// A point's linear-velocity Jacobian: world-frame velocity per joint rate.
@@ -114,6 +114,23 @@ impl ArmState {
         jac
     }
 
+    /// The distance of one control point from each joint's axis, zero for the joints that do
+    /// not move it: the norms of its Jacobian's columns, how fast it moves per unit rate of
+    /// each joint here.
+    pub fn axis_distances(&self, point: ControlPoint) -> [f64; DOF] {
+        let p = self.points[point];
+        std::array::from_fn(|j| {
+            if j < MOUNTS[point].frame {
+                self.rotations[j]
+                    .column(2)
+                    .cross(&(p - self.origins[j]))
+                    .norm()
+            } else {
+                0.0
+            }
+        })
+    }
+
     /// The 6×7 geometric Jacobian of the end effector (linear rows on top), as the course's
     /// `calcJacobian` returns it.
     pub fn end_effector_jacobian(&self) -> SMatrix<f64, 6, DOF> {
@@ -160,14 +177,10 @@ pub fn sweep_radii() -> [f64; DOF] {
     sweep_radii_of(|_| true)
 }
 
-/// [`sweep_radii`] for each link of [`LINKS`] alone: per joint, an upper bound on the
-/// distance from its axis to the link's two control points, and so to any point of the
-/// segment between them (each point of it moves at most as far as the farther end). A joint
-/// that moves neither end has radius zero. Per link, a motion moves the link no farther than
-/// `Σ_j |Δq_j| · link_sweep_radii()[link][j]`, which near the base is far less than the
-/// whole arm's bound.
-pub fn link_sweep_radii() -> [[f64; DOF]; LINKS.len()] {
-    std::array::from_fn(|link| sweep_radii_of(|p| p == LINKS[link].from || p == LINKS[link].to))
+/// [`sweep_radii`] for one control point alone: per joint, an upper bound on the point's
+/// distance from its axis at any configuration, zero for the joints that do not move it.
+pub fn point_sweep_radii(point: ControlPoint) -> [f64; DOF] {
+    sweep_radii_of(|p| p == point)
 }
 
 /// Per joint, the bound of [`sweep_radii`] over the control points `counted` picks.
@@ -182,61 +195,4 @@ fn sweep_radii_of(counted: impl Fn(usize) -> bool) -> [f64; DOF] {
             .map(|(_, m)| spacing[j..m.frame].iter().sum::<f64>() + m.offset.norm())
             .fold(0.0, f64::max)
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use rand::{RngExt, SeedableRng};
-
-    /// Along random motions (every other one turning a single joint), no point of a link's
-    /// segment strays farther from where it started than its link's bound, which never
-    /// exceeds the whole arm's, and joints that move neither end of a link have radius zero.
-    #[test]
-    fn no_link_point_moves_farther_than_its_links_sweep_bound() {
-        let (arm_wide, per_link) = (sweep_radii(), link_sweep_radii());
-        for (link, radii) in per_link.iter().enumerate() {
-            let frames = MOUNTS[LINKS[link].from]
-                .frame
-                .max(MOUNTS[LINKS[link].to].frame);
-            for j in 0..DOF {
-                assert!(radii[j] <= arm_wide[j], "link {link}, joint {}", j + 1);
-                if j >= frames {
-                    assert_eq!(radii[j], 0.0, "link {link}, joint {}", j + 1);
-                }
-            }
-        }
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(8);
-        let mut informative = 0;
-        for motion in 0..300 {
-            let from = JointVector::from_fn(|_, _| rng.random_range(-2.8..=2.8));
-            let mut delta = JointVector::from_fn(|_, _| rng.random_range(-1.5..=1.5));
-            if motion % 2 == 1 {
-                let joint = rng.random_range(0..DOF);
-                delta = JointVector::from_fn(|j, _| if j == joint { delta[j] } else { 0.0 });
-            }
-            let start = forward_kinematics(&from);
-            for k in 1..=100 {
-                let t = k as f64 / 100.0;
-                let arm = forward_kinematics(&(from + delta * t));
-                for (link, radii) in per_link.iter().enumerate() {
-                    let bound: f64 = (0..DOF).map(|j| delta[j].abs() * t * radii[j]).sum();
-                    let (a, b) = (LINKS[link].from, LINKS[link].to);
-                    for s in [0.0, 0.3, 0.5, 1.0] {
-                        let point = |arm: &ArmState| arm.points[a] * (1.0 - s) + arm.points[b] * s;
-                        let moved = (point(&arm) - point(&start)).norm();
-                        assert!(
-                            moved <= bound + 1e-12,
-                            "link {link} moved {moved} > {bound}"
-                        );
-                        informative += usize::from(moved > 0.5 * bound);
-                    }
-                }
-            }
-        }
-        assert!(
-            informative > 1000,
-            "{informative} displacements near their bound"
-        );
-    }
 }

@@ -7,6 +7,7 @@
 pub mod handout;
 pub mod kinematics;
 pub mod link_frames;
+pub mod link_sweep;
 pub mod panda;
 
 pub use handout::HANDOUT_POSE;
