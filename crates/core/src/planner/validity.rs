@@ -416,8 +416,24 @@ impl ValidityChecker {
         })
     }
 
+    /// Per link, a lower bound on its box clearance at `arm` from the sphere cover's lanes,
+    /// infinite without boxes; `None` when their least proves nothing or the model or scene
+    /// has no cover.
+    pub fn link_box_bounds(&self, arm: &ArmState) -> Option<[f64; LINK_COUNT]> {
+        let (cover, lanes) = self.sphere_bound.as_ref()?;
+        Some(lanes.lower_bounds(cover.place(arm))).filter(|bounds| least(bounds) > 0.0)
+    }
+
+    /// Per link, how far (metres) it can move over the joint-space motion `delta` at most:
+    /// the per-link [`ValidityChecker::sweep`].
+    pub fn link_travel(&self, delta: &JointVector) -> [f64; LINK_COUNT] {
+        self.link_sweeps
+            .link_radii()
+            .map(|radii| (0..DOF).map(|j| delta[j].abs() * radii[j]).sum())
+    }
+
     /// Per link, its floor clearance at `arm`, infinite without a floor.
-    fn link_floors_at(&self, arm: &ArmState) -> [f64; LINK_COUNT] {
+    pub fn link_floors_at(&self, arm: &ArmState) -> [f64; LINK_COUNT] {
         self.floor.map_or([f64::INFINITY; LINK_COUNT], |floor| {
             link_floor_clearances(arm, self.model, floor)
         })

@@ -42,6 +42,7 @@ pub use super::command_stream::Quantity;
 use super::command_stream::{CommandStream, HOLD_CYCLES, LimitBreach};
 use super::timing::Trajectory;
 use crate::collision::arm_clearance;
+use crate::collision::link_model::LINK_COUNT;
 use crate::collision::{Clearance, FloorClearance, Obstacles, SelfClearance};
 use crate::planner::{Hazard, ValidityChecker};
 use crate::robot::{ArmState, JointLimits, JointVector, forward_kinematics};
@@ -270,6 +271,11 @@ fn first_limit_breach(
     })
 }
 
+/// The least of per-link values.
+fn least(values: &[f64; LINK_COUNT]) -> f64 {
+    values.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
 /// The three clearances the check keeps the least of.
 #[derive(Debug, Clone, Copy)]
 enum ClearanceKind {
@@ -299,18 +305,48 @@ impl Exact {
     }
 }
 
-/// Where a lower bound was last taken, and its values there.
+/// Where the box and floor bounds were last taken, and their values there per link.
 #[derive(Debug, Clone, Copy)]
-struct Anchor {
+struct EnvironmentAnchor {
     q: JointVector,
-    /// Lower bounds at `q`: boxes and floor, or the self-clearance alone.
-    values: [f64; 2],
+    boxes: [f64; LINK_COUNT],
+    floor: [f64; LINK_COUNT],
+    least: f64,
 }
 
-impl Anchor {
-    fn least(&self) -> f64 {
-        self.values[0].min(self.values[1])
+impl EnvironmentAnchor {
+    fn new(q: JointVector, boxes: [f64; LINK_COUNT], floor: [f64; LINK_COUNT]) -> Self {
+        let least = boxes
+            .iter()
+            .chain(&floor)
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        EnvironmentAnchor {
+            q,
+            boxes,
+            floor,
+            least,
+        }
     }
+
+    /// Lower bounds on the box and floor clearance at `q`: per link, its value here less how
+    /// far it can have moved since, the least over the links.
+    fn moved(&self, checker: &ValidityChecker, q: &JointVector) -> [f64; 2] {
+        let travel = checker.link_travel(&(q - self.q));
+        let least = |values: &[f64; LINK_COUNT]| {
+            (0..LINK_COUNT)
+                .map(|link| values[link] - travel[link])
+                .fold(f64::INFINITY, f64::min)
+        };
+        [least(&self.boxes), least(&self.floor)]
+    }
+}
+
+/// Where the self-clearance bound was last taken, and its value there.
+#[derive(Debug, Clone, Copy)]
+struct SelfAnchor {
+    q: JointVector,
+    value: f64,
 }
 
 /// Lower bounds on every sample's clearances, and the exact clearances of the samples that
@@ -325,10 +361,12 @@ struct SampleBounds<'a> {
 
 impl<'a> SampleBounds<'a> {
     /// One pass over the samples. A sample's bounds are those of the last sample where they
-    /// were taken (its anchor) less how far the arm can have moved since ([`ValidityChecker::sweep`],
-    /// [`ValidityChecker::self_sweep`]); they are taken again where that falls to half the
-    /// anchor's value or to zero: the box bound from the sphere cover, the floor and the
-    /// self-clearance exactly, and every clearance exactly where the cover proves nothing.
+    /// were taken (its anchor) less how far the arm can have moved since: per link for the
+    /// boxes and the floor ([`ValidityChecker::link_travel`]), per checked pair for itself
+    /// ([`ValidityChecker::self_sweep`]). They are taken again where that falls to half the
+    /// anchor's least value or to zero: the box bounds from the sphere cover (one lane a
+    /// link), the floor and the self-clearance exactly, and every clearance exactly where the
+    /// cover proves nothing.
     fn measure(positions: &'a [JointVector], checker: &'a ValidityChecker) -> Self {
         let mut bounds = SampleBounds {
             positions,
@@ -336,57 +374,68 @@ impl<'a> SampleBounds<'a> {
             lower: Vec::with_capacity(positions.len()),
             exact: BTreeMap::new(),
         };
-        let mut environment: Option<Anchor> = None;
-        let mut itself: Option<Anchor> = None;
-        let runs_down = |anchor: &Option<Anchor>, lower: &[f64]| {
-            anchor.is_none_or(|a| lower.iter().any(|&l| l <= 0.0 || l < 0.5 * a.least()))
+        let mut environment: Option<EnvironmentAnchor> = None;
+        let mut itself: Option<SelfAnchor> = None;
+        let runs_down = |least: Option<f64>, lower: &[f64]| {
+            least.is_none_or(|least| lower.iter().any(|&l| l <= 0.0 || l < 0.5 * least))
         };
         for (sample, q) in positions.iter().enumerate() {
-            let moved = |anchor: &Option<Anchor>,
-                         sweep: fn(&ValidityChecker, &JointVector) -> f64| {
-                anchor.map_or([f64::NEG_INFINITY; 2], |a| {
-                    let d = sweep(checker, &(q - a.q));
-                    [a.values[0] - d, a.values[1] - d]
-                })
-            };
-            let [boxes, floor] = moved(&environment, ValidityChecker::sweep);
-            let [self_clearance, _] = moved(&itself, ValidityChecker::self_sweep);
-            let remeasure_environment = runs_down(&environment, &[boxes, floor]);
-            let remeasure_self = runs_down(&itself, &[self_clearance]);
+            let [boxes, floor] =
+                environment.map_or([f64::NEG_INFINITY; 2], |a| a.moved(checker, q));
+            let self_clearance = itself.map_or(f64::NEG_INFINITY, |a| {
+                a.value - checker.self_sweep(&(q - a.q))
+            });
+            let remeasure_environment = runs_down(environment.map(|a| a.least), &[boxes, floor]);
+            let remeasure_self = runs_down(itself.map(|a| a.value), &[self_clearance]);
             if !(remeasure_environment || remeasure_self) {
                 bounds.lower.push([boxes, floor, self_clearance]);
                 continue;
             }
             let arm = forward_kinematics(q);
-            let cheap = if remeasure_environment {
-                checker.box_bound(&arm).map(|b| (b, checker.floor_at(&arm)))
-            } else {
-                Some((boxes, floor))
-            };
+            // `None`: the environment's bounds still stand; `Some(None)`: the cover proves
+            // nothing here.
+            let fresh = remeasure_environment.then(|| {
+                checker
+                    .link_box_bounds(&arm)
+                    .map(|boxes| (boxes, checker.link_floors_at(&arm)))
+            });
             let measured_self = if remeasure_self {
                 checker.self_clearance_at(&arm).distance
             } else {
                 self_clearance
             };
-            let lower = match cheap {
-                Some((boxes, floor)) if floor > 0.0 && measured_self > 0.0 => {
-                    [boxes, floor, measured_self]
-                }
-                _ => bounds.exact_at(sample).bounds(),
+            let cheap = match fresh {
+                None => Some([boxes, floor]),
+                Some(Some((boxes, floor))) => Some([least(&boxes), least(&floor)]),
+                Some(None) => None,
             };
-            if remeasure_environment || cheap.is_none() {
-                environment = Some(Anchor {
-                    q: *q,
-                    values: [lower[0], lower[1]],
-                });
+            match cheap {
+                Some([boxes, floor]) if floor > 0.0 && measured_self > 0.0 => {
+                    if let Some(Some((boxes, floor))) = fresh {
+                        environment = Some(EnvironmentAnchor::new(*q, boxes, floor));
+                    }
+                    if remeasure_self {
+                        itself = Some(SelfAnchor {
+                            q: *q,
+                            value: measured_self,
+                        });
+                    }
+                    bounds.lower.push([boxes, floor, measured_self]);
+                }
+                _ => {
+                    let [boxes, floor, measured_self] = bounds.exact_at(sample).bounds();
+                    environment = Some(EnvironmentAnchor::new(
+                        *q,
+                        [boxes; LINK_COUNT],
+                        [floor; LINK_COUNT],
+                    ));
+                    itself = Some(SelfAnchor {
+                        q: *q,
+                        value: measured_self,
+                    });
+                    bounds.lower.push([boxes, floor, measured_self]);
+                }
             }
-            if remeasure_self || cheap.is_none() {
-                itself = Some(Anchor {
-                    q: *q,
-                    values: [lower[2], f64::INFINITY],
-                });
-            }
-            bounds.lower.push(lower);
         }
         bounds
     }
