@@ -4,23 +4,31 @@
 //!
 //! # Behaviour
 //! The end configuration, then the midpoint, the quarter points and the eighth points (in
-//! bisection order) are checked; any of them in contact refuses the motion. A motion that
-//! passes the probes is decided by [`ValidityChecker::check_motion`], so an accepted motion
-//! is exactly what the checker accepts, at its resolution. A motion short enough to be
+//! bisection order) are checked; any of them in contact refuses the motion. The end is
+//! checked whole ([`ValidityChecker::is_free`]); the points inside against the boxes and the
+//! floor only ([`ValidityChecker::is_clear_of_scene`]): a motion whose ends are free of
+//! self-collision is seldom self-blocked between them, and the motion check that follows
+//! finds it if it is. A motion that passes the probes is decided by
+//! [`ValidityChecker::check_motion`], so an accepted motion is exactly what the checker
+//! accepts, at its resolution. A motion short enough to be
 //! cleared by the first advancement step skips the probes.
 //!
 //! # Cost
-//! At most eight state checks before the motion check ([`ValidityChecker::is_free`], which
-//! measures the box clearance exactly only where its bounds prove nothing); none for short
-//! motions. Eight is what
-//! measured cheapest on the generated 5-box problems of `benches/planners.rs` (instruction
-//! counts under callgrind: 4 probes +6 %, 2 probes +26 %, 16 probes +14 %).
+//! At most eight state checks before the motion check (which measure the box clearance
+//! exactly only where their bounds prove nothing), seven of them without the self-collision
+//! query; none for short motions. Eight is what measured cheapest on the generated 5-box
+//! problems of `benches/planners.rs` (instruction counts under callgrind: 4 probes +6 %, 2
+//! probes +26 %, 16 probes +14 %). Leaving self-collision to the motion check inside the
+//! motion took a median 2.79–2.85 ms per plan against 3.08–3.35 ms with it (30 of those
+//! problems, `PLANNERS_QUICK=1 cargo bench --bench planners -- shortcuts pipeline`, two runs
+//! each, alternated): 31,000 self-collision queries instead of 42,000, for 9 % more motion
+//! steps.
 
 use super::validity::{CheckedState, ValidityChecker};
 use crate::robot::JointVector;
 
-/// Fractions of the motion probed, in bisection order.
-const PROBES: [f64; 8] = [1.0, 0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875];
+/// Fractions of the motion probed after its end, in bisection order.
+const INNER_PROBES: [f64; 7] = [0.5, 0.25, 0.75, 0.125, 0.375, 0.625, 0.875];
 
 /// The checked state at `to` when the straight motion from `from` is free, `None` when a
 /// probe or the motion check finds contact.
@@ -31,8 +39,11 @@ pub fn probed_motion(
 ) -> Option<CheckedState> {
     let delta = to - from.q;
     if checker.sweep(&delta) > from.distance() {
-        for t in PROBES {
-            if !checker.is_free(&(from.q + delta * t)) {
+        if !checker.is_free(to) {
+            return None;
+        }
+        for t in INNER_PROBES {
+            if !checker.is_clear_of_scene(&(from.q + delta * t)) {
                 return None;
             }
         }

@@ -342,13 +342,23 @@ impl ValidityChecker {
     /// the closed forms' prove it above zero.
     pub fn is_free(&self, q: &JointVector) -> bool {
         let arm = forward_kinematics(q);
-        let boxes_free = || {
-            self.box_bound(&arm).is_some()
-                || arm_clearance_lower_bound(&arm, &self.obstacles, self.model)
-                    .is_some_and(|bound| bound > 0.0)
-                || arm_clearance(&arm, &self.obstacles, self.model).is_none_or(|c| c.distance > 0.0)
-        };
-        self.floor_at(&arm) > 0.0 && self.self_clearance_at(&arm).distance > 0.0 && boxes_free()
+        self.scene_clear_at(&arm) && self.self_clearance_at(&arm).distance > 0.0
+    }
+
+    /// Whether `q` is clear of every box and of the floor, as [`ValidityChecker::is_free`]
+    /// decides for them, without the self-collision query: the probes inside a motion
+    /// ([`super::motion`]), whose motion [`ValidityChecker::check_motion`] then decides,
+    /// self-collision included.
+    pub fn is_clear_of_scene(&self, q: &JointVector) -> bool {
+        self.scene_clear_at(&forward_kinematics(q))
+    }
+
+    fn scene_clear_at(&self, arm: &ArmState) -> bool {
+        let boxes_free = self.box_bound(arm).is_some()
+            || arm_clearance_lower_bound(arm, &self.obstacles, self.model)
+                .is_some_and(|bound| bound > 0.0)
+            || arm_clearance(arm, &self.obstacles, self.model).is_none_or(|c| c.distance > 0.0);
+        boxes_free && self.floor_at(arm) > 0.0
     }
 
     /// The state at `q` with arm `arm`, its box and floor clearances measured and its
@@ -642,7 +652,7 @@ mod tests {
     use rand::{RngExt, SeedableRng};
 
     #[test]
-    fn is_free_decides_as_the_exact_state_check_does() {
+    fn is_free_and_is_clear_of_scene_decide_as_the_exact_state_check_does() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(29);
         let limits = RobotProfile::panda().limits;
         let (mut free, mut blocked) = (0, 0);
@@ -654,8 +664,11 @@ mod tests {
                 let q = JointVector::from_fn(|j, _| {
                     rng.random_range(limits.lower[j]..=limits.upper[j])
                 });
-                let exact = checker.check_state(&q).is_free();
-                assert_eq!(checker.is_free(&q), exact, "{q:?}");
+                let state = checker.check_state(&q);
+                let exact = state.clearance.is_none_or(|c| c.distance > 0.0)
+                    && state.floor.is_none_or(|c| c.distance > 0.0);
+                assert_eq!(checker.is_clear_of_scene(&q), exact, "{q:?}");
+                assert_eq!(checker.is_free(&q), state.is_free(), "{q:?}");
                 if exact { free += 1 } else { blocked += 1 }
             }
         }
