@@ -16,9 +16,16 @@
 //! hull vertices of every part and the nearest part's clearance); the two links of a checked
 //! pair with clearance `s` cannot touch before the far one has moved `s` relative to the
 //! base-side one, which only the joints between them do, by at most [`pair_sweep_radii`] per
-//! radian. The check jumps ahead by the least of those steps over the links and every pair,
-//! never by more than [`MOTION_RESOLUTION`] of a link's displacement when it is closer than
-//! that. No obstacle thicker than the resolution (map1's plate is 6.35 mm) can be skipped.
+//! radian. The check jumps ahead by the least of those steps over the links and every pair.
+//! A link never moves as far as its clearance bound within a step, so no configuration of an
+//! accepted motion touches a box or the floor, at any resolution: map1's 6.35 mm plate, or a
+//! thinner one, cannot be skipped, nor can a link dip into a face and out again between two
+//! checks. The steps shrink with the clearance, so a motion that brings a link within
+//! [`CONTACT_MARGIN`] (10 µm) of a box or the floor is refused as if it touched. (With a
+//! step of at least [`MOTION_RESOLUTION`] near obstacles, as these checks took before, such
+//! sub-resolution dips were possible, and the 1 ms final check found two in the course-map
+//! plans of `tests/final_check.rs` and `tests/trajectory_limits.rs`.) Self-collision pairs
+//! still step by at least [`MOTION_RESOLUTION`] of their approach.
 //! The same per-pair bounds let a step skip the self-collision query: each pair's clearance
 //! as last measured less its links' possible approach since is a lower bound on it, and
 //! while the least of those is above zero and above half of the last measured
@@ -69,8 +76,14 @@ use crate::robot::link_sweep::LinkSweeps;
 use crate::robot::{ArmState, DOF, JointVector, forward_kinematics};
 use crate::scene::{Floor, Scene};
 
-/// The largest arm displacement (metres) a motion check steps over without looking.
+/// The least approach (metres) of a self-collision pair a motion check steps by, however near
+/// the pair is: the largest it steps over without looking.
 pub const MOTION_RESOLUTION: f64 = 0.0005;
+
+/// How near (metres) a motion may bring the arm to a box or the floor: a motion that comes
+/// this close is refused as if it touched, which keeps conservative advancement's steps,
+/// which shrink with the clearance, from ever becoming endless.
+pub const CONTACT_MARGIN: f64 = 1e-5;
 
 /// The least sphere-cover bound (metres) a motion check steps by instead of measuring the
 /// exact box clearance: twice the cover's slack, so such a step is at least two thirds of
@@ -234,6 +247,17 @@ impl CheckedState {
     /// Whether the arm is clear of every box, of itself and of the floor.
     pub fn is_free(&self) -> bool {
         self.distance() > 0.0
+    }
+
+    /// The box or floor clearance when it is `margin` or less, the floor's on ties.
+    fn nearest_of_scene(&self, margin: f64) -> Option<Hazard> {
+        let floor = self.floor.map(Hazard::Floor);
+        let boxes = self.clearance.map(Hazard::Box);
+        [floor, boxes]
+            .into_iter()
+            .flatten()
+            .filter(|hazard| hazard.distance() <= margin)
+            .min_by(|a, b| a.distance().total_cmp(&b.distance()))
     }
 
     /// The first thing the arm touches (self, then the floor, then a box), if any.
@@ -467,10 +491,7 @@ impl ValidityChecker {
         // The arm where the bounds were taken.
         let mut at = from.arm;
         loop {
-            let least_distances = bounds.map(|bound| bound.max(MOTION_RESOLUTION));
-            let safe_advance = link_sweeps
-                .advance(&at, &least_distances)
-                .min(pairs.safe_advance(t));
+            let safe_advance = link_sweeps.advance(&at, &bounds).min(pairs.safe_advance(t));
             t = if safe_advance.is_finite() {
                 (t + safe_advance).min(1.0)
             } else {
@@ -491,20 +512,20 @@ impl ValidityChecker {
                 .then(|| self.step_bounds(&arm, least(&bounds)))
                 .flatten();
             if let Some(boxes) = cheap {
-                let floors = self.link_floors_at(&arm);
-                let contact = if self_clearance.0.distance <= 0.0 {
-                    Some(Hazard::SelfCollision(self_clearance.0))
-                } else if least(&floors) <= 0.0 {
-                    self.floor_clearance(&arm).map(Hazard::Floor)
-                } else {
-                    None
-                };
-                if let Some(contact) = contact {
-                    return Err(Blocked { q, contact });
+                if self_clearance.0.distance <= 0.0 {
+                    return Err(Blocked {
+                        q,
+                        contact: Hazard::SelfCollision(self_clearance.0),
+                    });
                 }
-                bounds = std::array::from_fn(|link| boxes[link].min(floors[link]));
-                at = arm;
-                continue;
+                let floors = self.link_floors_at(&arm);
+                let next = std::array::from_fn(|link| boxes[link].min(floors[link]));
+                // At or within the margin, the exact clearance decides.
+                if least(&next) > CONTACT_MARGIN {
+                    bounds = next;
+                    at = arm;
+                    continue;
+                }
             }
             let state = self.state_at(&q, arm, self_clearance);
             if let Some(contact) = state.contact() {
@@ -512,6 +533,9 @@ impl ValidityChecker {
             }
             if t >= 1.0 {
                 return Ok(state);
+            }
+            if let Some(grazed) = state.nearest_of_scene(CONTACT_MARGIN) {
+                return Err(Blocked { q, contact: grazed });
             }
             bounds = [state.box_or_floor_distance(); LINK_COUNT];
             at = state.arm;
