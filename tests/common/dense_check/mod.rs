@@ -12,8 +12,8 @@
 //!   at [`RESOLUTION`] of arm-point displacement: each segment is cut into steps none of
 //!   which moves any point of the volumes farther than 0.5 mm, by this module's own bound per
 //!   radian ([`arm::Arm::sweep_radii`]), and every step's end is checked. That is the
-//!   service's `MOTION_RESOLUTION` everywhere, not only near obstacles, so map1's 6.35 mm
-//!   plate cannot fall between two checked states. Measured, it is cheap enough for every
+//!   resolution the service's motion checks kept near obstacles until 2026-12-23, here
+//!   everywhere, so map1's 6.35 mm plate cannot fall between two checked states. Measured, it is cheap enough for every
 //!   plan of the tests (the book's testing page has the figures), so the 1 ms-samples-only
 //!   fallback is not needed.
 //! - Every returned path row: free.
@@ -48,7 +48,8 @@ use parry3d_f64::shape::{HalfSpace, Shape};
 use world::World;
 
 /// The largest arm-point displacement between two checked states of a segment, metres (the
-/// service's `MOTION_RESOLUTION`).
+/// service's `MOTION_RESOLUTION`, which its motion checks now keep between self-collision
+/// capsules only).
 pub const RESOLUTION: f64 = 0.0005;
 
 /// How far a reported clearance may lie from this check's own, metres. parry's GJK stops
