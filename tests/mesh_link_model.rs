@@ -11,7 +11,9 @@ use panda_planner::core::collision::arm_meshes::{ArmMeshes, LoadedMeshes};
 use panda_planner::core::collision::{ArmPart, LinkModel, Obstacles, arm_clearance};
 use panda_planner::core::lab::pick_poses::PickPoses;
 use panda_planner::core::lab::scenes::SceneKind;
-use panda_planner::core::planner::{Hazard, PlanningProblem, ProblemError, ValidityChecker};
+use panda_planner::core::planner::{
+    CONTACT_MARGIN, Hazard, PlanningProblem, ProblemError, ValidityChecker,
+};
 use panda_planner::core::robot::{DOF, JointVector, RobotProfile, forward_kinematics};
 use panda_planner::core::scene::{BoxObstacle, Floor, Obstacle, OrientedBox, Scene, pose};
 use panda_planner::robot_meshes::installed_arm_meshes;
@@ -179,7 +181,12 @@ fn a_motion_through_a_thin_plate_is_blocked_for_the_meshes() {
         checker.obstacles().label(contact.obstacle),
         "object \"plate\""
     );
-    assert!(!checker.check_state(&blocked.q).is_free(), "{}", blocked.q);
+    // Conservative advancement stops at the plate's face, within the contact margin.
+    assert!(
+        checker.check_state(&blocked.q).distance() <= CONTACT_MARGIN,
+        "{}",
+        blocked.q
+    );
     assert!(
         blocked.q[0] > -0.8 && blocked.q[0] < 0.0,
         "before the plate: {}",

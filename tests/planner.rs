@@ -7,7 +7,7 @@ use common::dense_check::problem::problem_check;
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::apf::{ApfParams, ApfPlanner};
 use panda_planner::core::planner::{
-    Hazard, Outcome, PlanningProblem, ProblemError, Status, Termination,
+    CONTACT_MARGIN, Hazard, Outcome, PlanningProblem, ProblemError, Status, Termination,
 };
 use panda_planner::core::robot::{JointVector, RobotProfile};
 use panda_planner::core::scene::{COURSE_PAIRS, builtin_map, course_pair};
@@ -86,7 +86,7 @@ fn map1_course_pair_fails_as_the_report_warns_and_says_why() {
                 panic!("map1's plate, not {contact:?}");
             };
             assert_eq!(contact.obstacle, 0);
-            assert!(contact.distance <= 0.0);
+            assert!(contact.distance <= CONTACT_MARGIN);
         }
         Status::LocalMinimum => assert!(
             outcome.diagnostics.random_walks > 0

@@ -23,4 +23,4 @@ pub use choice::{Planner, PlannerChoice};
 pub use outcome::{ClearanceAt, Diagnostics, Method, Outcome, Stage, StageKind, Status};
 pub use problem::{PlanningProblem, ProblemError};
 pub use termination::{StopReason, Termination};
-pub use validity::{Blocked, CheckedState, Hazard, ValidityChecker};
+pub use validity::{Blocked, CONTACT_MARGIN, CheckedState, Hazard, ValidityChecker};

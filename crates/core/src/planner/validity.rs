@@ -274,7 +274,8 @@ impl CheckedState {
     }
 }
 
-/// A motion that is not free: the first configuration found in contact, and the contact.
+/// A motion that is not free: the first configuration found in contact, or within
+/// [`CONTACT_MARGIN`] of a box or the floor, and that contact or nearest clearance.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Blocked {
     pub q: JointVector,
