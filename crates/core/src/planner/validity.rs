@@ -492,7 +492,9 @@ impl ValidityChecker {
         // The arm where the bounds were taken.
         let mut at = from.arm;
         loop {
-            let safe_advance = link_sweeps.advance(&at, &bounds).min(pairs.safe_advance(t));
+            let safe_advance = link_sweeps
+                .advance(&at, &bounds, 1.0 - t)
+                .min(pairs.safe_advance(t));
             t = if safe_advance.is_finite() {
                 (t + safe_advance).min(1.0)
             } else {

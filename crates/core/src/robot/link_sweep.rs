@@ -25,8 +25,12 @@
 //! bound alone.
 //!
 //! # Cost
-//! Per motion, a few dozen multiply-adds; per step, one distance from each joint axis for
-//! every control point (about 45 cross products) and a square root per control point.
+//! Per motion, a few dozen multiply-adds; per step, the static bound (eight divisions) and,
+//! unless that already reaches the motion's end, one distance from each joint axis for
+//! every control point (about 45 cross products) and a square root per control point. A
+//! potential-field step is one short motion, which the static bound usually clears whole:
+//! taking the axis distances at every step made `apf` on the map3 pair 31 % dearer in
+//! instructions (callgrind).
 
 use super::kinematics::{ArmState, point_sweep_radii};
 use super::panda::{CONTROL_POINT_COUNT, DOF, JointVector, LINKS};
@@ -111,22 +115,29 @@ impl MotionSweeps<'_> {
     }
 
     /// The largest fraction of the whole motion, from `arm` on it, over which no link moves
-    /// as far as its entry of `distances`; infinite when no link moves.
-    pub fn advance(&self, arm: &ArmState, distances: &[f64; LINKS.len()]) -> f64 {
-        let from_here: [f64; CONTROL_POINT_COUNT] = if self.sweeps.from_configuration {
-            std::array::from_fn(|point| {
-                let axis = arm.axis_distances(point);
-                (0..DOF).map(|j| self.rates[j] * axis[j]).sum()
-            })
-        } else {
-            [f64::INFINITY; CONTROL_POINT_COUNT]
-        };
+    /// as far as its entry of `distances`; infinite when no link moves. When the static bound
+    /// alone already allows `remaining` (what is left of the motion), that is the answer and
+    /// the configuration's bound, which costs the axis distances, is not taken.
+    pub fn advance(&self, arm: &ArmState, distances: &[f64; LINKS.len()], remaining: f64) -> f64 {
+        let static_only = (0..LINKS.len())
+            .filter(|&link| self.whole[link] > 0.0)
+            .map(|link| distances[link] / self.whole[link])
+            .fold(f64::INFINITY, f64::min);
+        if static_only >= remaining || !self.sweeps.from_configuration {
+            return static_only;
+        }
+        let from_here: [f64; CONTROL_POINT_COUNT] = std::array::from_fn(|point| {
+            let axis = arm.axis_distances(point);
+            (0..DOF).map(|j| self.rates[j] * axis[j]).sum()
+        });
         let within = |point: usize, d: f64| {
             let (a, b) = (from_here[point], self.growth[point]);
-            if a.is_infinite() {
-                0.0
+            let denominator = a + (a * a + 4.0 * b * d).sqrt();
+            // A point that does not move at all cannot reach anything.
+            if denominator > 0.0 {
+                2.0 * d / denominator
             } else {
-                2.0 * d / (a + (a * a + 4.0 * b * d).sqrt())
+                f64::INFINITY
             }
         };
         (0..LINKS.len())
@@ -174,7 +185,7 @@ mod tests {
             let start = forward_kinematics(&(from + delta * t0));
             let distances: [f64; LINKS.len()] =
                 std::array::from_fn(|_| rng.random_range(0.0005..0.2));
-            let advance = along.advance(&start, &distances);
+            let advance = along.advance(&start, &distances, f64::INFINITY);
             motions += 1;
             let static_only = (0..LINKS.len())
                 .filter(|&link| along.whole()[link] > 0.0)
@@ -218,7 +229,7 @@ mod tests {
         let along = sweeps.along(&delta);
         let whole: f64 = (0..DOF).map(|j| delta[j].abs() * radii[j]).sum();
         let arm = forward_kinematics(&JointVector::zeros());
-        let advance = along.advance(&arm, &[0.01; LINKS.len()]);
+        let advance = along.advance(&arm, &[0.01; LINKS.len()], f64::INFINITY);
         assert!((advance - 0.01 / whole).abs() <= 1e-15 * advance);
     }
 }
