@@ -242,6 +242,7 @@ pub fn mesh_clearance(
 mod tests {
     use super::*;
     use crate::collision::LinkShape;
+    use crate::collision::link_box::exact_link_clearance;
     use crate::robot::{JointVector, forward_kinematics};
     use crate::scene::cluttered::cluttered;
     use rand::{RngExt, SeedableRng};
@@ -262,13 +263,7 @@ mod tests {
                 let arm = forward_kinematics(&q);
                 let bounds = link_clearance_lower_bounds(&arm, &obstacles, model).unwrap();
                 for (index, &bound) in bounds.iter().enumerate() {
-                    let link = LinkVolume::new(&arm, index, model);
-                    let exact = obstacles
-                        .shapes
-                        .iter()
-                        .enumerate()
-                        .map(|(obstacle, shape)| link.clearance(shape, obstacle).distance)
-                        .fold(f64::INFINITY, f64::min);
+                    let exact = exact_link_clearance(&arm, &obstacles, model, index);
                     assert!(bound <= exact, "link {index}: {bound} > {exact} at {q:?}");
                     // GJK's tolerance, and parry's cylinders, which it places up to 10 µm
                     // too far.

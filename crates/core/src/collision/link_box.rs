@@ -171,3 +171,21 @@ impl NearPairs {
         best
     }
 }
+
+/// Link `index`'s exact (GJK) clearance from every obstacle, the least; what the tests of the
+/// per-link bounds compare with.
+#[cfg(test)]
+pub(crate) fn exact_link_clearance(
+    arm: &ArmState,
+    obstacles: &Obstacles,
+    model: LinkModel,
+    index: usize,
+) -> f64 {
+    let link = LinkVolume::new(arm, index, model);
+    obstacles
+        .shapes
+        .iter()
+        .enumerate()
+        .map(|(obstacle, shape)| link.clearance(shape, obstacle).distance)
+        .fold(f64::INFINITY, f64::min)
+}

@@ -231,7 +231,7 @@ fn squared(x: f32x8, y: f32x8, z: f32x8) -> f32x8 {
 mod tests {
     use super::*;
     use crate::collision::arm_spheres::SphereCover;
-    use crate::collision::link_box::LinkVolume;
+    use crate::collision::link_box::exact_link_clearance;
     use crate::collision::{LinkModel, LinkShape, arm_clearance};
     use crate::robot::{JointVector, forward_kinematics};
     use crate::scene::cluttered::cluttered;
@@ -262,13 +262,7 @@ mod tests {
                         .into_iter()
                         .enumerate()
                     {
-                        let volume = LinkVolume::new(&arm, link, model);
-                        let link_exact = obstacles
-                            .shapes
-                            .iter()
-                            .enumerate()
-                            .map(|(obstacle, shape)| volume.clearance(shape, obstacle).distance)
-                            .fold(f64::INFINITY, f64::min);
+                        let link_exact = exact_link_clearance(&arm, &obstacles, model, link);
                         assert!(
                             lane <= 0.0 || lane <= link_exact,
                             "link {link}: {lane} > {link_exact} at {q:?}"
