@@ -41,24 +41,25 @@
 //! GJK's tolerance ([`link_clearance_lower_bounds`]) does while above zero, without the GJK
 //! re-measure of the nearest pair; the floor's height is exact per link. Only at or below
 //! zero, and at the motion's end, is the exact clearance measured. A bound never exceeds the
-//! exact clearance, so no step is longer than the exact one and the resolution guarantee
-//! holds; contact is only ever decided by the exact query, and the state a check returns
+//! exact clearance, so no step is longer than the exact one and the guarantee above holds; contact is only ever decided by the exact query, and the state a check returns
 //! carries the exact clearances of its configuration. The meshes have no cover and are
 //! always measured exactly.
 //!
 //! Each link's advance is the larger of its static bound and the one from the configuration
 //! where the step starts ([`crate::robot::link_sweep`]). On 30 of the seeded 5-box problems
 //! of `cargo bench --bench planners` (capsules, `auto`, 100 shortcuts) the per-link static
-//! bounds took 36 % fewer steps than the whole arm's (90,698 against 142,158), and with the
-//! configuration's bound 67 % fewer (47,444); all three planned the same paths with as many
-//! motion checks.
+//! bounds took 36 % fewer steps than the whole arm's (90,698 against 142,158), with the
+//! configuration's bound 67 % fewer (47,444), and with the contact margin instead of a
+//! 0.5 mm least step near obstacles 59 % fewer (58,043); all planned paths of the same
+//! median length.
 //!
 //! # Cost
 //! Far from obstacles a step costs one forward kinematics and the sphere cover's SIMD bound
 //! (about 30 spheres against each obstacle, eight per instruction), plus a self-collision
 //! query when the bound has run down, and a few operations per checked pair; within
-//! `CHEAP_STEP_MIN` of an obstacle each link's closed forms replace the cover, one step per
-//! `MOTION_RESOLUTION` of the nearest link's displacement at the closest.
+//! `CHEAP_STEP_MIN` of an obstacle each link's closed forms replace the cover, and the steps
+//! shrink with the nearest link's clearance: a head-on approach takes a few dozen down to
+//! the contact margin, a graze at clearance `c` about one per `c` of the link's travel.
 
 use crate::collision::arm_arm::pair_sweep_radii;
 use crate::collision::arm_boxes::{arm_clearance_lower_bound, link_clearance_lower_bounds};
