@@ -55,6 +55,12 @@ use thiserror::Error;
 /// Number of link segments a model gives a radius to.
 pub const LINK_COUNT: usize = LINKS.len();
 
+/// The least of per-link values (infinite for none below it): the whole arm's bound from the
+/// links' own.
+pub fn least_of_links(values: &[f64; LINK_COUNT]) -> f64 {
+    values.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
 /// Capsule radii of [`LinkShape::Capsules`], metres, in [`LINKS`] order.
 pub const PANDA_CAPSULE_RADII: [f64; LINK_COUNT] = [0.06, 0.06, 0.06, 0.06, 0.06, 0.05, 0.04, 0.04];
 

@@ -65,7 +65,7 @@ use crate::collision::arm_arm::pair_sweep_radii;
 use crate::collision::arm_boxes::{arm_clearance_lower_bound, link_clearance_lower_bounds};
 use crate::collision::arm_spheres::{COVER_SLACK, SphereCover};
 use crate::collision::link_floor::link_floor_clearances;
-use crate::collision::link_model::LINK_COUNT;
+use crate::collision::link_model::{LINK_COUNT, least_of_links};
 use crate::collision::self_capsules::{SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS};
 use crate::collision::spheres_obstacles::ObstacleLanes;
 use crate::collision::{
@@ -426,9 +426,15 @@ impl ValidityChecker {
     /// ([`crate::collision::spheres_obstacles`]), infinite without boxes; `None` when the
     /// bound proves nothing or the model or scene has no cover.
     pub fn box_bound(&self, arm: &ArmState) -> Option<f64> {
+        self.link_box_bounds(arm)
+            .map(|bounds| least_of_links(&bounds))
+    }
+
+    /// The sphere cover's lanes at `arm`, one lower bound a link; `None` when the model or
+    /// scene has no cover.
+    fn cover_lanes(&self, arm: &ArmState) -> Option<[f64; LINK_COUNT]> {
         let (cover, lanes) = self.sphere_bound.as_ref()?;
-        let bound = lanes.lower_bound(cover.place(arm));
-        (bound > 0.0).then_some(bound)
+        Some(lanes.lower_bounds(cover.place(arm)))
     }
 
     /// Per link, a lower bound above zero on the box clearance at `arm`, for a motion step
@@ -440,15 +446,12 @@ impl ValidityChecker {
             return None;
         }
         let cover = (last >= CHEAP_STEP_MIN)
-            .then(|| {
-                let (cover, lanes) = self.sphere_bound.as_ref()?;
-                Some(lanes.lower_bounds(cover.place(arm)))
-            })
+            .then(|| self.cover_lanes(arm))
             .flatten()
-            .filter(|bounds| least(bounds) >= CHEAP_STEP_MIN);
+            .filter(|bounds| least_of_links(bounds) >= CHEAP_STEP_MIN);
         cover.or_else(|| {
             link_clearance_lower_bounds(arm, &self.obstacles, self.model)
-                .filter(|bounds| least(bounds) > 0.0)
+                .filter(|bounds| least_of_links(bounds) > 0.0)
         })
     }
 
@@ -456,16 +459,14 @@ impl ValidityChecker {
     /// infinite without boxes; `None` when their least proves nothing or the model or scene
     /// has no cover.
     pub fn link_box_bounds(&self, arm: &ArmState) -> Option<[f64; LINK_COUNT]> {
-        let (cover, lanes) = self.sphere_bound.as_ref()?;
-        Some(lanes.lower_bounds(cover.place(arm))).filter(|bounds| least(bounds) > 0.0)
+        self.cover_lanes(arm)
+            .filter(|bounds| least_of_links(bounds) > 0.0)
     }
 
     /// Per link, how far (metres) it can move over the joint-space motion `delta` at most:
     /// the per-link [`ValidityChecker::sweep`].
     pub fn link_travel(&self, delta: &JointVector) -> [f64; LINK_COUNT] {
-        self.link_sweeps
-            .link_radii()
-            .map(|radii| (0..DOF).map(|j| delta[j].abs() * radii[j]).sum())
+        self.link_sweeps.travel(delta)
     }
 
     /// Per link, its floor clearance at `arm`, infinite without a floor.
@@ -513,7 +514,7 @@ impl ValidityChecker {
             // cover's where they allow a step nearly as long, else the closed forms' (no GJK)
             // where they are above zero; the end state is always measured.
             let cheap = (t < 1.0)
-                .then(|| self.step_bounds(&arm, least(&bounds)))
+                .then(|| self.step_bounds(&arm, least_of_links(&bounds)))
                 .flatten();
             if let Some(boxes) = cheap {
                 if self_clearance.0.distance <= 0.0 {
@@ -525,7 +526,7 @@ impl ValidityChecker {
                 let floors = self.link_floors_at(&arm);
                 let next = std::array::from_fn(|link| boxes[link].min(floors[link]));
                 // At or within the margin, the exact clearance decides.
-                if least(&next) > CONTACT_MARGIN {
+                if least_of_links(&next) > CONTACT_MARGIN {
                     bounds = next;
                     at = arm;
                     continue;
@@ -655,11 +656,6 @@ impl PairBounds {
             .map(|pair| self.at(pair, t).max(MOTION_RESOLUTION) / self.sweeps[pair])
             .fold(f64::INFINITY, f64::min)
     }
-}
-
-/// The least of per-link bounds.
-fn least(bounds: &[f64; LINK_COUNT]) -> f64 {
-    bounds.iter().copied().fold(f64::INFINITY, f64::min)
 }
 
 /// The index in [`SELF_COLLISION_PAIRS`] of `clearance`'s pair; the first pair for a

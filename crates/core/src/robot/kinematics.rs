@@ -118,17 +118,8 @@ impl ArmState {
     /// not move it: the norms of its Jacobian's columns, how fast it moves per unit rate of
     /// each joint here.
     pub fn axis_distances(&self, point: ControlPoint) -> [f64; DOF] {
-        let p = self.points[point];
-        std::array::from_fn(|j| {
-            if j < MOUNTS[point].frame {
-                self.rotations[j]
-                    .column(2)
-                    .cross(&(p - self.origins[j]))
-                    .norm()
-            } else {
-                0.0
-            }
-        })
+        let jacobian = self.jacobian(point);
+        std::array::from_fn(|j| jacobian.column(j).norm())
     }
 
     /// The 6×7 geometric Jacobian of the end effector (linear rows on top), as the course's

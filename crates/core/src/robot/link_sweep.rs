@@ -76,14 +76,20 @@ impl LinkSweeps {
         &self.links
     }
 
+    /// Per link, how far (metres) it moves over the joint-space motion `delta` at most, by the
+    /// static radii.
+    pub fn travel(&self, delta: &JointVector) -> [f64; LINKS.len()] {
+        self.links
+            .map(|radii| (0..DOF).map(|j| delta[j].abs() * radii[j]).sum())
+    }
+
     /// The bounds along the motion `delta`.
     pub fn along(&self, delta: &JointVector) -> MotionSweeps<'_> {
         let rates: [f64; DOF] = std::array::from_fn(|j| delta[j].abs());
-        let weighted = |radii: &[f64; DOF]| (0..DOF).map(|j| rates[j] * radii[j]).sum::<f64>();
         MotionSweeps {
             sweeps: self,
             rates,
-            whole: self.links.map(|radii| weighted(&radii)),
+            whole: self.travel(delta),
             growth: self.points.map(|radii| {
                 // B = Σ_j |Δq_j| Σ_{k>j} |Δq_k| R_k, summed from the last joint back.
                 let (mut growth, mut later) = (0.0, 0.0);
@@ -119,9 +125,11 @@ impl MotionSweeps<'_> {
     /// alone already allows `remaining` (what is left of the motion), that is the answer and
     /// the configuration's bound, which costs the axis distances, is not taken.
     pub fn advance(&self, arm: &ArmState, distances: &[f64; LINKS.len()], remaining: f64) -> f64 {
+        let static_bound: [f64; LINKS.len()] =
+            std::array::from_fn(|link| distances[link] / self.whole[link]);
         let static_only = (0..LINKS.len())
             .filter(|&link| self.whole[link] > 0.0)
-            .map(|link| distances[link] / self.whole[link])
+            .map(|link| static_bound[link])
             .fold(f64::INFINITY, f64::min);
         if static_only >= remaining || !self.sweeps.from_configuration {
             return static_only;
@@ -145,7 +153,7 @@ impl MotionSweeps<'_> {
             .map(|link| {
                 let d = distances[link];
                 let ends = within(LINKS[link].from, d).min(within(LINKS[link].to, d));
-                (d / self.whole[link]).max(ends)
+                static_bound[link].max(ends)
             })
             .fold(f64::INFINITY, f64::min)
     }

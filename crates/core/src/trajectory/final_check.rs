@@ -42,7 +42,7 @@ pub use super::command_stream::Quantity;
 use super::command_stream::{CommandStream, HOLD_CYCLES, LimitBreach};
 use super::timing::Trajectory;
 use crate::collision::arm_clearance;
-use crate::collision::link_model::LINK_COUNT;
+use crate::collision::link_model::{LINK_COUNT, least_of_links};
 use crate::collision::{Clearance, FloorClearance, Obstacles, SelfClearance};
 use crate::planner::{Hazard, ValidityChecker};
 use crate::robot::{ArmState, JointLimits, JointVector, forward_kinematics};
@@ -271,11 +271,6 @@ fn first_limit_breach(
     })
 }
 
-/// The least of per-link values.
-fn least(values: &[f64; LINK_COUNT]) -> f64 {
-    values.iter().copied().fold(f64::INFINITY, f64::min)
-}
-
 /// The three clearances the check keeps the least of.
 #[derive(Debug, Clone, Copy)]
 enum ClearanceKind {
@@ -406,7 +401,9 @@ impl<'a> SampleBounds<'a> {
             };
             let cheap = match fresh {
                 None => Some([boxes, floor]),
-                Some(Some((boxes, floor))) => Some([least(&boxes), least(&floor)]),
+                Some(Some((boxes, floor))) => {
+                    Some([least_of_links(&boxes), least_of_links(&floor)])
+                }
                 Some(None) => None,
             };
             match cheap {
