@@ -50,7 +50,8 @@ use panda_planner::core::robot::{JointVector, LINKS, RobotProfile, forward_kinem
 use panda_planner::core::scene::{
     BUILTIN_MAPS, COURSE_PAIRS, Cylinder, Obstacle, Pose, Scene, builtin_map, course_pair,
 };
-use panda_planner::core::trajectory::{CONTROL_PERIOD, TrajectoryOptions};
+use panda_planner::core::time_law::CONTROL_PERIOD;
+use panda_planner::core::trajectory::{Trajectory, TrajectoryOptions};
 use panda_planner::robot_meshes::installed_arm_meshes;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -202,6 +203,7 @@ fn pipeline_stages(problems: usize) {
     let set = generated_problems(5, problems, LinkModel::CAPSULES, 5);
     let mut stage_ms: [Vec<f64>; 5] = Default::default();
     let (mut planned, mut shortened, mut gain_percent) = (Vec::new(), Vec::new(), Vec::new());
+    let mut durations = Vec::new();
     let mut reached = 0;
     for (seed, problem) in set.into_iter().enumerate() {
         let job = PlanJob {
@@ -237,15 +239,16 @@ fn pipeline_stages(problems: usize) {
         let after = path_length(timed.trajectory.waypoints());
         planned.push(before);
         shortened.push(after);
+        durations.push(timed.trajectory.duration());
         gain_percent.push(100.0 * (before - after) / before);
     }
     println!(
-        "| problems | reached with a trajectory | planning ms | shortening ms | timing ms | final check ms | whole ms | planner's path (rad) | after shortening (rad) | shortening takes off (%) |"
+        "| problems | reached with a trajectory | planning ms | shortening ms | timing ms | final check ms | whole ms | planner's path (rad) | after shortening (rad) | shortening takes off (%) | trajectory (s) |"
     );
-    println!("|---|---|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
     let [planning, shortcut, timing, check, whole] = &mut stage_ms;
     println!(
-        "| 5 boxes: {problems} problems | {reached}/{problems} | {} | {} | {} | {} | {} | {} | {} | {} |",
+        "| 5 boxes: {problems} problems | {reached}/{problems} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
         median_or_dash(planning, 3),
         median_or_dash(shortcut, 3),
         median_or_dash(timing, 3),
@@ -254,6 +257,7 @@ fn pipeline_stages(problems: usize) {
         median_or_dash(&mut planned, 2),
         median_or_dash(&mut shortened, 2),
         median_or_dash(&mut gain_percent, 1),
+        median_or_dash(&mut durations, 3),
     );
 }
 
@@ -360,13 +364,17 @@ fn compare_checks(
 
 /// What RRT-Connect's random shortcuts buy: `auto` on the generated 5-box problems
 /// (capsules) with 0, 25, 50 and 100 (the default) shortcut attempts after the greedy
-/// reduction, the planning time and the path length of each.
+/// reduction, the planning time, the path length, the waypoints and the time the robot takes
+/// along the path at its full limits of each.
 fn shortcut_attempts(problems: usize) {
     let set = generated_problems(5, problems, LinkModel::CAPSULES, 5);
-    println!("| attempts | solved | planning ms | path length (rad) |");
-    println!("|---|---|---|---|");
+    println!(
+        "| attempts | solved | planning ms | path length (rad) | waypoints | trajectory (s) |"
+    );
+    println!("|---|---|---|---|---|---|");
     for attempts in [0, 25, 50, 100] {
         let (mut ms, mut lengths) = (Vec::new(), Vec::new());
+        let (mut waypoints, mut durations) = (Vec::new(), Vec::new());
         for (seed, problem) in set.iter().enumerate() {
             let rrt = RrtParams {
                 shortcut_attempts: attempts,
@@ -378,13 +386,18 @@ fn shortcut_attempts(problems: usize) {
             ms.push(started.elapsed().as_secs_f64() * 1e3);
             if outcome.status == Status::Reached {
                 lengths.push(outcome.diagnostics.path_length);
+                waypoints.push(outcome.path.len() as f64);
+                let timed = Trajectory::new(&outcome.path, &problem.envelope());
+                durations.push(timed.duration());
             }
         }
         println!(
-            "| {attempts} | {}/{problems} | {} | {} |",
+            "| {attempts} | {}/{problems} | {} | {} | {} | {} |",
             lengths.len(),
             median_or_dash(&mut ms, 3),
             median_or_dash(&mut lengths, 3),
+            median_or_dash(&mut waypoints, 0),
+            median_or_dash(&mut durations, 3),
         );
     }
 }

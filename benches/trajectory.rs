@@ -13,8 +13,9 @@
 
 use panda_planner::core::planner::Termination;
 use panda_planner::core::robot::{DOF, JointVector, RobotProfile};
+use panda_planner::core::time_law::{CONTROL_PERIOD, MotionLimits};
 use panda_planner::core::trajectory::{
-    CONTROL_PERIOD, MotionLimits, SampledTrajectory, TimedPath, Trajectory, TrajectoryOptions,
+    SampledTrajectory, TimedPath, Trajectory, TrajectoryOptions,
 };
 use rsruckig::prelude::{
     DataArrayOrVec, InputParameter, Ruckig, Synchronization, ThrowErrorHandler,

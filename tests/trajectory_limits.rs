@@ -8,7 +8,8 @@ use panda_planner::core::planner::apf::{ApfParams, ApfPlanner};
 use panda_planner::core::planner::{PlanningProblem, Status, Termination};
 use panda_planner::core::robot::{DOF, JointLimits, JointVector, RobotProfile};
 use panda_planner::core::scene::builtin_map;
-use panda_planner::core::trajectory::{Scaling, TimedPath, TrajectoryOptions};
+use panda_planner::core::time_law::Scaling;
+use panda_planner::core::trajectory::{TimedPath, TrajectoryOptions};
 mod common;
 
 use common::assert_within_robot_limits;

@@ -12,7 +12,8 @@ pub mod service;
 use panda_planner::api::PlanStatus;
 use panda_planner::api::trajectory::TrajectoryReport;
 use panda_planner::core::robot::{DOF, JointLimits, JointVector, RobotProfile};
-use panda_planner::core::trajectory::{MotionLimits, Trajectory};
+use panda_planner::core::time_law::MotionLimits;
+use panda_planner::core::trajectory::Trajectory;
 use panda_planner_client::plan::ReceivedPlan;
 
 /// Checks what the robot checks on a 1 kHz command stream, which holds the first command

@@ -19,7 +19,8 @@ use panda_planner_core::planner::rrt::RrtParams;
 use panda_planner_core::planner::{Planner, PlannerChoice, PlanningProblem};
 use panda_planner_core::robot::{CONTROL_POINT_COUNT, DOF, JointVector, RobotProfile};
 use panda_planner_core::scene::{BoxObstacle, Floor, Scene, parse_map_file};
-use panda_planner_core::trajectory::{Scaling, TrajectoryOptions};
+use panda_planner_core::time_law::Scaling;
+use panda_planner_core::trajectory::TrajectoryOptions;
 use std::time::Duration;
 
 /// The default of the server's `--max-attempts`: most `attempts` of one best-of-N request.

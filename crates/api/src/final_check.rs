@@ -3,7 +3,7 @@
 
 use super::clearance::ClearanceReport;
 use panda_planner_core::planner::PlanningProblem;
-use panda_planner_core::trajectory::CONTROL_PERIOD;
+use panda_planner_core::time_law::CONTROL_PERIOD;
 use panda_planner_core::trajectory::final_check::{AtSample, FinalCheck, Violation};
 use serde::Serialize;
 use std::time::Duration;

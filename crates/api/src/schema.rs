@@ -11,7 +11,7 @@ use panda_planner_core::collision::LinkShape;
 use panda_planner_core::lab::SceneKind;
 use panda_planner_core::planner::PlannerChoice;
 use panda_planner_core::robot::{DOF, RobotProfile};
-use panda_planner_core::trajectory::CONTROL_PERIOD;
+use panda_planner_core::time_law::CONTROL_PERIOD;
 use utoipa::openapi::RefOr;
 use utoipa::openapi::schema::{ArrayBuilder, ArrayItems, Object, ObjectBuilder, Schema, Type};
 use utoipa::{PartialSchema, ToSchema};

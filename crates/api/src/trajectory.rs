@@ -5,9 +5,8 @@
 //! core's trajectory from it ([`TrajectoryReport::trajectory`]), so it deserializes as well.
 
 use panda_planner_core::robot::{DOF, JointVector};
-use panda_planner_core::trajectory::{
-    JerkProfile, Peaks, PhaseSpec, SampledTrajectory, Trajectory,
-};
+use panda_planner_core::time_law::{JerkProfile, PhaseSpec};
+use panda_planner_core::trajectory::{Peaks, SampledTrajectory, Trajectory};
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 

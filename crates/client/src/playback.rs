@@ -17,9 +17,10 @@
 use super::backend::{Command, Cycle};
 use super::plan::{Setpoint, StreamPlan};
 use panda_planner_core::robot::{JointLimits, JointVector};
-use panda_planner_core::trajectory::{
-    CONTROL_PERIOD, JerkProfile, MotionLimits, Scaling, Trajectory, limits_along,
+use panda_planner_core::time_law::{
+    CONTROL_PERIOD, JerkProfile, MotionLimits, Scaling, limits_along,
 };
+use panda_planner_core::trajectory::Trajectory;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 

@@ -3,7 +3,7 @@
 //! loop never waits on the disk.
 
 use super::backend::Command;
-use panda_planner_core::trajectory::CONTROL_PERIOD;
+use panda_planner_core::time_law::CONTROL_PERIOD;
 use std::io::Write;
 
 /// The file format of a command log.

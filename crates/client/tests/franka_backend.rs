@@ -5,7 +5,8 @@
 
 use panda_planner_api::trajectory::TrajectoryReport;
 use panda_planner_core::robot::{JointVector, RobotProfile};
-use panda_planner_core::trajectory::{MotionLimits, Trajectory};
+use panda_planner_core::time_law::MotionLimits;
+use panda_planner_core::trajectory::Trajectory;
 use serde_json::{Value, json};
 use std::path::PathBuf;
 use std::process::{Command, Output};

@@ -16,4 +16,5 @@ pub mod pipeline;
 pub mod planner;
 pub mod robot;
 pub mod scene;
+pub mod time_law;
 pub mod trajectory;

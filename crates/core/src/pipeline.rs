@@ -149,6 +149,7 @@ fn timed_and_checked(
             Ok(simplify_seeded(
                 &outcome.path,
                 problem.checker(),
+                &problem.envelope(),
                 job.seed,
                 termination,
             )?)
@@ -278,8 +279,9 @@ mod tests {
     use crate::planner::apf::ApfParams;
     use crate::planner::rrt::RrtParams;
     use crate::scene::Scene;
+    use crate::time_law::MotionLimits;
+    use crate::trajectory::Trajectory;
     use crate::trajectory::final_check::Violation;
-    use crate::trajectory::{MotionLimits, Trajectory};
 
     fn path(n: usize) -> Vec<JointVector> {
         (0..n)
@@ -389,8 +391,9 @@ mod tests {
     #[test]
     fn rows_measure_the_goal_distance_and_the_box_clearance() {
         let job = map1_job();
-        let result = run(&job, &Termination::unbounded(), 7);
-        assert_eq!(result.rows.len(), 7);
+        let result = run(&job, &Termination::unbounded(), 3);
+        assert!(result.outcome.path.len() > 3, "the rows are thinned");
+        assert_eq!(result.rows.len(), 3);
         let last = result.rows.last().unwrap();
         assert_eq!(last.q, job.problem.goal());
         assert_eq!(last.distance_to_goal, 0.0);

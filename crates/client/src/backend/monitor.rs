@@ -153,7 +153,7 @@ impl MotionMonitor {
 mod tests {
     use super::*;
     use panda_planner_core::robot::RobotProfile;
-    use panda_planner_core::trajectory::{CONTROL_PERIOD, JerkProfile, Limits1};
+    use panda_planner_core::time_law::{CONTROL_PERIOD, JerkProfile, Limits1};
 
     const START: [f64; 7] = [0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0];
 

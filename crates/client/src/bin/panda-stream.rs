@@ -18,7 +18,7 @@ use panda_planner_client::stream::{MAX_START_TOLERANCE, START_TOLERANCE, StreamO
 use panda_planner_client::token::BearerToken;
 use panda_planner_client::trust::Trust;
 use panda_planner_core::robot::{JointVector, RobotProfile};
-use panda_planner_core::trajectory::CONTROL_PERIOD;
+use panda_planner_core::time_law::CONTROL_PERIOD;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;

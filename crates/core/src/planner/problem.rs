@@ -13,6 +13,7 @@ use crate::collision::self_capsules::SELF_COLLISION_MARGIN;
 use crate::collision::{LinkModel, Obstacles};
 use crate::robot::{DOF, JointVector, RobotProfile};
 use crate::scene::{CoursePair, Scene};
+use crate::time_law::MotionLimits;
 use thiserror::Error;
 
 /// Why a start or goal cannot be planned from or to. `field` is `"start"` or `"goal"`;
@@ -141,6 +142,11 @@ impl PlanningProblem {
 
     pub fn robot(&self) -> &RobotProfile {
         &self.robot
+    }
+
+    /// The robot's full streaming envelope: what the shortcuts weigh a path's time by.
+    pub fn envelope(&self) -> MotionLimits {
+        MotionLimits::streaming(&self.robot.limits)
     }
 
     pub fn scene(&self) -> &Scene {

@@ -1,30 +1,46 @@
 //! Random shortcutting of a collision-free path: replace a stretch between two random points
-//! of the path by the straight joint-space motion between them when that motion is free: the
-//! random part of a path's one shortening ([`simplify`](super::simplify)).
+//! of the path by the straight joint-space motion between them when that motion is free and
+//! the robot would run it sooner: the random part of a path's one shortening
+//! ([`simplify`](super::simplify)).
 //!
 //! # Behaviour
 //! Each attempt draws two arc-length positions from the seeded RNG; if they fall on different
-//! segments, the stretch between them is replaced by the straight motion when it is shorter
-//! and [`probed_motion`] (the probes, then [`ValidityChecker::check_motion`]) accepts it. The
-//! path keeps its first and last rows, every new row lies on the old path, and every segment
-//! stays motion-checked, so the result is as collision-free as the input and never longer.
+//! segments, the stretch between them is replaced by the straight motion when that saves
+//! time and [`probed_motion`] (the probes, then [`ValidityChecker::check_motion`]) accepts it.
+//! The time is the time law's ([`crate::time_law::segment`]): the robot comes to rest at every
+//! waypoint, so the stretch costs the rest-to-rest durations of the segments it touches, and
+//! the shortcut those of the segment to its first point, itself, and the segment from its last
+//! point, each within `limits`. A shortcut that cuts a corner near it adds a stop for little
+//! length and is refused; one that removes waypoints is taken even when it saves little
+//! length. The path keeps its first and last rows, every new row lies on the old path, and
+//! every segment stays motion-checked, so the result is as collision-free as the input, never
+//! longer (a straight motion is never longer than the stretch it replaces) and never slower.
 //! The termination value is polled before every attempt; a stopped shortcut returns the path
-//! as it is then. The same path, RNG state and attempts give the same result.
+//! as it is then. The same path, RNG state, limits and attempts give the same result.
+//!
+//! Why time and not length: shortcuts taken whenever they shortened the path made the robot
+//! slower. On the 300 seeded 5-box problems of `cargo bench --bench planners` (`auto`,
+//! capsules, `pipeline` section), weighing by length left a median 6.13 rad path of 11.8
+//! waypoints (mean) that took a median 3.45 s to run; weighing by time, 6.37 rad of 4.2
+//! waypoints in 2.44 s (29 % sooner), and the shortcuts, whose refused corner cuts no longer
+//! need a motion check, took a third of the planning time (records of 2026-12-23,
+//! `shortcut-by-time`).
 //!
 //! # Cost
-//! One attempt is one state check and one motion check, plus a pass over the path's segment
-//! lengths.
+//! One state check and one motion check per attempt that saves time, plus a pass over the
+//! path's segment lengths and the rest-to-rest profiles of the segments the attempt touches.
 
 use super::motion::probed_motion;
 use super::outcome::Status;
 use super::termination::Termination;
 use super::validity::ValidityChecker;
 use crate::robot::JointVector;
+use crate::time_law::{MotionLimits, segment_duration};
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
-/// Joint-space distance (rad) below which a shortcut is not worth taking.
-pub const MIN_GAIN: f64 = 1e-9;
+/// Time (s) a shortcut must save to be taken: a rounding tolerance.
+pub const MIN_TIME_SAVED: f64 = 1e-9;
 
 /// How a shortcut pass ended: `Reached` after every attempt, otherwise what stopped it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,10 +68,31 @@ fn point_at(path: &[JointVector], cumulative: &[f64], u: f64) -> (usize, JointVe
     )
 }
 
-/// Shortens `path` in place with up to `attempts` random shortcuts drawn from `rng`.
+/// How much sooner (s) the robot, at rest at every waypoint within `limits`, runs `path`
+/// when the stretch from `a` (on segment `a_segment`) to `b` (on a later segment
+/// `b_segment`) is replaced by the straight motion between them: negative when the stop it
+/// adds costs more than it saves.
+fn time_saved(
+    path: &[JointVector],
+    (a_segment, a): (usize, &JointVector),
+    (b_segment, b): (usize, &JointVector),
+    limits: &MotionLimits,
+) -> f64 {
+    let duration = |from: &JointVector, to: &JointVector| segment_duration(from, to, limits);
+    let replaced: f64 = (a_segment..=b_segment)
+        .map(|k| duration(&path[k], &path[k + 1]))
+        .sum();
+    let through =
+        duration(&path[a_segment], a) + duration(a, b) + duration(b, &path[b_segment + 1]);
+    replaced - through
+}
+
+/// Shortens `path` in place with up to `attempts` random shortcuts drawn from `rng`, each
+/// taken when it is free and the robot runs it sooner within `limits`.
 pub fn shortcut(
     path: &mut Vec<JointVector>,
     checker: &ValidityChecker,
+    limits: &MotionLimits,
     rng: &mut ChaCha8Rng,
     attempts: u32,
     termination: &Termination,
@@ -87,10 +124,7 @@ pub fn shortcut(
         if a_segment == b_segment {
             continue;
         }
-        let replaced = (a - path[a_segment + 1]).norm()
-            + (cumulative[b_segment] - cumulative[a_segment + 1])
-            + (b - path[b_segment]).norm();
-        if (b - a).norm() >= replaced - MIN_GAIN {
+        if time_saved(path, (a_segment, &a), (b_segment, &b), limits) <= MIN_TIME_SAVED {
             continue;
         }
         let a_state = checker.check_state(&a);
@@ -106,5 +140,83 @@ pub fn shortcut(
     ShortcutRun {
         status: Status::Reached,
         attempts: u64::from(attempts),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::LinkModel;
+    use crate::robot::RobotProfile;
+    use crate::scene::Scene;
+    use rand::SeedableRng;
+
+    fn envelope() -> MotionLimits {
+        MotionLimits::streaming(&RobotProfile::panda().limits)
+    }
+
+    fn duration(path: &[JointVector]) -> f64 {
+        let limits = envelope();
+        path.windows(2)
+            .map(|w| segment_duration(&w[0], &w[1], &limits))
+            .sum()
+    }
+
+    fn length(path: &[JointVector]) -> f64 {
+        path.windows(2).map(|w| (w[1] - w[0]).norm()).sum()
+    }
+
+    /// An L: joint 0 by 1 rad, then joint 1 by 0.5 rad.
+    fn corner() -> Vec<JointVector> {
+        let start = JointVector::from([0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.7]);
+        let mut bend = start;
+        bend[0] += 1.0;
+        let mut end = bend;
+        end[1] += 0.5;
+        vec![start, bend, end]
+    }
+
+    #[test]
+    fn cutting_a_corner_close_to_it_adds_a_stop_and_saves_no_time() {
+        let path = corner();
+        let limits = envelope();
+        // 1 % of each segment either side of the bend: shorter, but one stop more.
+        let a = path[0] + (path[1] - path[0]) * 0.99;
+        let b = path[1] + (path[2] - path[1]) * 0.01;
+        assert!((b - a).norm() < (path[1] - a).norm() + (b - path[1]).norm());
+        assert!(time_saved(&path, (0, &a), (1, &b), &limits) < 0.0);
+        // From the start to the end: one stop fewer.
+        let whole = time_saved(&path, (0, &path[0]), (1, &path[2]), &limits);
+        assert!(whole > 0.0);
+        assert!((duration(&path) - whole - duration(&[path[0], path[2]])).abs() < 1e-12);
+    }
+
+    #[test]
+    fn shortcuts_never_make_the_path_longer_or_slower() {
+        let checker = ValidityChecker::new(&Scene::new(Vec::new()), LinkModel::CAPSULES);
+        let limits = envelope();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut path = corner();
+        path.push(path[2] + JointVector::from([-0.4, 0.3, 0.2, 0.1, 0.0, -0.2, 0.1]));
+        path.push(path[3] + JointVector::from([0.2, -0.5, 0.0, 0.3, 0.2, 0.0, -0.3]));
+        let (first, last) = (path[0], path[path.len() - 1]);
+        let mut taken = 0;
+        for _ in 0..40 {
+            let before = path.clone();
+            let run = shortcut(
+                &mut path,
+                &checker,
+                &limits,
+                &mut rng,
+                1,
+                &Termination::unbounded(),
+            );
+            assert_eq!(run.status, Status::Reached);
+            assert!(duration(&path) <= duration(&before));
+            assert!(length(&path) <= length(&before) + 1e-12);
+            assert_eq!((path[0], path[path.len() - 1]), (first, last));
+            taken += usize::from(path != before);
+        }
+        assert!(taken > 0, "some shortcut saves time");
     }
 }

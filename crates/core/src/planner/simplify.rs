@@ -1,9 +1,9 @@
 //! Path post-processing, done once for every path: turn a planner's chain of configurations
 //! (RRT-Connect's tree branch, or the potential field's dense chain of small steps) into a
 //! few long straight joint-space segments, every one of them approved by the planner's own
-//! [`ValidityChecker::check_motion`] (which steps at most 0.5 mm of arm displacement, so no
-//! segment can pass through a thin obstacle such as map1's 6.35 mm plate, and which checks
-//! self-collision and the floor as well as the boxes). RRT-Connect runs it as its shortcut
+//! [`ValidityChecker::check_motion`] (under which no link reaches a box or the floor anywhere
+//! along a segment, so none can pass through a thin obstacle such as map1's 6.35 mm plate,
+//! and which checks self-collision as well). RRT-Connect runs it as its shortcut
 //! stage; the pipeline runs it on any reached path that no planner shortened (the field's).
 //!
 //! # Behaviour
@@ -11,7 +11,9 @@
 //! 2. Greedy reduction: from each kept configuration, jump to the farthest later one whose
 //!    straight motion is free (found by doubling the jump, then bisecting).
 //! 3. Random shortcuts: `attempts` of the planners' own [`shortcut`] routine, drawn from the
-//!    caller's seeded RNG, under the plan's termination value.
+//!    caller's seeded RNG, under the plan's termination value, each taken when the robot
+//!    runs it sooner at the full streaming envelope ([`MotionLimits::streaming`], whatever
+//!    scaling the trajectory is then timed with, so that scaling retimes the same path).
 //! 4. A waypoint on the straight line between its neighbours is merged away when the merged
 //!    motion is free.
 //!
@@ -31,6 +33,7 @@ use super::Termination;
 use super::shortcut::{ShortcutRun, shortcut};
 use super::validity::{CheckedState, ValidityChecker};
 use crate::robot::JointVector;
+use crate::time_law::MotionLimits;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use thiserror::Error;
@@ -64,10 +67,11 @@ pub struct Simplified {
 
 /// Shortens `path` into straight segments that are all free; the first and last
 /// configurations are kept exactly. `rng` drives the `attempts` random shortcuts, which stop
-/// early when `termination` does.
+/// early when `termination` does; `limits` is the envelope the shortcuts weigh time by.
 pub fn simplify(
     path: &[JointVector],
     checker: &ValidityChecker,
+    limits: &MotionLimits,
     rng: &mut ChaCha8Rng,
     attempts: u32,
     termination: &Termination,
@@ -82,7 +86,7 @@ pub fn simplify(
         return Err(PathError::Empty);
     }
     let mut shortened = reduce_greedily(&unique, checker)?;
-    let shortcuts = shortcut(&mut shortened, checker, rng, attempts, termination);
+    let shortcuts = shortcut(&mut shortened, checker, limits, rng, attempts, termination);
     Ok(Simplified {
         path: merge_collinear(shortened, checker),
         shortcuts,
@@ -96,11 +100,13 @@ pub fn simplify(
 pub fn simplify_seeded(
     path: &[JointVector],
     checker: &ValidityChecker,
+    limits: &MotionLimits,
     seed: u64,
     termination: &Termination,
 ) -> Result<Vec<JointVector>, PathError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    Ok(simplify(path, checker, &mut rng, SHORTCUT_ATTEMPTS, termination)?.path)
+    let attempts = SHORTCUT_ATTEMPTS;
+    Ok(simplify(path, checker, limits, &mut rng, attempts, termination)?.path)
 }
 
 fn free_state(

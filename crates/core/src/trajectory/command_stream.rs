@@ -14,8 +14,8 @@
 //! Panda's motion monitor runs them command by command; both use this module, so what the
 //! service checks is what the simulator (and the robot) enforces.
 
-use super::CONTROL_PERIOD;
 use crate::robot::{DOF, JointLimits, JointVector};
+use crate::time_law::CONTROL_PERIOD;
 
 /// Cycles the robot holds the last command after a motion: enough for the jerk of the hold
 /// to show.

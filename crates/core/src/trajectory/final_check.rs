@@ -37,7 +37,6 @@
 //! contact), and an exact state check where the bounds prove nothing; the closest pairs
 //! add a handful of exact queries near each closest approach.
 
-use super::CONTROL_PERIOD;
 pub use super::command_stream::Quantity;
 use super::command_stream::{CommandStream, HOLD_CYCLES, LimitBreach};
 use super::timing::Trajectory;
@@ -46,6 +45,7 @@ use crate::collision::link_model::{LINK_COUNT, least_of_links};
 use crate::collision::{Clearance, FloorClearance, Obstacles, SelfClearance};
 use crate::planner::{Hazard, ValidityChecker};
 use crate::robot::{ArmState, JointLimits, JointVector, forward_kinematics};
+use crate::time_law::CONTROL_PERIOD;
 use std::collections::BTreeMap;
 
 /// A clearance and the sample where it was smallest.
@@ -548,7 +548,7 @@ mod tests {
     use crate::collision::{LinkModel, LinkShape};
     use crate::robot::RobotProfile;
     use crate::scene::cluttered::cluttered;
-    use crate::trajectory::MotionLimits;
+    use crate::time_law::MotionLimits;
     use rand::{RngExt, SeedableRng};
 
     /// What the check did before it took bounds: every sample measured exactly.

@@ -2,29 +2,28 @@
 //! the validity checker approved ([`simplify`](crate::planner::simplify)), timed under the robot's velocity, acceleration and jerk
 //! limits so the arm starts and ends at rest, and sampled at the caller's period on request.
 //!
-//! [`jerk_profile`] is the 1-D motion along a segment (and the stop
-//! the robot client brakes with), [`timing`] is the time law over the whole path,
-//! [`limits`] the envelope it is timed under, [`sample`] the one evaluation at a fixed period
+//! [`timing`] is the time law over the whole path (each segment's profile from
+//! [`crate::time_law`]), [`limits`] the caller's scaling of the envelope and sample period,
+//! [`sample`] the one evaluation at a fixed period
 //! (the 1 kHz command stream and the optional samples),
 //! [`command_stream`] the rules the robot holds a 1 kHz command stream to, and
 //! [`final_check`] the dense check of every 1 ms sample before a trajectory is returned.
 
 pub mod command_stream;
 pub mod final_check;
-pub mod jerk_profile;
 pub mod limits;
 pub mod sample;
 pub mod timing;
 
 pub use final_check::{FinalCheck, final_check};
-pub use jerk_profile::{JerkProfile, Kinematics1, Limits1, PhaseError, PhaseSpec};
-pub use limits::{CONTROL_PERIOD, MotionLimits, OptionError, Scaling, TrajectoryOptions};
+pub use limits::{OptionError, TrajectoryOptions};
 pub use sample::{CommandCountError, MAX_SAMPLES, Sample, SampleError, SampledTrajectory};
-pub use timing::{JointMotion, Peaks, ProfileMismatch, Trajectory, limits_along};
+pub use timing::{JointMotion, Peaks, ProfileMismatch, Trajectory};
 
 use crate::planner::simplify::{PathError, simplify_seeded};
 use crate::planner::{Termination, ValidityChecker};
 use crate::robot::{JointLimits, JointVector};
+use crate::time_law::MotionLimits;
 use thiserror::Error;
 
 /// Why a path could not be turned into a trajectory.
@@ -62,7 +61,8 @@ impl TimedPath {
         termination: &Termination,
     ) -> Result<Self, TrajectoryError> {
         options.validate()?;
-        let waypoints = simplify_seeded(path, checker, seed, termination)?;
+        let envelope = MotionLimits::streaming(robot_limits);
+        let waypoints = simplify_seeded(path, checker, &envelope, seed, termination)?;
         TimedPath::time(&waypoints, robot_limits, options)
     }
 

@@ -10,9 +10,9 @@
 //! # Cost
 //! One evaluation (a binary search over segments and phases) per sample.
 
-use super::CONTROL_PERIOD;
 use super::timing::Trajectory;
 use crate::robot::JointVector;
+use crate::time_law::CONTROL_PERIOD;
 use thiserror::Error;
 
 /// The most samples one trajectory may have (two minutes at 1 kHz).

@@ -3,10 +3,9 @@
 //!
 //! # Behaviour
 //! Segment `k` from `w_k` to `w_{k+1}` is run as `q(t) = w_k + (w_{k+1} − w_k) s(t)` with
-//! `s` a [`JerkProfile::rest_to_rest`] from 0 to 1. Joint `j` moves `|Δ_j|` per unit of `s`, so
-//! the profile's limits are the tightest `limit_j / |Δ_j|` over the joints: every joint stays
-//! within its own velocity, acceleration and jerk limit and the joints arrive together. The
-//! arm is at rest (zero velocity and acceleration) at every waypoint, the start and the goal.
+//! `s` its [`segment_profile`], a [`JerkProfile::rest_to_rest`] from 0 to 1 under the
+//! tightest joint's limits, so that every joint stays within its own velocity, acceleration
+//! and jerk limit and the joints arrive together. The arm is at rest (zero velocity and acceleration) at every waypoint, the start and the goal.
 //! Equal consecutive waypoints make a segment with no motion ([`JerkProfile::still`]).
 //!
 //! The waypoints and each segment's constant-jerk phases define the trajectory exactly:
@@ -18,9 +17,8 @@
 //! Building is O(segments); evaluating at a time is a binary search over the segments and
 //! over one profile's phases.
 
-use super::jerk_profile::{JerkProfile, Limits1};
-use super::limits::MotionLimits;
 use crate::robot::{DOF, JointVector};
+use crate::time_law::{JerkProfile, MotionLimits, segment_profile};
 use thiserror::Error;
 
 /// Position, velocity, acceleration and jerk of every joint at one instant.
@@ -89,21 +87,6 @@ pub struct Peaks {
     pub jerk: [f64; DOF],
 }
 
-/// The 1-D limits for a segment that moves the joints by `delta` per unit of path parameter.
-pub fn limits_along(delta: &JointVector, limits: &MotionLimits) -> Limits1 {
-    let tightest = |per_joint: &[f64; DOF]| {
-        (0..DOF)
-            .filter(|&j| delta[j] != 0.0)
-            .map(|j| per_joint[j] / delta[j].abs())
-            .fold(f64::INFINITY, f64::min)
-    };
-    Limits1 {
-        velocity: tightest(&limits.velocity),
-        acceleration: tightest(&limits.acceleration),
-        jerk: tightest(&limits.jerk),
-    }
-}
-
 impl Trajectory {
     /// Times the straight segments between consecutive `waypoints` (at least one) under
     /// `limits`. Repeated waypoints add no motion.
@@ -114,14 +97,7 @@ impl Trajectory {
         );
         let profiles = waypoints
             .windows(2)
-            .map(|pair| {
-                let delta = pair[1] - pair[0];
-                if delta == JointVector::zeros() {
-                    JerkProfile::still()
-                } else {
-                    JerkProfile::rest_to_rest(1.0, limits_along(&delta, limits))
-                }
-            })
+            .map(|pair| segment_profile(&(pair[1] - pair[0]), limits))
             .collect();
         Trajectory::assemble(waypoints, profiles)
     }

@@ -140,6 +140,7 @@ impl<'a> Run<'a> {
             && let Ok(simplified) = simplify(
                 &path,
                 self.checker,
+                &self.problem.envelope(),
                 &mut self.rng,
                 self.params.shortcut_attempts,
                 termination,
