@@ -9,7 +9,8 @@
 //! # Behaviour
 //! 1. Repeated configurations are dropped.
 //! 2. Greedy reduction: from each kept configuration, jump to the farthest later one whose
-//!    straight motion is free (found by doubling the jump, then bisecting).
+//!    straight motion is free (found by doubling the jump, then bisecting; the jumps past
+//!    the next row through [`probed_motion`], whose probes refuse most blocked ones cheaply).
 //! 3. Random shortcuts: `attempts` of the planners' own [`shortcut`] routine, drawn from the
 //!    caller's seeded RNG, under the plan's termination value, each taken when the robot
 //!    runs it sooner at the full streaming envelope ([`MotionLimits::streaming`], whatever
@@ -30,6 +31,7 @@
 //! check per waypoint merged.
 
 use super::Termination;
+use super::motion::probed_motion;
 use super::shortcut::{ShortcutRun, shortcut};
 use super::validity::{CheckedState, ValidityChecker};
 use crate::robot::JointVector;
@@ -135,40 +137,36 @@ fn reduce_greedily(
     let mut anchor = 0;
     let mut anchor_state = free_state(checker, path, 0)?;
     while anchor < last {
-        let reaches = |index: usize| checker.check_motion(&anchor_state, &path[index]);
-        let mut reached: Option<(usize, CheckedState)> = None;
+        // The next row is motion-checked alone, for the contact to report should the path
+        // not be free; longer jumps are probed first, since most of the refused ones are
+        // blocked in the middle.
+        let next = checker
+            .check_motion(&anchor_state, &path[anchor + 1])
+            .map_err(|hit| PathError::MotionInCollision {
+                index: anchor,
+                contact: hit.contact.describe(checker.obstacles()).to_string(),
+            })?;
+        let reaches = |index: usize| probed_motion(checker, &anchor_state, &path[index]);
+        let (mut good, mut good_state) = (anchor + 1, next);
         let mut refused = None;
-        let mut jump = 1;
-        loop {
+        let mut jump = 2;
+        while good < last {
             let index = (anchor + jump).min(last);
             match reaches(index) {
-                Ok(state) => reached = Some((index, state)),
-                Err(hit) => {
-                    refused = Some((index, hit));
+                Some(state) => (good, good_state) = (index, state),
+                None => {
+                    refused = Some(index);
                     break;
                 }
             }
-            if index == last {
-                break;
-            }
             jump *= 2;
         }
-        let (mut good, mut good_state) = match (reached, refused) {
-            (Some(found), _) => found,
-            (None, Some((_, hit))) => {
-                return Err(PathError::MotionInCollision {
-                    index: anchor,
-                    contact: hit.contact.describe(checker.obstacles()).to_string(),
-                });
-            }
-            (None, None) => unreachable!("the first jump is always tried"),
-        };
-        if let Some((mut bad, _)) = refused {
+        if let Some(mut bad) = refused {
             while bad - good > 1 {
                 let middle = good + (bad - good) / 2;
                 match reaches(middle) {
-                    Ok(state) => (good, good_state) = (middle, state),
-                    Err(_) => bad = middle,
+                    Some(state) => (good, good_state) = (middle, state),
+                    None => bad = middle,
                 }
             }
         }
