@@ -416,6 +416,12 @@ impl ValidityChecker {
         self_clearance_in(&arm.franka_frames(), SELF_COLLISION_MARGIN)
     }
 
+    /// The nearest checked pair at `arm`, measured, with a lower bound on every pair's
+    /// clearance.
+    pub fn self_clearances_at(&self, arm: &ArmState) -> SelfClearances {
+        self_clearances_in(&arm.franka_frames(), SELF_COLLISION_MARGIN)
+    }
+
     /// The lowest link above the floor at `arm`; `None` without a floor.
     pub fn floor_clearance(&self, arm: &ArmState) -> Option<FloorClearance> {
         self.floor
@@ -547,7 +553,6 @@ impl ValidityChecker {
         }
     }
 
-    /// How far each checked pair's links can close in over the motion `delta`.
     /// How far (metres) any arm point can move over the joint-space motion `delta`: the
     /// bound conservative advancement divides a clearance by.
     pub fn sweep(&self, delta: &JointVector) -> f64 {
@@ -562,7 +567,9 @@ impl ValidityChecker {
             .sum()
     }
 
-    fn pair_sweeps(&self, delta: &JointVector) -> [f64; PAIRS] {
+    /// Per checked pair of [`SELF_COLLISION_PAIRS`], how far (metres) its links can close in
+    /// on each other over the joint-space motion `delta`.
+    pub fn pair_sweeps(&self, delta: &JointVector) -> [f64; PAIRS] {
         self.pair_sweep_radii
             .map(|radii| (0..DOF).map(|j| delta[j].abs() * radii[j]).sum())
     }

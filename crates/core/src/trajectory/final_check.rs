@@ -16,8 +16,9 @@
 //! after a failure: the closest pairs it reports are those of the whole trajectory.
 //!
 //! Every sample is checked, but not every sample needs a query. A clearance measured at one
-//! sample, less how far any arm point can have moved since ([`ValidityChecker::sweep`],
-//! [`ValidityChecker::self_sweep`]), bounds it at every later sample; the box, floor and
+//! sample, less how far any arm point can have moved since ([`ValidityChecker::link_travel`]
+//! per link, [`ValidityChecker::self_sweep`] and, where that runs down,
+//! [`ValidityChecker::pair_sweeps`] per checked pair), bounds it at every later sample; the box, floor and
 //! self-clearances are measured again only where their bound falls to half its last value
 //! or to zero, the boxes through the sphere cover's SIMD bound
 //! ([`ValidityChecker::box_bound`]). A sample whose bounds stay above zero is free; every
@@ -42,7 +43,8 @@ use super::command_stream::{CommandStream, HOLD_CYCLES, LimitBreach};
 use super::timing::Trajectory;
 use crate::collision::arm_clearance;
 use crate::collision::link_model::{LINK_COUNT, least_of_links};
-use crate::collision::{Clearance, FloorClearance, Obstacles, SelfClearance};
+use crate::collision::self_capsules::SELF_COLLISION_PAIRS;
+use crate::collision::{Clearance, FloorClearance, Obstacles, SelfClearance, SelfClearances};
 use crate::planner::{Hazard, ValidityChecker};
 use crate::robot::{ArmState, JointLimits, JointVector, forward_kinematics};
 use crate::time_law::CONTROL_PERIOD;
@@ -337,11 +339,51 @@ impl EnvironmentAnchor {
     }
 }
 
-/// Where the self-clearance bound was last taken, and its value there.
+/// Where the self-clearance bounds were last taken: the nearest pair's clearance there, and
+/// a lower bound on every checked pair's.
 #[derive(Debug, Clone, Copy)]
 struct SelfAnchor {
     q: JointVector,
     value: f64,
+    pairs: [f64; SELF_COLLISION_PAIRS.len()],
+}
+
+impl SelfAnchor {
+    fn new(q: JointVector, clearances: &SelfClearances) -> Self {
+        SelfAnchor {
+            q,
+            value: clearances.nearest.distance,
+            pairs: clearances.pairs,
+        }
+    }
+
+    /// An anchor where only the nearest pair's clearance is known: it bounds every pair.
+    fn nearest_only(q: JointVector, value: f64) -> Self {
+        SelfAnchor {
+            q,
+            value,
+            pairs: [value; SELF_COLLISION_PAIRS.len()],
+        }
+    }
+
+    /// A lower bound on the self-clearance at `q`: the nearest pair's value here less the
+    /// most any pair can have closed in since ([`ValidityChecker::self_sweep`]), and where
+    /// that has run down to half the value, the least over the pairs of each one's bound
+    /// less its own approach ([`ValidityChecker::pair_sweeps`]), which is seldom as near.
+    fn moved(&self, checker: &ValidityChecker, q: &JointVector) -> f64 {
+        let delta = q - self.q;
+        let whole = self.value - checker.self_sweep(&delta);
+        if whole >= 0.5 * self.value {
+            return whole;
+        }
+        let per_pair = checker
+            .pair_sweeps(&delta)
+            .iter()
+            .zip(&self.pairs)
+            .map(|(approach, bound)| bound - approach)
+            .fold(f64::INFINITY, f64::min);
+        whole.max(per_pair)
+    }
 }
 
 /// Lower bounds on every sample's clearances, and the exact clearances of the samples that
@@ -357,8 +399,9 @@ struct SampleBounds<'a> {
 impl<'a> SampleBounds<'a> {
     /// One pass over the samples. A sample's bounds are those of the last sample where they
     /// were taken (its anchor) less how far the arm can have moved since: per link for the
-    /// boxes and the floor ([`ValidityChecker::link_travel`]), per checked pair for itself
-    /// ([`ValidityChecker::self_sweep`]). They are taken again where that falls to half the
+    /// boxes and the floor ([`ValidityChecker::link_travel`]), for itself the whole arm's
+    /// approach and, where that runs down, each checked pair's ([`SelfAnchor::moved`]). They
+    /// are taken again where that falls to half the
     /// anchor's least value or to zero: the box bounds from the sphere cover (one lane a
     /// link), the floor and the self-clearance exactly, and every clearance exactly where the
     /// cover proves nothing.
@@ -377,9 +420,7 @@ impl<'a> SampleBounds<'a> {
         for (sample, q) in positions.iter().enumerate() {
             let [boxes, floor] =
                 environment.map_or([f64::NEG_INFINITY; 2], |a| a.moved(checker, q));
-            let self_clearance = itself.map_or(f64::NEG_INFINITY, |a| {
-                a.value - checker.self_sweep(&(q - a.q))
-            });
+            let self_clearance = itself.map_or(f64::NEG_INFINITY, |a| a.moved(checker, q));
             let remeasure_environment = runs_down(environment.map(|a| a.least), &[boxes, floor]);
             let remeasure_self = runs_down(itself.map(|a| a.value), &[self_clearance]);
             if !(remeasure_environment || remeasure_self) {
@@ -394,11 +435,8 @@ impl<'a> SampleBounds<'a> {
                     .link_box_bounds(&arm)
                     .map(|boxes| (boxes, checker.link_floors_at(&arm)))
             });
-            let measured_self = if remeasure_self {
-                checker.self_clearance_at(&arm).distance
-            } else {
-                self_clearance
-            };
+            let measured_self = remeasure_self.then(|| checker.self_clearances_at(&arm));
+            let self_value = measured_self.map_or(self_clearance, |c| c.nearest.distance);
             let cheap = match fresh {
                 None => Some([boxes, floor]),
                 Some(Some((boxes, floor))) => {
@@ -407,30 +445,27 @@ impl<'a> SampleBounds<'a> {
                 Some(None) => None,
             };
             match cheap {
-                Some([boxes, floor]) if floor > 0.0 && measured_self > 0.0 => {
+                Some([boxes, floor]) if floor > 0.0 && self_value > 0.0 => {
                     if let Some(Some((boxes, floor))) = fresh {
                         environment = Some(EnvironmentAnchor::new(*q, boxes, floor));
                     }
-                    if remeasure_self {
-                        itself = Some(SelfAnchor {
-                            q: *q,
-                            value: measured_self,
-                        });
+                    if let Some(clearances) = measured_self {
+                        itself = Some(SelfAnchor::new(*q, &clearances));
                     }
-                    bounds.lower.push([boxes, floor, measured_self]);
+                    bounds.lower.push([boxes, floor, self_value]);
                 }
                 _ => {
-                    let [boxes, floor, measured_self] = bounds.exact_at(sample).bounds();
+                    let [boxes, floor, exact_self] = bounds.exact_at(sample).bounds();
                     environment = Some(EnvironmentAnchor::new(
                         *q,
                         [boxes; LINK_COUNT],
                         [floor; LINK_COUNT],
                     ));
-                    itself = Some(SelfAnchor {
-                        q: *q,
-                        value: measured_self,
-                    });
-                    bounds.lower.push([boxes, floor, measured_self]);
+                    itself = Some(measured_self.map_or_else(
+                        || SelfAnchor::nearest_only(*q, exact_self),
+                        |clearances| SelfAnchor::new(*q, &clearances),
+                    ));
+                    bounds.lower.push([boxes, floor, exact_self]);
                 }
             }
         }
