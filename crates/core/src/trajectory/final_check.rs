@@ -217,19 +217,45 @@ pub fn final_check(
         min_clearance: bounds.least(
             ClearanceKind::Boxes,
             |e| e.clearance,
-            |checker, arm| arm_clearance(arm, checker.obstacles(), checker.link_model()),
+            |checker, arm, q| {
+                arm_clearance(arm, checker.obstacles(), checker.link_model()).map(|c| {
+                    (
+                        c,
+                        Fresh::Scene {
+                            q: *q,
+                            bound: c.distance,
+                        },
+                    )
+                })
+            },
             |c| c.distance,
         ),
         min_self_clearance: bounds.least(
             ClearanceKind::SelfCollision,
             |e| Some(e.self_clearance),
-            |checker, arm| Some(checker.self_clearance_at(arm)),
+            |checker, arm, q| {
+                let clearances = checker.self_clearances_at(arm);
+                Some((
+                    clearances.nearest,
+                    Fresh::Itself(SelfAnchor::new(*q, &clearances)),
+                ))
+            },
             |c| c.distance,
         ),
         min_floor_clearance: bounds.least(
             ClearanceKind::Floor,
             |e| e.floor,
-            ValidityChecker::floor_clearance,
+            |checker, arm, q| {
+                checker.floor_clearance(arm).map(|c| {
+                    (
+                        c,
+                        Fresh::Scene {
+                            q: *q,
+                            bound: c.distance,
+                        },
+                    )
+                })
+            },
             |c| c.distance,
         ),
         failure,
@@ -368,12 +394,12 @@ impl SelfAnchor {
 
     /// A lower bound on the self-clearance at `q`: the nearest pair's value here less the
     /// most any pair can have closed in since ([`ValidityChecker::self_sweep`]), and where
-    /// that has run down to half the value, the least over the pairs of each one's bound
-    /// less its own approach ([`ValidityChecker::pair_sweeps`]), which is seldom as near.
-    fn moved(&self, checker: &ValidityChecker, q: &JointVector) -> f64 {
+    /// that is not above `wanted`, the least over the pairs of each one's bound less its own
+    /// approach ([`ValidityChecker::pair_sweeps`]), which is seldom as near.
+    fn moved(&self, checker: &ValidityChecker, q: &JointVector, wanted: f64) -> f64 {
         let delta = q - self.q;
         let whole = self.value - checker.self_sweep(&delta);
-        if whole >= 0.5 * self.value {
+        if whole > wanted {
             return whole;
         }
         let per_pair = checker
@@ -383,6 +409,26 @@ impl SelfAnchor {
             .map(|(approach, bound)| bound - approach)
             .fold(f64::INFINITY, f64::min);
         whole.max(per_pair)
+    }
+}
+
+/// A bound on one clearance taken at a sample, which later samples carry: a box or floor
+/// clearance less how far any arm point can have moved since, or the self-clearance bounds
+/// of [`SelfAnchor`].
+#[derive(Debug, Clone, Copy)]
+enum Fresh {
+    Scene { q: JointVector, bound: f64 },
+    Itself(SelfAnchor),
+}
+
+impl Fresh {
+    /// The bound at `q`; for the self-clearance, per pair where the whole arm's is not
+    /// above `wanted`.
+    fn at(&self, checker: &ValidityChecker, q: &JointVector, wanted: f64) -> f64 {
+        match self {
+            Fresh::Scene { q: at, bound } => bound - checker.sweep(&(q - at)),
+            Fresh::Itself(anchor) => anchor.moved(checker, q, wanted),
+        }
     }
 }
 
@@ -420,7 +466,8 @@ impl<'a> SampleBounds<'a> {
         for (sample, q) in positions.iter().enumerate() {
             let [boxes, floor] =
                 environment.map_or([f64::NEG_INFINITY; 2], |a| a.moved(checker, q));
-            let self_clearance = itself.map_or(f64::NEG_INFINITY, |a| a.moved(checker, q));
+            let self_clearance =
+                itself.map_or(f64::NEG_INFINITY, |a| a.moved(checker, q, 0.5 * a.value));
             let remeasure_environment = runs_down(environment.map(|a| a.least), &[boxes, floor]);
             let remeasure_self = runs_down(itself.map(|a| a.value), &[self_clearance]);
             if !(remeasure_environment || remeasure_self) {
@@ -498,8 +545,9 @@ impl<'a> SampleBounds<'a> {
 
     /// The least exact value of one clearance over every sample, at the first sample that
     /// has it. The samples are visited in order with the least found so far: a sample whose
-    /// lower bound (its own, or the last fresh one less how far the arm has moved since)
-    /// exceeds it cannot hold the least and is passed over; any other gets a fresh bound (the
+    /// lower bound (its own, or the last fresh one less how far the arm has moved since, per
+    /// checked pair for the self-clearance: [`Fresh`]) exceeds it cannot hold the least and
+    /// is passed over; any other gets a fresh bound (the
     /// sphere cover's for the boxes) and, where that does not exceed it either, that
     /// clearance is measured exactly (`measure`, the query [`ValidityChecker::check_state`]
     /// makes). The least found only falls, so no sample passed over can hold it; then the
@@ -508,7 +556,7 @@ impl<'a> SampleBounds<'a> {
         &self,
         quantity: ClearanceKind,
         of_exact: impl Fn(&Exact) -> Option<T>,
-        measure: impl Fn(&ValidityChecker, &ArmState) -> Option<T>,
+        measure: impl Fn(&ValidityChecker, &ArmState, &JointVector) -> Option<(T, Fresh)>,
         distance: impl Fn(&T) -> f64,
     ) -> Option<AtSample<T>> {
         let column = quantity as usize;
@@ -518,34 +566,33 @@ impl<'a> SampleBounds<'a> {
             // Nothing of the kind in the scene (no boxes, or no floor).
             return None;
         }
-        let sweep = match quantity {
-            ClearanceKind::SelfCollision => ValidityChecker::self_sweep,
-            ClearanceKind::Boxes | ClearanceKind::Floor => ValidityChecker::sweep,
-        };
         let mut measured: BTreeMap<usize, T> = self
             .exact
             .iter()
             .filter_map(|(&sample, e)| of_exact(e).map(|v| (sample, v)))
             .collect();
-        let measure_at =
-            |sample: usize| measure(self.checker, &forward_kinematics(&self.positions[sample]));
         if !measured.contains_key(&lowest_bound) {
-            measured.extend(measure_at(lowest_bound).map(|v| (lowest_bound, v)));
+            let q = &self.positions[lowest_bound];
+            let value = measure(self.checker, &forward_kinematics(q), q);
+            measured.extend(value.map(|(v, _)| (lowest_bound, v)));
         }
         let mut least = measured
             .values()
             .map(&distance)
             .fold(f64::INFINITY, f64::min);
-        let mut fresh: Option<(JointVector, f64)> = None;
+        let mut fresh: Option<Fresh> = None;
+        let carry = |q: JointVector, bound: f64| match quantity {
+            ClearanceKind::SelfCollision => Fresh::Itself(SelfAnchor::nearest_only(q, bound)),
+            ClearanceKind::Boxes | ClearanceKind::Floor => Fresh::Scene { q, bound },
+        };
         for (sample, q) in self.positions.iter().enumerate() {
-            let carried = fresh.map_or(f64::NEG_INFINITY, |(at, bound)| {
-                bound - sweep(self.checker, &(q - at))
-            });
-            if self.lower[sample][column].max(carried) > least {
+            let lower = self.lower[sample][column];
+            if lower > least || fresh.is_some_and(|fresh| fresh.at(self.checker, q, least) > least)
+            {
                 continue;
             }
             if let Some(value) = measured.get(&sample) {
-                fresh = Some((*q, distance(value)));
+                fresh = Some(carry(*q, distance(value)));
                 continue;
             }
             let arm = forward_kinematics(q);
@@ -553,18 +600,17 @@ impl<'a> SampleBounds<'a> {
                 .then(|| self.checker.box_bound(&arm))
                 .flatten()
                 .filter(|&bound| bound > least);
-            let bound = match cheap {
-                Some(bound) => bound,
+            fresh = match cheap {
+                Some(bound) => Some(carry(*q, bound)),
                 None => {
-                    let Some(value) = measure(self.checker, &arm) else {
+                    let Some((value, carried)) = measure(self.checker, &arm, q) else {
                         continue;
                     };
                     measured.insert(sample, value);
                     least = least.min(distance(&value));
-                    distance(&value)
+                    Some(carried)
                 }
             };
-            fresh = Some((*q, bound));
         }
         measured
             .into_iter()
