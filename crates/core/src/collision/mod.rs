@@ -28,6 +28,7 @@ pub mod arm_meshes;
 pub mod arm_part;
 pub mod arm_spheres;
 pub mod broad_phase;
+pub mod lanes;
 pub mod link_box;
 pub mod link_floor;
 pub mod link_model;

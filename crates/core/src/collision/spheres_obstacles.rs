@@ -20,11 +20,14 @@
 //!
 //! # Cost
 //! Per lane group and obstacle: a box is 11 operations, an oriented box 20, a cylinder 25
-//! with a square root, a sphere 8 with one; the boxes share one square root per group. `wide` compiles a group of eight to one AVX instruction
-//! per operation where the build enables AVX, and to two SSE2 (x86-64) or NEON (aarch64)
-//! instructions otherwise, so the same code runs on every target.
+//! with a square root, a sphere 8 with one; the boxes share one square root per group. The
+//! kernel is written once over [`Lanes`] and runs on one AVX register per group of eight
+//! on x86-64 CPUs that have AVX (chosen at run time, so the service's build still runs on
+//! any x86-64), on `wide`'s two SSE2 (x86-64) or NEON (aarch64) halves otherwise, with the
+//! same bits either way ([`super::lanes`]).
 
 use super::arm_spheres::{LANES, SphereGroup};
+use super::lanes::Lanes;
 use super::{Geometry, Obstacles};
 use nalgebra::{Isometry3, Vector3};
 use wide::f32x8;
@@ -140,91 +143,122 @@ impl ObstacleLanes {
     }
 
     /// [`ObstacleLanes::lower_bound`] per lane: with [`SphereCover`](super::arm_spheres::SphereCover)'s
-    /// spheres, lane `i` bounds link `i`'s clearance.
+    /// spheres, lane `i` bounds link `i`'s clearance. On x86-64 CPUs with AVX the kernel runs
+    /// on AVX registers, elsewhere on `wide`'s portable lanes, with the same result to the
+    /// bit ([`super::lanes`]).
     pub fn lower_bounds(&self, spheres: impl Iterator<Item = SphereGroup>) -> [f64; LANES] {
-        let mut least = f32x8::splat(f32::INFINITY);
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX.
+            return allow_rounding(unsafe { self.nearest_with_avx(spheres) });
+        }
+        allow_rounding(self.nearest::<f32x8>(spheres))
+    }
+
+    /// [`ObstacleLanes::nearest`] compiled for AVX.
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn nearest_with_avx(&self, spheres: impl Iterator<Item = SphereGroup>) -> [f32; LANES] {
+        self.nearest::<super::lanes::Avx>(spheres)
+    }
+
+    /// Per lane, the least over the groups of each sphere's distance to the nearest obstacle
+    /// less its radius, in single precision, on the lanes `L`.
+    #[inline(always)]
+    fn nearest<L: Lanes>(&self, spheres: impl Iterator<Item = SphereGroup>) -> [f32; LANES] {
+        let zero = L::splat(0.0);
+        let mut least = L::splat(f32::INFINITY);
         for group in spheres {
-            let (x, y, z) = (group.x, group.y, group.z);
+            let (x, y, z) = (
+                L::from_wide(group.x),
+                L::from_wide(group.y),
+                L::from_wide(group.z),
+            );
             // A lane's radius is the same against every obstacle, so the boxes compare squared
             // distances and take one square root at the end.
-            let mut nearest_squared = f32x8::splat(f32::INFINITY);
+            let mut nearest_squared = L::splat(f32::INFINITY);
             for b in &self.boxes {
-                let dx = outside(x, b.min[0], b.max[0]);
-                let dy = outside(y, b.min[1], b.max[1]);
-                let dz = outside(z, b.min[2], b.max[2]);
-                nearest_squared = nearest_squared.fast_min(squared(dx, dy, dz));
+                let dx = outside(x, b.min[0], b.max[0], zero);
+                let dy = outside(y, b.min[1], b.max[1], zero);
+                let dz = outside(z, b.min[2], b.max[2], zero);
+                nearest_squared = nearest_squared.min(squared(dx, dy, dz));
             }
             for b in &self.oriented {
                 let (wx, wy, wz) = relative(x, y, z, &b.centre);
                 let local = |axis: &[f32; 3]| dot(wx, wy, wz, axis);
-                let dx = beyond(local(&b.axes[0]), b.half_extents[0]);
-                let dy = beyond(local(&b.axes[1]), b.half_extents[1]);
-                let dz = beyond(local(&b.axes[2]), b.half_extents[2]);
-                nearest_squared = nearest_squared.fast_min(squared(dx, dy, dz));
+                let dx = beyond(local(&b.axes[0]), b.half_extents[0], zero);
+                let dy = beyond(local(&b.axes[1]), b.half_extents[1], zero);
+                let dz = beyond(local(&b.axes[2]), b.half_extents[2], zero);
+                nearest_squared = nearest_squared.min(squared(dx, dy, dz));
             }
             for c in &self.cylinders {
                 let (wx, wy, wz) = relative(x, y, z, &c.centre);
                 let along = dot(wx, wy, wz, &c.axis);
-                let rx = along.mul_neg_add(f32x8::splat(c.axis[0]), wx);
-                let ry = along.mul_neg_add(f32x8::splat(c.axis[1]), wy);
-                let rz = along.mul_neg_add(f32x8::splat(c.axis[2]), wz);
-                let radial =
-                    (squared(rx, ry, rz).sqrt() - f32x8::splat(c.radius)).fast_max(f32x8::ZERO);
-                let axial = beyond(along, c.half_height);
-                nearest_squared = nearest_squared.fast_min(radial.mul_add(radial, axial * axial));
+                let rx = wx - along * L::splat(c.axis[0]);
+                let ry = wy - along * L::splat(c.axis[1]);
+                let rz = wz - along * L::splat(c.axis[2]);
+                let radial = (squared(rx, ry, rz).sqrt() - L::splat(c.radius)).max(zero);
+                let axial = beyond(along, c.half_height, zero);
+                nearest_squared = nearest_squared.min(radial * radial + axial * axial);
             }
             let mut nearest = nearest_squared.sqrt();
             for s in &self.spheres {
                 let (wx, wy, wz) = relative(x, y, z, &s.centre);
-                nearest = nearest.fast_min(squared(wx, wy, wz).sqrt() - f32x8::splat(s.radius));
+                nearest = nearest.min(squared(wx, wy, wz).sqrt() - L::splat(s.radius));
             }
-            least = least.fast_min(nearest - group.radius);
+            least = least.min(nearest - L::from_wide(group.radius));
         }
-        least.to_array().map(|lane| {
-            let lane = f64::from(lane);
-            if lane.is_infinite() {
-                lane
-            } else {
-                lane - 1e-5 * lane.abs() - ROUNDING_ALLOWANCE
-            }
-        })
+        least.to_array()
     }
+}
+
+/// The lanes in double precision less the worst rounding of the single-precision arithmetic
+/// (see the module doc); infinite lanes stay infinite.
+fn allow_rounding(lanes: [f32; LANES]) -> [f64; LANES] {
+    lanes.map(|lane| {
+        let lane = f64::from(lane);
+        if lane.is_infinite() {
+            lane
+        } else {
+            lane - 1e-5 * lane.abs() - ROUNDING_ALLOWANCE
+        }
+    })
 }
 
 /// How far each lane lies outside `[min, max]`, 0 inside.
 #[inline(always)]
-fn outside(v: f32x8, min: f32, max: f32) -> f32x8 {
-    (f32x8::splat(min) - v)
-        .fast_max(v - f32x8::splat(max))
-        .fast_max(f32x8::ZERO)
+fn outside<L: Lanes>(v: L, min: f32, max: f32, zero: L) -> L {
+    (L::splat(min) - v).max(v - L::splat(max)).max(zero)
 }
 
 /// How far each lane lies beyond `±half`, 0 within.
 #[inline(always)]
-fn beyond(v: f32x8, half: f32) -> f32x8 {
-    (v.abs() - f32x8::splat(half)).fast_max(f32x8::ZERO)
+fn beyond<L: Lanes>(v: L, half: f32, zero: L) -> L {
+    (v.abs() - L::splat(half)).max(zero)
 }
 
 #[inline(always)]
-fn relative(x: f32x8, y: f32x8, z: f32x8, centre: &[f32; 3]) -> (f32x8, f32x8, f32x8) {
+fn relative<L: Lanes>(x: L, y: L, z: L, centre: &[f32; 3]) -> (L, L, L) {
     (
-        x - f32x8::splat(centre[0]),
-        y - f32x8::splat(centre[1]),
-        z - f32x8::splat(centre[2]),
+        x - L::splat(centre[0]),
+        y - L::splat(centre[1]),
+        z - L::splat(centre[2]),
     )
 }
 
+/// `x·a₀ + (y·a₁ + z·a₂)`, each product and sum rounded on its own.
 #[inline(always)]
-fn dot(x: f32x8, y: f32x8, z: f32x8, axis: &[f32; 3]) -> f32x8 {
-    x.mul_add(
-        f32x8::splat(axis[0]),
-        y.mul_add(f32x8::splat(axis[1]), z * f32x8::splat(axis[2])),
-    )
+fn dot<L: Lanes>(x: L, y: L, z: L, axis: &[f32; 3]) -> L {
+    x * L::splat(axis[0]) + (y * L::splat(axis[1]) + z * L::splat(axis[2]))
 }
 
+/// `x² + (y² + z²)`, each product and sum rounded on its own.
 #[inline(always)]
-fn squared(x: f32x8, y: f32x8, z: f32x8) -> f32x8 {
-    x.mul_add(x, y.mul_add(y, z * z))
+fn squared<L: Lanes>(x: L, y: L, z: L) -> L {
+    x * x + (y * y + z * z)
 }
 
 #[cfg(test)]
@@ -235,7 +269,7 @@ mod tests {
     use crate::collision::{LinkModel, LinkShape, arm_clearance};
     use crate::robot::{JointVector, forward_kinematics};
     use crate::scene::cluttered::cluttered;
-    use crate::scene::{BoxObstacle, Obstacle, Scene};
+    use crate::scene::{BoxObstacle, Cylinder, Obstacle, OrientedBox, Scene, Sphere, pose};
     use rand::{RngExt, SeedableRng};
 
     /// The bound never exceeds the exact clearance when it claims anything, and lies within
@@ -280,6 +314,74 @@ mod tests {
             }
         }
         assert!(claimed > 3000, "{claimed} bounds above zero");
+    }
+
+    /// Boxes, turned boxes, cylinders and spheres around the arm, eight of each.
+    #[cfg(target_arch = "x86_64")]
+    fn every_kind(rng: &mut rand_chacha::ChaCha8Rng) -> Scene {
+        let mut place = || {
+            let (radius, angle) = (
+                rng.random_range(0.2..0.8f64),
+                rng.random_range(-3.1..3.1f64),
+            );
+            let centre = [
+                radius * angle.cos(),
+                radius * angle.sin(),
+                rng.random_range(0.0..1.0),
+            ];
+            let turn: [f64; 4] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+            let norm = turn.iter().map(|c| c * c).sum::<f64>().sqrt();
+            (centre, pose(centre, turn.map(|c| c / norm)).unwrap())
+        };
+        let mut objects = Vec::new();
+        for _ in 0..8 {
+            let (centre, _) = place();
+            let bounds = std::array::from_fn(|i| centre[i % 3] + if i < 3 { -0.05 } else { 0.05 });
+            objects.push(Obstacle::Box(BoxObstacle::from_bounds(bounds).unwrap()));
+            let (_, turned) = place();
+            objects.push(Obstacle::OrientedBox(
+                OrientedBox::new([0.1, 0.2, 0.05], turned).unwrap(),
+            ));
+            let (_, turned) = place();
+            objects.push(Obstacle::Cylinder(
+                Cylinder::new(0.2, 0.04, turned).unwrap(),
+            ));
+            let (centre, _) = place();
+            objects.push(Obstacle::Sphere(Sphere::new(0.06, centre).unwrap()));
+        }
+        Scene::objects(objects.into_iter().map(|o| (None, o)).collect())
+    }
+
+    /// The AVX kernel and the portable one give the same lanes to the bit, on every kind of
+    /// obstacle and for every link model's cover, so a plan is the same on CPUs with AVX and
+    /// without.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx_kernel_gives_the_portable_kernels_bits() {
+        if !std::is_x86_feature_detected!("avx") {
+            eprintln!("this CPU has no AVX: the portable kernel is the only one");
+            return;
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let padded = LinkModel::new(LinkShape::Capsules, 0.02).unwrap();
+        let mut compared = 0;
+        for model in [LinkModel::CAPSULES, LinkModel::SEGMENTS, padded] {
+            let cover = SphereCover::new(model).unwrap();
+            for _ in 0..20 {
+                let scene = every_kind(&mut rng);
+                let lanes = ObstacleLanes::new(&Obstacles::new(&scene)).unwrap();
+                for _ in 0..50 {
+                    let q = JointVector::from_fn(|_, _| rng.random_range(-2.5..=2.5));
+                    let arm = forward_kinematics(&q);
+                    let portable = lanes.nearest::<wide::f32x8>(cover.place(&arm));
+                    // SAFETY: the CPU has AVX (checked above).
+                    let avx = unsafe { lanes.nearest_with_avx(cover.place(&arm)) };
+                    assert_eq!(avx.map(f32::to_bits), portable.map(f32::to_bits), "{q:?}");
+                    compared += usize::from(portable.iter().all(|lane| lane.is_finite()));
+                }
+            }
+        }
+        assert_eq!(compared, 3000);
     }
 
     #[test]
