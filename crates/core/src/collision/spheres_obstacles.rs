@@ -333,47 +333,10 @@ mod tests {
     #[cfg(target_arch = "x86_64")]
     mod avx_kernel {
         use super::*;
-        use crate::scene::{Cylinder, OrientedBox, Sphere, pose};
 
-        /// Boxes, turned boxes, cylinders and spheres around the arm, eight of each.
-        fn every_kind(rng: &mut rand_chacha::ChaCha8Rng) -> Scene {
-            let mut place = || {
-                let (radius, angle) = (
-                    rng.random_range(0.2..0.8f64),
-                    rng.random_range(-3.1..3.1f64),
-                );
-                let centre = [
-                    radius * angle.cos(),
-                    radius * angle.sin(),
-                    rng.random_range(0.0..1.0),
-                ];
-                let turn: [f64; 4] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
-                let norm = turn.iter().map(|c| c * c).sum::<f64>().sqrt();
-                (centre, pose(centre, turn.map(|c| c / norm)).unwrap())
-            };
-            let mut objects = Vec::new();
-            for _ in 0..8 {
-                let (centre, _) = place();
-                let bounds =
-                    std::array::from_fn(|i| centre[i % 3] + if i < 3 { -0.05 } else { 0.05 });
-                objects.push(Obstacle::Box(BoxObstacle::from_bounds(bounds).unwrap()));
-                let (_, turned) = place();
-                objects.push(Obstacle::OrientedBox(
-                    OrientedBox::new([0.1, 0.2, 0.05], turned).unwrap(),
-                ));
-                let (_, turned) = place();
-                objects.push(Obstacle::Cylinder(
-                    Cylinder::new(0.2, 0.04, turned).unwrap(),
-                ));
-                let (centre, _) = place();
-                objects.push(Obstacle::Sphere(Sphere::new(0.06, centre).unwrap()));
-            }
-            Scene::objects(objects.into_iter().map(|o| (None, o)).collect())
-        }
-
-        /// The AVX kernel and the portable one give the same lanes to the bit, on every kind of
-        /// obstacle and for every link model's cover, so a plan is the same on CPUs with AVX and
-        /// without.
+        /// The AVX kernel and the portable one give the same lanes to the bit, on every kind
+        /// of obstacle (the cluttered scenes have one of each) and for every link model's
+        /// cover, so a plan is the same on CPUs with AVX and without.
         #[test]
         fn the_avx_kernel_gives_the_portable_kernels_bits() {
             if !std::is_x86_feature_detected!("avx") {
@@ -386,7 +349,7 @@ mod tests {
             for model in [LinkModel::CAPSULES, LinkModel::SEGMENTS, padded] {
                 let cover = SphereCover::new(model).unwrap();
                 for _ in 0..20 {
-                    let scene = every_kind(&mut rng);
+                    let scene = cluttered(&mut rng);
                     let lanes = ObstacleLanes::new(&Obstacles::new(&scene)).unwrap();
                     for _ in 0..50 {
                         let q = JointVector::from_fn(|_, _| rng.random_range(-2.5..=2.5));
