@@ -11,13 +11,15 @@
 //!
 //! # Cost
 //! The link frames (free from the course's forward kinematics, [`self_clearance_in`]), 12
-//! capsule placements, and at most 25 segment–segment distances
-//! (the pairs' capsule combinations); combinations whose bounding spheres are farther apart
-//! than the best clearance so far are skipped. The per-pair bounds cost one comparison per
+//! capsule placements, and at most 29 segment–segment distances (the pairs' capsule
+//! combinations, visited from a table, [`CAPSULE_COMBINATIONS`]); combinations whose bounding
+//! spheres are farther apart than the best clearance so far are skipped. The per-pair bounds cost one comparison per
 //! combination, and nothing in [`self_clearance_in`], which does not keep them.
 
 use super::segment_segment::segment_segment_distance;
-use super::self_capsules::{SELF_CAPSULES, SELF_COLLISION_PAIRS, capsules_of};
+use super::self_capsules::{
+    CAPSULE_COMBINATIONS, SELF_CAPSULES, SELF_COLLISION_PAIRS, capsules_of,
+};
 use crate::robot::link_frames::{FRANKA_LINK_NAMES, LinkFrames, link_frames, sweep_radii_of};
 use crate::robot::{DOF, JointVector};
 use nalgebra::Vector3;
@@ -121,34 +123,23 @@ fn nearest_pair(
         first: 0,
         second: 0,
     };
-    for (pair, (first, second)) in SELF_COLLISION_PAIRS.into_iter().enumerate() {
-        for (i, _) in SELF_CAPSULES
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.link == first)
-        {
-            for (k, _) in SELF_CAPSULES
-                .iter()
-                .enumerate()
-                .filter(|(_, c)| c.link == second)
-            {
-                let (a, b) = (&capsules[i], &capsules[k]);
-                let lower = (a.centre - b.centre).norm() - a.bound - b.bound;
-                if lower >= nearest.distance {
-                    bound(pair, lower);
-                    continue;
-                }
-                let axis = segment_segment_distance(&a.a, &a.b, &b.a, &b.b);
-                let distance = axis - a.radius - b.radius;
-                bound(pair, distance);
-                if distance < nearest.distance {
-                    nearest = SelfClearance {
-                        distance,
-                        first,
-                        second,
-                    };
-                }
-            }
+    for (pair, i, k) in CAPSULE_COMBINATIONS {
+        let (a, b) = (&capsules[i], &capsules[k]);
+        let lower = (a.centre - b.centre).norm() - a.bound - b.bound;
+        if lower >= nearest.distance {
+            bound(pair, lower);
+            continue;
+        }
+        let axis = segment_segment_distance(&a.a, &a.b, &b.a, &b.b);
+        let distance = axis - a.radius - b.radius;
+        bound(pair, distance);
+        if distance < nearest.distance {
+            let (first, second) = SELF_COLLISION_PAIRS[pair];
+            nearest = SelfClearance {
+                distance,
+                first,
+                second,
+            };
         }
     }
     nearest

@@ -117,6 +117,58 @@ pub const SELF_CAPSULES: [LinkCapsule; 12] = [
     capsule(HAND, [0.0, 0.0, 0.10], Y, 0.1, 0.02),
 ];
 
+/// Every capsule combination of the checked pairs, as `(pair, first, second)`: the index of
+/// the pair in [`SELF_COLLISION_PAIRS`] and of a capsule of each of its two links in
+/// [`SELF_CAPSULES`], in pair order, then by the first link's capsule, then by the second's.
+/// A table, so that a query visits the combinations without searching the capsules for each
+/// pair's links.
+pub const CAPSULE_COMBINATIONS: [(usize, usize, usize); combination_count()] = combinations();
+
+/// How many capsule combinations the checked pairs have.
+const fn combination_count() -> usize {
+    let mut count = 0;
+    let mut pair = 0;
+    while pair < SELF_COLLISION_PAIRS.len() {
+        let (first, second) = SELF_COLLISION_PAIRS[pair];
+        count += capsule_count(first) * capsule_count(second);
+        pair += 1;
+    }
+    count
+}
+
+const fn capsule_count(link: usize) -> usize {
+    let (mut count, mut i) = (0, 0);
+    while i < SELF_CAPSULES.len() {
+        if SELF_CAPSULES[i].link == link {
+            count += 1;
+        }
+        i += 1;
+    }
+    count
+}
+
+const fn combinations() -> [(usize, usize, usize); combination_count()] {
+    let mut table = [(0, 0, 0); combination_count()];
+    let (mut next, mut pair) = (0, 0);
+    while pair < SELF_COLLISION_PAIRS.len() {
+        let (first, second) = SELF_COLLISION_PAIRS[pair];
+        let mut i = 0;
+        while i < SELF_CAPSULES.len() {
+            let mut k = 0;
+            while SELF_CAPSULES[i].link == first && k < SELF_CAPSULES.len() {
+                if SELF_CAPSULES[k].link == second {
+                    table[next] = (pair, i, k);
+                    next += 1;
+                }
+                k += 1;
+            }
+            i += 1;
+        }
+        pair += 1;
+    }
+    table
+}
+
 /// The capsules of one link.
 pub fn capsules_of(link: usize) -> impl Iterator<Item = &'static LinkCapsule> {
     debug_assert!(link < FRANKA_LINK_COUNT);
@@ -126,6 +178,22 @@ pub fn capsules_of(link: usize) -> impl Iterator<Item = &'static LinkCapsule> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_combination_table_holds_each_pairs_capsule_combinations_once() {
+        let mut expected = Vec::new();
+        for (pair, &(first, second)) in SELF_COLLISION_PAIRS.iter().enumerate() {
+            for (i, a) in SELF_CAPSULES.iter().enumerate() {
+                for (k, b) in SELF_CAPSULES.iter().enumerate() {
+                    if a.link == first && b.link == second {
+                        expected.push((pair, i, k));
+                    }
+                }
+            }
+        }
+        assert_eq!(CAPSULE_COMBINATIONS.to_vec(), expected);
+        assert_eq!(CAPSULE_COMBINATIONS.len(), 29);
+    }
 
     #[test]
     fn every_link_has_a_capsule_and_no_pair_joins_links_closer_than_three_apart() {
