@@ -5,7 +5,8 @@
 //! in the default answer (waypoints and segment profiles) and with `sample_period` 0.001 (the
 //! 1 ms samples that were the default before), and the seeded 5-box problems of the planners
 //! bench (`benches/common/seeded_bodies.rs`: inline boxes, `auto` with the capsules asked for,
-//! the default answer), a different problem each request. Printed per body: the
+//! the default answer), a different problem each request, and the lab examples' table,
+//! shelf and cage demo pairs (capsules, the default answer), a different seed each request. Printed per body: the
 //! median round trip as the client sees it, the answer's size, and the median of each stage
 //! the service reports in its `Server-Timing` header (validation, planning, shortcutting,
 //! timing, final check, serialisation); what the round trip spends beyond them is HTTP, the
@@ -19,6 +20,7 @@ mod seeded_bodies;
 #[path = "common/seeded_problems.rs"]
 mod seeded_problems;
 
+use panda_planner::core::catalogue::named_pair;
 use process::ServeProcess;
 use std::time::Instant;
 
@@ -35,6 +37,9 @@ const STAGES: [&str; 6] = [
 
 /// Seeded 5-box problems the bench cycles through.
 const SEEDED_PROBLEMS: usize = 50;
+
+/// Seeds each lab example's demo pair is planned with, one a request.
+const LAB_SEEDS: u64 = 20;
 
 /// One body the bench posts: its label and the JSON documents it cycles through.
 struct Body {
@@ -67,6 +72,22 @@ fn bodies() -> Vec<Body> {
         label: format!("seeded 5-box problems ({SEEDED_PROBLEMS}), capsules, default"),
         json: seeded_bodies::seeded_plan_bodies(SEEDED_PROBLEMS),
     });
+    // The lab examples' table, shelf and cage with their demo pairs, capsules asked for: the
+    // scenes issue #14 sets its lab round-trip target on, one seed a request.
+    for name in ["lab-table-demo", "lab-shelf-demo", "lab-cage-demo"] {
+        let pair = named_pair(name).expect("a lab example's pair");
+        bodies.push(Body {
+            label: format!("{name} ({LAB_SEEDS} seeds), capsules, default"),
+            json: (0..LAB_SEEDS)
+                .map(|seed| {
+                    format!(
+                        r#"{{"map":"{}","start":{:?},"goal":{:?},"seed":{seed},"link_model":"capsules"}}"#,
+                        pair.map, pair.start, pair.goal
+                    )
+                })
+                .collect(),
+        });
+    }
     bodies
 }
 
