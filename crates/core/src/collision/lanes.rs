@@ -12,8 +12,9 @@
 //!
 //! # Cost
 //! On this project's 2-core AMD EPYC VM the cover's bound took 95 M instructions with
-//! `wide`'s SSE2 halves and 52 M with the AVX backend, of 704 M and 652 M for the whole
-//! pipeline, on 30 seeded 5-box plans (callgrind, record `2026-12-23-planners-instructions-avx`).
+//! `wide`'s SSE2 halves and 52 M with the AVX backend on 30 seeded 5-box plans, the whole
+//! bench 704 M and 652 M (callgrind on `PLANNERS_QUICK=1 cargo bench --bench planners --
+//! pipeline`, measured as the backend was added).
 
 use std::ops::{Add, Mul, Sub};
 use wide::f32x8;
