@@ -18,9 +18,9 @@
 //! Every sample is checked, but not every sample needs a query. A clearance measured at one
 //! sample, less how far any arm point can have moved since ([`ValidityChecker::link_travel`]
 //! per link, [`ValidityChecker::self_sweep`] and, where that runs down,
-//! [`ValidityChecker::pair_sweeps`] per checked pair), bounds it at every later sample; the box, floor and
-//! self-clearances are measured again only where their bound falls to half its last value
-//! or to zero, the boxes through the sphere cover's SIMD bound
+//! [`ValidityChecker::pair_sweeps`] per checked pair), bounds it at every later sample; the
+//! box, floor and self-clearances are measured again only where their bound falls to half
+//! its last value or to zero, the boxes through the sphere cover's SIMD bound
 //! ([`ValidityChecker::box_bound`]). A sample whose bounds stay above zero is free; every
 //! other sample is measured exactly ([`ValidityChecker::check_state`]), so each sample in
 //! contact is found and reported as an exhaustive check would. The closest pairs are exact
@@ -217,45 +217,24 @@ pub fn final_check(
         min_clearance: bounds.least(
             ClearanceKind::Boxes,
             |e| e.clearance,
-            |checker, arm, q| {
-                arm_clearance(arm, checker.obstacles(), checker.link_model()).map(|c| {
-                    (
-                        c,
-                        Fresh::Scene {
-                            q: *q,
-                            bound: c.distance,
-                        },
-                    )
-                })
+            |checker, arm| {
+                arm_clearance(arm, checker.obstacles(), checker.link_model()).map(|c| (c, None))
             },
             |c| c.distance,
         ),
         min_self_clearance: bounds.least(
             ClearanceKind::SelfCollision,
             |e| Some(e.self_clearance),
-            |checker, arm, q| {
+            |checker, arm| {
                 let clearances = checker.self_clearances_at(arm);
-                Some((
-                    clearances.nearest,
-                    Fresh::Itself(SelfAnchor::new(*q, &clearances)),
-                ))
+                Some((clearances.nearest, Some(clearances)))
             },
             |c| c.distance,
         ),
         min_floor_clearance: bounds.least(
             ClearanceKind::Floor,
             |e| e.floor,
-            |checker, arm, q| {
-                checker.floor_clearance(arm).map(|c| {
-                    (
-                        c,
-                        Fresh::Scene {
-                            q: *q,
-                            bound: c.distance,
-                        },
-                    )
-                })
-            },
+            |checker, arm| checker.floor_clearance(arm).map(|c| (c, None)),
             |c| c.distance,
         ),
         failure,
@@ -447,10 +426,9 @@ impl<'a> SampleBounds<'a> {
     /// were taken (its anchor) less how far the arm can have moved since: per link for the
     /// boxes and the floor ([`ValidityChecker::link_travel`]), for itself the whole arm's
     /// approach and, where that runs down, each checked pair's ([`SelfAnchor::moved`]). They
-    /// are taken again where that falls to half the
-    /// anchor's least value or to zero: the box bounds from the sphere cover (one lane a
-    /// link), the floor and the self-clearance exactly, and every clearance exactly where the
-    /// cover proves nothing.
+    /// are taken again where that falls to half the anchor's least value or to zero: the box
+    /// bounds from the sphere cover (one lane a link), the floor and the self-clearance
+    /// exactly, and every clearance exactly where the cover proves nothing.
     fn measure(positions: &'a [JointVector], checker: &'a ValidityChecker) -> Self {
         let mut bounds = SampleBounds {
             positions,
@@ -547,16 +525,16 @@ impl<'a> SampleBounds<'a> {
     /// has it. The samples are visited in order with the least found so far: a sample whose
     /// lower bound (its own, or the last fresh one less how far the arm has moved since, per
     /// checked pair for the self-clearance: [`Fresh`]) exceeds it cannot hold the least and
-    /// is passed over; any other gets a fresh bound (the
-    /// sphere cover's for the boxes) and, where that does not exceed it either, that
-    /// clearance is measured exactly (`measure`, the query [`ValidityChecker::check_state`]
-    /// makes). The least found only falls, so no sample passed over can hold it; then the
-    /// least of the measured samples is taken, ties going to the first.
+    /// is passed over; any other gets a fresh bound (the sphere cover's for the boxes) and,
+    /// where that does not exceed it either, that clearance is measured exactly (`measure`,
+    /// the query [`ValidityChecker::check_state`] makes, with every checked pair's bound for
+    /// the self-clearance). The least found only falls, so no sample passed over can hold it;
+    /// then the least of the measured samples is taken, ties going to the first.
     fn least<T: Copy>(
         &self,
         quantity: ClearanceKind,
         of_exact: impl Fn(&Exact) -> Option<T>,
-        measure: impl Fn(&ValidityChecker, &ArmState, &JointVector) -> Option<(T, Fresh)>,
+        measure: impl Fn(&ValidityChecker, &ArmState) -> Option<(T, Option<SelfClearances>)>,
         distance: impl Fn(&T) -> f64,
     ) -> Option<AtSample<T>> {
         let column = quantity as usize;
@@ -572,8 +550,10 @@ impl<'a> SampleBounds<'a> {
             .filter_map(|(&sample, e)| of_exact(e).map(|v| (sample, v)))
             .collect();
         if !measured.contains_key(&lowest_bound) {
-            let q = &self.positions[lowest_bound];
-            let value = measure(self.checker, &forward_kinematics(q), q);
+            let value = measure(
+                self.checker,
+                &forward_kinematics(&self.positions[lowest_bound]),
+            );
             measured.extend(value.map(|(v, _)| (lowest_bound, v)));
         }
         let mut least = measured
@@ -603,12 +583,15 @@ impl<'a> SampleBounds<'a> {
             fresh = match cheap {
                 Some(bound) => Some(carry(*q, bound)),
                 None => {
-                    let Some((value, carried)) = measure(self.checker, &arm, q) else {
+                    let Some((value, pairs)) = measure(self.checker, &arm) else {
                         continue;
                     };
                     measured.insert(sample, value);
                     least = least.min(distance(&value));
-                    Some(carried)
+                    Some(match pairs {
+                        Some(clearances) => Fresh::Itself(SelfAnchor::new(*q, &clearances)),
+                        None => carry(*q, distance(&value)),
+                    })
                 }
             };
         }
