@@ -6,11 +6,11 @@
 //! 1 ms samples that were the default before), and the seeded 5-box problems of the planners
 //! bench (`benches/common/seeded_bodies.rs`: inline boxes, `auto` with the capsules asked for,
 //! the default answer), a different problem each request, and the lab examples' table,
-//! shelf and cage demo pairs (capsules, the default answer), a different seed each request. Printed per body: the
-//! median round trip as the client sees it, the answer's size, and the median of each stage
-//! the service reports in its `Server-Timing` header (validation, planning, shortcutting,
-//! timing, final check, serialisation); what the round trip spends beyond them is HTTP, the
-//! async side and the client. The bodies run in interleaved rounds, since this machine's
+//! shelf and cage demo pairs (capsules, the default answer), a different seed each request.
+//! Printed per body: the median round trip as the client sees it, the answer's size, and the
+//! median of each stage the service reports in its `Server-Timing` header (validation,
+//! planning, shortcutting, timing, final check, serialisation); what the round trip spends
+//! beyond them is HTTP, the async side and the client. The bodies run in interleaved rounds, since this machine's
 //! speed drifts.
 
 #[path = "../tests/common/process.rs"]

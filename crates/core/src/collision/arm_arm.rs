@@ -13,8 +13,9 @@
 //! The link frames (free from the course's forward kinematics, [`self_clearance_in`]), 12
 //! capsule placements, and at most 29 segment–segment distances (the pairs' capsule
 //! combinations, visited from a table, [`CAPSULE_COMBINATIONS`]); combinations whose bounding
-//! spheres are farther apart than the best clearance so far are skipped. The per-pair bounds cost one comparison per
-//! combination, and nothing in [`self_clearance_in`], which does not keep them.
+//! spheres are farther apart than the best clearance so far are skipped. The per-pair bounds
+//! cost one comparison per combination, and nothing in [`self_clearance_in`], which does not
+//! keep them.
 
 use super::segment_segment::segment_segment_distance;
 use super::self_capsules::{

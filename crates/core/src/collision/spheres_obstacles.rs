@@ -142,10 +142,10 @@ impl ObstacleLanes {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// [`ObstacleLanes::lower_bound`] per lane: with [`SphereCover`](super::arm_spheres::SphereCover)'s
-    /// spheres, lane `i` bounds link `i`'s clearance. On x86-64 CPUs with AVX the kernel runs
-    /// on AVX registers, elsewhere on `wide`'s portable lanes, with the same result to the
-    /// bit ([`super::lanes`]).
+    /// [`ObstacleLanes::lower_bound`] per lane: with
+    /// [`SphereCover`](super::arm_spheres::SphereCover)'s spheres, lane `i` bounds link `i`'s
+    /// clearance. On x86-64 CPUs with AVX the kernel runs on AVX registers, elsewhere on
+    /// `wide`'s portable lanes, with the same result to the bit ([`super::lanes`]).
     pub fn lower_bounds(&self, spheres: impl Iterator<Item = SphereGroup>) -> [f64; LANES] {
         #[cfg(target_arch = "x86_64")]
         if std::is_x86_feature_detected!("avx") {

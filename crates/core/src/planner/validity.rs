@@ -41,8 +41,9 @@
 //! GJK's tolerance ([`link_clearance_lower_bounds`]) does while above zero, without the GJK
 //! re-measure of the nearest pair; the floor's height is exact per link. Only at or below
 //! zero, and at the motion's end, is the exact clearance measured. A bound never exceeds the
-//! exact clearance, so no step is longer than the exact one and the guarantee above holds; contact is only ever decided by the exact query, and the state a check returns
-//! carries the exact clearances of its configuration. The meshes have no cover and are
+//! exact clearance, so no step is longer than the exact one and the guarantee above holds;
+//! contact is only ever decided by the exact query, and the state a check returns carries the
+//! exact clearances of its configuration. The meshes have no cover and are
 //! always measured exactly.
 //!
 //! Each link's advance is the larger of its static bound and the one from the configuration
