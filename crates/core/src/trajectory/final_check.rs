@@ -40,6 +40,7 @@
 
 pub use super::command_stream::Quantity;
 use super::command_stream::{CommandStream, HOLD_CYCLES, LimitBreach};
+use super::sample_travel::SampleTravel;
 use super::timing::Trajectory;
 use crate::collision::arm_clearance;
 use crate::collision::link_model::{LINK_COUNT, least_of_links};
@@ -204,10 +205,11 @@ pub fn final_check(
     checker: &ValidityChecker,
     limits: &JointLimits,
 ) -> FinalCheck {
-    let positions = command_positions(trajectory);
-    let bounds = SampleBounds::measure(&positions, checker);
+    let travel = SampleTravel::new(trajectory, CONTROL_PERIOD, checker);
+    let positions = travel.positions();
+    let bounds = SampleBounds::measure(&travel, checker);
     let collision = bounds.first_contact();
-    let limit = first_limit_breach(&positions, trajectory.start(), limits);
+    let limit = first_limit_breach(positions, trajectory.start(), limits);
     let failure = match (collision, limit) {
         (Some(c), Some(l)) => Some(if c.sample <= l.sample { c } else { l }),
         (c, l) => c.or(l),
@@ -239,14 +241,6 @@ pub fn final_check(
         ),
         failure,
     }
-}
-
-/// The positions the robot is commanded, one per 1 ms from t = 0.
-fn command_positions(trajectory: &Trajectory) -> Vec<JointVector> {
-    trajectory
-        .samples(CONTROL_PERIOD)
-        .map(|command| command.position)
-        .collect()
 }
 
 /// The first sample whose command the robot would refuse: out of range, or moving faster,
@@ -310,31 +304,31 @@ impl Exact {
 /// Where the box and floor bounds were last taken, and their values there per link.
 #[derive(Debug, Clone, Copy)]
 struct EnvironmentAnchor {
-    q: JointVector,
+    sample: usize,
     boxes: [f64; LINK_COUNT],
     floor: [f64; LINK_COUNT],
     least: f64,
 }
 
 impl EnvironmentAnchor {
-    fn new(q: JointVector, boxes: [f64; LINK_COUNT], floor: [f64; LINK_COUNT]) -> Self {
+    fn new(sample: usize, boxes: [f64; LINK_COUNT], floor: [f64; LINK_COUNT]) -> Self {
         let least = boxes
             .iter()
             .chain(&floor)
             .copied()
             .fold(f64::INFINITY, f64::min);
         EnvironmentAnchor {
-            q,
+            sample,
             boxes,
             floor,
             least,
         }
     }
 
-    /// Lower bounds on the box and floor clearance at `q`: per link, its value here less how
-    /// far it can have moved since, the least over the links.
-    fn moved(&self, checker: &ValidityChecker, q: &JointVector) -> [f64; 2] {
-        let travel = checker.link_travel(&(q - self.q));
+    /// Lower bounds on the box and floor clearance at `sample`: per link, its value here less
+    /// how far it can have moved since, the least over the links.
+    fn moved(&self, travel: &SampleTravel, sample: usize) -> [f64; 2] {
+        let travel = travel.links(self.sample, sample);
         let least = |values: &[f64; LINK_COUNT]| {
             (0..LINK_COUNT)
                 .map(|link| values[link] - travel[link])
@@ -348,41 +342,40 @@ impl EnvironmentAnchor {
 /// a lower bound on every checked pair's.
 #[derive(Debug, Clone, Copy)]
 struct SelfAnchor {
-    q: JointVector,
+    sample: usize,
     value: f64,
     pairs: [f64; SELF_COLLISION_PAIRS.len()],
 }
 
 impl SelfAnchor {
-    fn new(q: JointVector, clearances: &SelfClearances) -> Self {
+    fn new(sample: usize, clearances: &SelfClearances) -> Self {
         SelfAnchor {
-            q,
+            sample,
             value: clearances.nearest.distance,
             pairs: clearances.pairs,
         }
     }
 
     /// An anchor where only the nearest pair's clearance is known: it bounds every pair.
-    fn nearest_only(q: JointVector, value: f64) -> Self {
+    fn nearest_only(sample: usize, value: f64) -> Self {
         SelfAnchor {
-            q,
+            sample,
             value,
             pairs: [value; SELF_COLLISION_PAIRS.len()],
         }
     }
 
-    /// A lower bound on the self-clearance at `q`: the nearest pair's value here less the
-    /// most any pair can have closed in since ([`ValidityChecker::self_sweep`]), and where
-    /// that is not above `wanted`, the least over the pairs of each one's bound less its own
-    /// approach ([`ValidityChecker::pair_sweeps`]), which is seldom as near.
-    fn moved(&self, checker: &ValidityChecker, q: &JointVector, wanted: f64) -> f64 {
-        let delta = q - self.q;
-        let whole = self.value - checker.self_sweep(&delta);
+    /// A lower bound on the self-clearance at `sample`: the nearest pair's value here less
+    /// the most any pair can have closed in since ([`SampleTravel::itself`]), and where that
+    /// is not above `wanted`, the least over the pairs of each one's bound less its own
+    /// approach ([`SampleTravel::pairs`]), which is seldom as near.
+    fn moved(&self, travel: &SampleTravel, sample: usize, wanted: f64) -> f64 {
+        let whole = self.value - travel.itself(self.sample, sample);
         if whole > wanted {
             return whole;
         }
-        let per_pair = checker
-            .pair_sweeps(&delta)
+        let per_pair = travel
+            .pairs(self.sample, sample)
             .iter()
             .zip(&self.pairs)
             .map(|(approach, bound)| bound - approach)
@@ -396,17 +389,17 @@ impl SelfAnchor {
 /// of [`SelfAnchor`].
 #[derive(Debug, Clone, Copy)]
 enum Fresh {
-    Scene { q: JointVector, bound: f64 },
+    Scene { sample: usize, bound: f64 },
     Itself(SelfAnchor),
 }
 
 impl Fresh {
-    /// The bound at `q`; for the self-clearance, per pair where the whole arm's is not
+    /// The bound at `sample`; for the self-clearance, per pair where the whole arm's is not
     /// above `wanted`.
-    fn at(&self, checker: &ValidityChecker, q: &JointVector, wanted: f64) -> f64 {
+    fn at(&self, travel: &SampleTravel, sample: usize, wanted: f64) -> f64 {
         match self {
-            Fresh::Scene { q: at, bound } => bound - checker.sweep(&(q - at)),
-            Fresh::Itself(anchor) => anchor.moved(checker, q, wanted),
+            Fresh::Scene { sample: at, bound } => bound - travel.arm(*at, sample),
+            Fresh::Itself(anchor) => anchor.moved(travel, sample, wanted),
         }
     }
 }
@@ -414,6 +407,7 @@ impl Fresh {
 /// Lower bounds on every sample's clearances, and the exact clearances of the samples that
 /// were measured.
 struct SampleBounds<'a> {
+    travel: &'a SampleTravel<'a>,
     positions: &'a [JointVector],
     checker: &'a ValidityChecker,
     /// Per sample: lower bounds on the box, floor and self-clearance.
@@ -429,8 +423,10 @@ impl<'a> SampleBounds<'a> {
     /// are taken again where that falls to half the anchor's least value or to zero: the box
     /// bounds from the sphere cover (one lane a link), the floor and the self-clearance
     /// exactly, and every clearance exactly where the cover proves nothing.
-    fn measure(positions: &'a [JointVector], checker: &'a ValidityChecker) -> Self {
+    fn measure(travel: &'a SampleTravel<'a>, checker: &'a ValidityChecker) -> Self {
+        let positions = travel.positions();
         let mut bounds = SampleBounds {
+            travel,
             positions,
             checker,
             lower: Vec::with_capacity(positions.len()),
@@ -443,9 +439,10 @@ impl<'a> SampleBounds<'a> {
         };
         for (sample, q) in positions.iter().enumerate() {
             let [boxes, floor] =
-                environment.map_or([f64::NEG_INFINITY; 2], |a| a.moved(checker, q));
-            let self_clearance =
-                itself.map_or(f64::NEG_INFINITY, |a| a.moved(checker, q, 0.5 * a.value));
+                environment.map_or([f64::NEG_INFINITY; 2], |a| a.moved(travel, sample));
+            let self_clearance = itself.map_or(f64::NEG_INFINITY, |a| {
+                a.moved(travel, sample, 0.5 * a.value)
+            });
             let remeasure_environment = runs_down(environment.map(|a| a.least), &[boxes, floor]);
             let remeasure_self = runs_down(itself.map(|a| a.value), &[self_clearance]);
             if !(remeasure_environment || remeasure_self) {
@@ -472,23 +469,23 @@ impl<'a> SampleBounds<'a> {
             match cheap {
                 Some([boxes, floor]) if floor > 0.0 && self_value > 0.0 => {
                     if let Some(Some((boxes, floor))) = fresh {
-                        environment = Some(EnvironmentAnchor::new(*q, boxes, floor));
+                        environment = Some(EnvironmentAnchor::new(sample, boxes, floor));
                     }
                     if let Some(clearances) = measured_self {
-                        itself = Some(SelfAnchor::new(*q, &clearances));
+                        itself = Some(SelfAnchor::new(sample, &clearances));
                     }
                     bounds.lower.push([boxes, floor, self_value]);
                 }
                 _ => {
                     let [boxes, floor, exact_self] = bounds.exact_at(sample).bounds();
                     environment = Some(EnvironmentAnchor::new(
-                        *q,
+                        sample,
                         [boxes; LINK_COUNT],
                         [floor; LINK_COUNT],
                     ));
                     itself = Some(measured_self.map_or_else(
-                        || SelfAnchor::nearest_only(*q, exact_self),
-                        |clearances| SelfAnchor::new(*q, &clearances),
+                        || SelfAnchor::nearest_only(sample, exact_self),
+                        |clearances| SelfAnchor::new(sample, &clearances),
                     ));
                     bounds.lower.push([boxes, floor, exact_self]);
                 }
@@ -561,18 +558,19 @@ impl<'a> SampleBounds<'a> {
             .map(&distance)
             .fold(f64::INFINITY, f64::min);
         let mut fresh: Option<Fresh> = None;
-        let carry = |q: JointVector, bound: f64| match quantity {
-            ClearanceKind::SelfCollision => Fresh::Itself(SelfAnchor::nearest_only(q, bound)),
-            ClearanceKind::Boxes | ClearanceKind::Floor => Fresh::Scene { q, bound },
+        let carry = |sample: usize, bound: f64| match quantity {
+            ClearanceKind::SelfCollision => Fresh::Itself(SelfAnchor::nearest_only(sample, bound)),
+            ClearanceKind::Boxes | ClearanceKind::Floor => Fresh::Scene { sample, bound },
         };
         for (sample, q) in self.positions.iter().enumerate() {
             let lower = self.lower[sample][column];
-            if lower > least || fresh.is_some_and(|fresh| fresh.at(self.checker, q, least) > least)
+            if lower > least
+                || fresh.is_some_and(|fresh| fresh.at(self.travel, sample, least) > least)
             {
                 continue;
             }
             if let Some(value) = measured.get(&sample) {
-                fresh = Some(carry(*q, distance(value)));
+                fresh = Some(carry(sample, distance(value)));
                 continue;
             }
             let arm = forward_kinematics(q);
@@ -581,7 +579,7 @@ impl<'a> SampleBounds<'a> {
                 .flatten()
                 .filter(|&bound| bound > least);
             fresh = match cheap {
-                Some(bound) => Some(carry(*q, bound)),
+                Some(bound) => Some(carry(sample, bound)),
                 None => {
                     let Some((value, pairs)) = measure(self.checker, &arm) else {
                         continue;
@@ -589,8 +587,8 @@ impl<'a> SampleBounds<'a> {
                     measured.insert(sample, value);
                     least = least.min(distance(&value));
                     Some(match pairs {
-                        Some(clearances) => Fresh::Itself(SelfAnchor::new(*q, &clearances)),
-                        None => carry(*q, distance(&value)),
+                        Some(clearances) => Fresh::Itself(SelfAnchor::new(sample, &clearances)),
+                        None => carry(sample, distance(&value)),
                     })
                 }
             };
@@ -621,7 +619,10 @@ mod tests {
         checker: &ValidityChecker,
         limits: &JointLimits,
     ) -> FinalCheck {
-        let positions = command_positions(trajectory);
+        let positions: Vec<JointVector> = trajectory
+            .samples(CONTROL_PERIOD)
+            .map(|command| command.position)
+            .collect();
         let mut check = FinalCheck {
             samples: positions.len(),
             min_clearance: None,

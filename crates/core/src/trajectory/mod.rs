@@ -13,12 +13,13 @@ pub mod command_stream;
 pub mod final_check;
 pub mod limits;
 pub mod sample;
+pub mod sample_travel;
 pub mod timing;
 
 pub use final_check::{FinalCheck, final_check};
 pub use limits::{OptionError, TrajectoryOptions};
 pub use sample::{CommandCountError, MAX_SAMPLES, Sample, SampleError, SampledTrajectory};
-pub use timing::{JointMotion, Peaks, ProfileMismatch, Trajectory};
+pub use timing::{JointMotion, PathPoint, Peaks, ProfileMismatch, Trajectory};
 
 use crate::planner::simplify::{PathError, simplify_seeded};
 use crate::planner::{Termination, ValidityChecker};

@@ -47,18 +47,48 @@ impl Segment {
     fn at(&self, t: f64) -> JointMotion {
         let delta = self.to - self.from;
         let s = self.profile.at(t - self.start_time);
-        let position = if t >= self.end_time() {
-            self.to
-        } else {
-            self.from + delta * s.position
-        };
         JointMotion {
-            position,
+            position: self.position_at(t, s.position),
             velocity: delta * s.velocity,
             acceleration: delta * s.acceleration,
             jerk: delta * s.jerk,
         }
     }
+
+    /// The position at `t`, where the path parameter is `s`: the waypoint it ends at once
+    /// the profile is over.
+    fn position_at(&self, t: f64, s: f64) -> JointVector {
+        if t >= self.end_time() {
+            self.to
+        } else {
+            self.from + (self.to - self.from) * s
+        }
+    }
+
+    /// The position at `t` and the path parameter there (1 once the profile is over).
+    fn on_path(&self, t: f64) -> (JointVector, f64) {
+        if t >= self.end_time() {
+            (self.to, 1.0)
+        } else {
+            let s = self.profile.at(t - self.start_time).position;
+            (self.position_at(t, s), s)
+        }
+    }
+}
+
+/// Where a position lies on a trajectory's path: on segment `segment` (from waypoint
+/// `segment` to `segment + 1`) at path parameter `s` from 0 to 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathPoint {
+    pub segment: usize,
+    pub s: f64,
+}
+
+/// Which part of a trajectory a time falls in.
+enum Located {
+    Start,
+    Goal,
+    On(usize),
 }
 
 /// Profiles that do not fit the waypoints they are to time.
@@ -180,17 +210,44 @@ impl Trajectory {
             acceleration: JointVector::zeros(),
             jerk: JointVector::zeros(),
         };
+        match self.locate(t) {
+            Located::Start => at_rest(self.start()),
+            Located::Goal => at_rest(self.goal()),
+            Located::On(index) => self.segments[index].at(t),
+        }
+    }
+
+    /// The position at `t`, to the bit [`Trajectory::at`]'s, and where it lies on the path;
+    /// `None` for a trajectory without segments.
+    pub fn on_path(&self, t: f64) -> (JointVector, Option<PathPoint>) {
+        let last = self.segments.len().checked_sub(1);
+        match self.locate(t) {
+            Located::Start => (self.start(), last.map(|_| PathPoint { segment: 0, s: 0.0 })),
+            Located::Goal => (
+                self.goal(),
+                last.map(|segment| PathPoint { segment, s: 1.0 }),
+            ),
+            Located::On(segment) => {
+                let (position, s) = self.segments[segment].on_path(t);
+                (position, Some(PathPoint { segment, s }))
+            }
+        }
+    }
+
+    /// The part of the trajectory `t` falls in: before the motion (or without segments),
+    /// after it, or on one segment.
+    fn locate(&self, t: f64) -> Located {
         if t <= 0.0 || self.segments.is_empty() {
-            return at_rest(self.start());
+            return Located::Start;
         }
         if t >= self.duration() {
-            return at_rest(self.goal());
+            return Located::Goal;
         }
-        let index = self
-            .segments
-            .partition_point(|s| s.start_time <= t)
-            .saturating_sub(1);
-        self.segments[index].at(t)
+        Located::On(
+            self.segments
+                .partition_point(|s| s.start_time <= t)
+                .saturating_sub(1),
+        )
     }
 
     /// The peaks each joint reaches over the whole trajectory.

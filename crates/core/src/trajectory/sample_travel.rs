@@ -1,0 +1,202 @@
+//! How far the arm can have moved between two samples of a trajectory: what the final check
+//! takes off a clearance it carries from one sample to a later one.
+//!
+//! # Behaviour
+//! Every bound is the validity checker's ([`ValidityChecker::link_travel`] per link,
+//! [`ValidityChecker::sweep`] for the whole arm, [`ValidityChecker::self_sweep`] and
+//! [`ValidityChecker::pair_sweeps`] for the self-collision pairs): a sum over the joints of
+//! `|Δq_j|` times a radius, so it scales with the motion. Two samples on one straight segment
+//! differ by `Δs` times the segment's motion, so their bound is `|Δs|` times the segment's,
+//! which is taken once per segment. The sample positions are rounded to the nearest double
+//! off the exact line by a few units in the last place (about 1e-15 rad); every such bound
+//! adds [`ROUNDING_ALLOWANCE`], far above what that rounding can move an arm point and far
+//! below any clearance that matters. Samples on different segments take the bound of their
+//! difference in joint space.
+//!
+//! # Cost
+//! Per segment, the four bounds of its motion; per pair of samples on one segment, one
+//! multiplication per link or pair instead of one per link or pair and joint.
+
+use super::timing::{PathPoint, Trajectory};
+use crate::collision::link_model::LINK_COUNT;
+use crate::collision::self_capsules::SELF_COLLISION_PAIRS;
+use crate::planner::ValidityChecker;
+use crate::robot::JointVector;
+
+/// What every bound between two samples of one segment adds (metres) for the rounding of
+/// the sample positions.
+pub const ROUNDING_ALLOWANCE: f64 = 1e-9;
+
+const PAIRS: usize = SELF_COLLISION_PAIRS.len();
+
+/// The bounds over one segment's whole motion.
+#[derive(Debug, Clone, Copy)]
+struct SegmentSweeps {
+    links: [f64; LINK_COUNT],
+    arm: f64,
+    itself: f64,
+    pairs: [f64; PAIRS],
+}
+
+/// The samples of one trajectory, where each lies on its path, and how far the arm can move
+/// between any two of them.
+pub struct SampleTravel<'a> {
+    checker: &'a ValidityChecker,
+    positions: Vec<JointVector>,
+    on_path: Vec<Option<PathPoint>>,
+    segments: Vec<SegmentSweeps>,
+}
+
+impl<'a> SampleTravel<'a> {
+    /// The positions the robot is commanded, one per `period` from 0 ([`Trajectory::on_path`],
+    /// to the bit [`Trajectory::samples`]'), and the bounds of each segment by `checker`.
+    pub fn new(trajectory: &Trajectory, period: f64, checker: &'a ValidityChecker) -> Self {
+        let count = super::sample::sample_count(trajectory.duration(), period);
+        let (positions, on_path) = (0..count)
+            .map(|k| trajectory.on_path(k as f64 * period))
+            .unzip();
+        let segments = trajectory
+            .waypoints()
+            .windows(2)
+            .map(|pair| {
+                let delta = pair[1] - pair[0];
+                SegmentSweeps {
+                    links: checker.link_travel(&delta),
+                    arm: checker.sweep(&delta),
+                    itself: checker.self_sweep(&delta),
+                    pairs: checker.pair_sweeps(&delta),
+                }
+            })
+            .collect();
+        SampleTravel {
+            checker,
+            positions,
+            on_path,
+            segments,
+        }
+    }
+
+    /// The commanded positions, one per sample.
+    pub fn positions(&self) -> &[JointVector] {
+        &self.positions
+    }
+
+    /// The segment both samples lie on and how far apart they are on it, if they share one.
+    fn along(&self, from: usize, to: usize) -> Option<(&SegmentSweeps, f64)> {
+        match (self.on_path[from], self.on_path[to]) {
+            (Some(a), Some(b)) if a.segment == b.segment => {
+                Some((&self.segments[a.segment], (b.s - a.s).abs()))
+            }
+            _ => None,
+        }
+    }
+
+    fn delta(&self, from: usize, to: usize) -> JointVector {
+        self.positions[to] - self.positions[from]
+    }
+
+    /// Per link, how far it can have moved from sample `from` to sample `to`.
+    pub fn links(&self, from: usize, to: usize) -> [f64; LINK_COUNT] {
+        match self.along(from, to) {
+            Some((segment, h)) => segment.links.map(|whole| whole * h + ROUNDING_ALLOWANCE),
+            None => self.checker.link_travel(&self.delta(from, to)),
+        }
+    }
+
+    /// How far any arm point can have moved from sample `from` to sample `to`.
+    pub fn arm(&self, from: usize, to: usize) -> f64 {
+        match self.along(from, to) {
+            Some((segment, h)) => segment.arm * h + ROUNDING_ALLOWANCE,
+            None => self.checker.sweep(&self.delta(from, to)),
+        }
+    }
+
+    /// How far any checked pair can have closed in from sample `from` to sample `to`.
+    pub fn itself(&self, from: usize, to: usize) -> f64 {
+        match self.along(from, to) {
+            Some((segment, h)) => segment.itself * h + ROUNDING_ALLOWANCE,
+            None => self.checker.self_sweep(&self.delta(from, to)),
+        }
+    }
+
+    /// Per checked pair, how far its links can have closed in from sample `from` to `to`.
+    pub fn pairs(&self, from: usize, to: usize) -> [f64; PAIRS] {
+        match self.along(from, to) {
+            Some((segment, h)) => segment.pairs.map(|whole| whole * h + ROUNDING_ALLOWANCE),
+            None => self.checker.pair_sweeps(&self.delta(from, to)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::RobotProfile;
+    use crate::scene::cluttered::cluttered;
+    use crate::time_law::{CONTROL_PERIOD, MotionLimits};
+    use rand::{RngExt, SeedableRng};
+
+    /// The positions are the command stream's to the bit, and between any two samples of a
+    /// trajectory, on one segment or not, each bound is at least the checker's bound of their
+    /// difference in joint space, and within the allowance of it.
+    #[test]
+    fn the_bounds_along_a_segment_hold_the_checkers_bounds_of_the_samples_difference() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let profile = RobotProfile::panda();
+        let motion = MotionLimits::streaming(&profile.limits);
+        let checker =
+            ValidityChecker::new(&cluttered(&mut rng), crate::collision::LinkModel::CAPSULES);
+        let (mut on_one_segment, mut across) = (0, 0);
+        for _ in 0..20 {
+            let waypoints: Vec<JointVector> = (0..3)
+                .map(|_| {
+                    let mut q = JointVector::from_fn(|_, _| rng.random_range(-2.5..=2.5));
+                    profile.limits.clamp(&mut q);
+                    q
+                })
+                .collect();
+            let trajectory = Trajectory::new(&waypoints, &motion);
+            let travel = SampleTravel::new(&trajectory, CONTROL_PERIOD, &checker);
+            let commanded: Vec<JointVector> = trajectory
+                .samples(CONTROL_PERIOD)
+                .map(|sample| sample.position)
+                .collect();
+            assert_eq!(travel.positions(), &commanded[..]);
+            let count = commanded.len();
+            for _ in 0..200 {
+                let from = rng.random_range(0..count);
+                let to = rng.random_range(from..count);
+                let delta = commanded[to] - commanded[from];
+                let within = |bound: f64, exact: f64| {
+                    assert!(
+                        bound >= exact,
+                        "{bound} below {exact}, samples {from} to {to}"
+                    );
+                    assert!(bound <= exact + 2.0 * ROUNDING_ALLOWANCE);
+                };
+                let links = travel.links(from, to);
+                for (bound, exact) in links.iter().zip(checker.link_travel(&delta)) {
+                    within(*bound, exact);
+                }
+                within(travel.arm(from, to), checker.sweep(&delta));
+                within(travel.itself(from, to), checker.self_sweep(&delta));
+                for (bound, exact) in travel
+                    .pairs(from, to)
+                    .iter()
+                    .zip(checker.pair_sweeps(&delta))
+                {
+                    within(*bound, exact);
+                }
+                if travel.along(from, to).is_some() {
+                    on_one_segment += 1;
+                } else {
+                    across += 1;
+                }
+            }
+        }
+        assert!(
+            on_one_segment > 1000 && across > 500,
+            "{on_one_segment}, {across}"
+        );
+    }
+}
