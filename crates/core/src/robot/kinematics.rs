@@ -6,13 +6,15 @@
 //! `z_{j-1} × (p − o_{j-1})` for the joints that move the point, and zero for the others.
 //!
 //! # Cost
-//! One call is seven rotation/translation updates and ten point placements, all on the stack.
+//! One call is the seven joints' sines and cosines on two four-lane SIMD vectors, seven
+//! rotation/translation updates and ten point placements, all on the stack.
 //! [`ArmState::jacobian_transpose_times`] maps ten forces to joint torques with at most 70
 //! cross products and never builds the 3×7 matrices.
 
 use super::link_frames::{FLANGE_OFFSET, FRANKA_LINK_COUNT, HAND, LinkFrames};
 use super::panda::{CONTROL_POINT_COUNT, ControlPoint, DH, DOF, JointVector, MOUNTS};
 use nalgebra::{Matrix3, SMatrix, Vector3};
+use wide::f64x4;
 
 /// A point's linear-velocity Jacobian: world-frame velocity per joint rate.
 pub type PointJacobian = SMatrix<f64, 3, DOF>;
@@ -32,8 +34,9 @@ pub struct ArmState {
 pub fn forward_kinematics(q: &JointVector) -> ArmState {
     let mut origins = [Vector3::zeros(); DOF + 1];
     let mut rotations = [Matrix3::identity(); DOF + 1];
+    let (sines, cosines) = joint_sin_cos(q);
     for (i, row) in DH.iter().enumerate() {
-        let (sin_theta, cos_theta) = (q[i] + row.theta_offset).sin_cos();
+        let (sin_theta, cos_theta) = (sines[i], cosines[i]);
         let r = &rotations[i];
         let x = r.column(0) * cos_theta + r.column(1) * sin_theta;
         let y = r.column(1) * cos_theta - r.column(0) * sin_theta;
@@ -54,6 +57,31 @@ pub fn forward_kinematics(q: &JointVector) -> ArmState {
         origins,
         rotations,
     }
+}
+
+/// The sine and cosine of every joint's DH angle `θ_i = q_i + offset_i`, four joints per SIMD
+/// instruction ([`f64x4::sin_cos`], within about one unit in the last place of the scalar
+/// ones): one call of the scalar `sin_cos` per joint was two fifths of the forward
+/// kinematics' instructions (callgrind).
+fn joint_sin_cos(q: &JointVector) -> ([f64; DOF], [f64; DOF]) {
+    let angle = |i: usize| {
+        if i < DOF {
+            q[i] + DH[i].theta_offset
+        } else {
+            0.0
+        }
+    };
+    let lanes = |first: usize| f64x4::from(std::array::from_fn::<f64, 4, _>(|k| angle(first + k)));
+    let (low_sines, low_cosines) = lanes(0).sin_cos();
+    let (high_sines, high_cosines) = lanes(4).sin_cos();
+    let joined = |low: f64x4, high: f64x4| {
+        let (low, high) = (low.to_array(), high.to_array());
+        std::array::from_fn(|i| if i < 4 { low[i] } else { high[i - 4] })
+    };
+    (
+        joined(low_sines, high_sines),
+        joined(low_cosines, high_cosines),
+    )
 }
 
 impl ArmState {
@@ -186,4 +214,33 @@ fn sweep_radii_of(counted: impl Fn(usize) -> bool) -> [f64; DOF] {
             .map(|(_, m)| spacing[j..m.frame].iter().sum::<f64>() + m.offset.norm())
             .fold(0.0, f64::max)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+
+    /// The lanes' sines and cosines are the scalar ones to within two units in the last place
+    /// of 1, over angles well beyond every joint's range.
+    #[test]
+    fn the_joint_sines_and_cosines_are_the_scalar_ones() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let tolerance = 2.0 * f64::EPSILON;
+        for _ in 0..10_000 {
+            let q = JointVector::from_fn(|_, _| rng.random_range(-7.0..=7.0));
+            let (sines, cosines) = joint_sin_cos(&q);
+            for i in 0..DOF {
+                let (sine, cosine) = (q[i] + DH[i].theta_offset).sin_cos();
+                assert!(
+                    (sines[i] - sine).abs() <= tolerance,
+                    "sin of joint {i} at {q}"
+                );
+                assert!(
+                    (cosines[i] - cosine).abs() <= tolerance,
+                    "cos of joint {i} at {q}"
+                );
+            }
+        }
+    }
 }
