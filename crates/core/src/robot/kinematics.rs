@@ -142,12 +142,18 @@ impl ArmState {
         jac
     }
 
-    /// The distance of one control point from each joint's axis, zero for the joints that do
-    /// not move it: the norms of its Jacobian's columns, how fast it moves per unit rate of
-    /// each joint here.
-    pub fn axis_distances(&self, point: ControlPoint) -> [f64; DOF] {
-        let jacobian = self.jacobian(point);
-        std::array::from_fn(|j| jacobian.column(j).norm())
+    /// How fast one control point can move here when each joint `j` turns at `rates[j]`
+    /// (non-negative): `Σ_j rates[j] · D_j` over the joints that move it, `D_j` its distance
+    /// from joint `j`'s axis (the norm of its Jacobian's column), without building the
+    /// Jacobian.
+    pub fn axis_speed(&self, point: ControlPoint, rates: &[f64; DOF]) -> f64 {
+        let p = self.points[point];
+        (0..MOUNTS[point].frame)
+            .map(|j| {
+                let axis = self.rotations[j].column(2);
+                rates[j] * axis.cross(&(p - self.origins[j])).norm()
+            })
+            .sum()
     }
 
     /// The 6×7 geometric Jacobian of the end effector (linear rows on top), as the course's

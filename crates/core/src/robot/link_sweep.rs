@@ -4,7 +4,7 @@
 //! # Behaviour
 //! Along the motion `q(t) = q₀ + t·Δq`, a control point `p` moves at a speed of at most
 //! `Σ_j |Δq_j| · D_j`, where `D_j` is its distance from joint `j`'s axis
-//! ([`ArmState::axis_distances`]). Two bounds on `D_j` give two bounds on how far it moves
+//! ([`ArmState::axis_speed`]). Two bounds on `D_j` give two bounds on how far it moves
 //! over a fraction `h` of the motion:
 //! - anywhere, `D_j ≤ R_j` ([`point_sweep_radii`], along the chain of DH origins), so `p`
 //!   moves at most `h · S` with `S = Σ_j |Δq_j| R_j`;
@@ -134,10 +134,8 @@ impl MotionSweeps<'_> {
         if static_only >= remaining || !self.sweeps.from_configuration {
             return static_only;
         }
-        let from_here: [f64; CONTROL_POINT_COUNT] = std::array::from_fn(|point| {
-            let axis = arm.axis_distances(point);
-            (0..DOF).map(|j| self.rates[j] * axis[j]).sum()
-        });
+        let from_here: [f64; CONTROL_POINT_COUNT] =
+            std::array::from_fn(|point| arm.axis_speed(point, &self.rates));
         let within = |point: usize, d: f64| {
             let (a, b) = (from_here[point], self.growth[point]);
             let denominator = a + (a * a + 4.0 * b * d).sqrt();
