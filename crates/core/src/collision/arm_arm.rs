@@ -24,6 +24,7 @@ use super::self_capsules::{
 use crate::robot::link_frames::{FRANKA_LINK_NAMES, LinkFrames, link_frames, sweep_radii_of};
 use crate::robot::{DOF, JointVector};
 use nalgebra::Vector3;
+use std::sync::LazyLock;
 
 /// The closest checked pair of links and their clearance, metres (≤ 0: in self-collision).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,8 +57,14 @@ struct PlacedCapsule {
     radius: f64,
 }
 
+/// Half of each capsule's axis, which every query's bounding spheres take: a square root
+/// each, taken once.
+static HALF_AXES: LazyLock<[f64; SELF_CAPSULES.len()]> =
+    LazyLock::new(|| SELF_CAPSULES.map(|c| (c.b - c.a).norm() * 0.5));
+
 /// The capsules in the base frame at one configuration, widened by `margin`.
 fn placed(frames: &LinkFrames, margin: f64) -> [PlacedCapsule; SELF_CAPSULES.len()] {
+    let half_axes = &*HALF_AXES;
     std::array::from_fn(|i| {
         let c = &SELF_CAPSULES[i];
         let (a, b) = (frames.to_base(c.link, &c.a), frames.to_base(c.link, &c.b));
@@ -66,7 +73,7 @@ fn placed(frames: &LinkFrames, margin: f64) -> [PlacedCapsule; SELF_CAPSULES.len
             a,
             b,
             centre: (a + b) * 0.5,
-            bound: (c.b - c.a).norm() * 0.5 + radius,
+            bound: half_axes[i] + radius,
             radius,
         }
     })
