@@ -41,12 +41,23 @@ pub fn forward_kinematics(q: &JointVector) -> ArmState {
         let x = r.column(0) * cos_theta + r.column(1) * sin_theta;
         let y = r.column(1) * cos_theta - r.column(0) * sin_theta;
         let z = r.column(2).into_owned();
-        origins[i + 1] = origins[i] + x * row.a + z * row.d;
-        rotations[i + 1] = Matrix3::from_columns(&[
-            x,
-            y * row.cos_alpha + z * row.sin_alpha,
-            z * row.cos_alpha - y * row.sin_alpha,
-        ]);
+        // The course's rows have a = 0, d = 0 or α = ±π/2 (cos α = 0, sin α = ±1) exactly:
+        // those terms vanish or are a signed copy, and are not computed.
+        origins[i + 1] = match (row.a == 0.0, row.d == 0.0) {
+            (true, true) => origins[i],
+            (true, false) => origins[i] + z * row.d,
+            (false, true) => origins[i] + x * row.a,
+            (false, false) => origins[i] + x * row.a + z * row.d,
+        };
+        let (turned_y, turned_z) = if row.cos_alpha == 0.0 {
+            (z * row.sin_alpha, -(y * row.sin_alpha))
+        } else {
+            (
+                y * row.cos_alpha + z * row.sin_alpha,
+                z * row.cos_alpha - y * row.sin_alpha,
+            )
+        };
+        rotations[i + 1] = Matrix3::from_columns(&[x, turned_y, turned_z]);
     }
     let points = std::array::from_fn(|p| {
         let m = &MOUNTS[p];
