@@ -7,11 +7,16 @@
 //! [`ValidityChecker::pair_sweeps`] for the self-collision pairs): a sum over the joints of
 //! `|Δq_j|` times a radius, so it scales with the motion. Two samples on one straight segment
 //! differ by `Δs` times the segment's motion, so their bound is `|Δs|` times the segment's,
-//! which is taken once per segment. The sample positions are rounded to the nearest double
-//! off the exact line by a few units in the last place (about 1e-15 rad); every such bound
-//! adds [`ROUNDING_ALLOWANCE`], far above what that rounding can move an arm point and far
-//! below any clearance that matters. Samples on different segments take the bound of their
-//! difference in joint space.
+//! which is taken once per segment. The sample positions are rounded off the exact line:
+//! each joint by at most 2⁻⁵³ of `|from| + |Δ|` (below 1e-15 rad in the joints' ranges) per
+//! sample, and a link or pair moves at most the sum of its radii over the joints (below
+//! 10 m) per radian, so two samples can be up to 2e-14 m farther apart than the line says;
+//! every such bound adds [`ROUNDING_ALLOWANCE`], five times that. A bound of exactly zero
+//! adds nothing: it depends on no joint that moves, and a joint that does not move is not
+//! rounded. So a pair whose links the segment does not move keeps its clearance bound to the
+//! bit, as the final check's search for the least clearance needs where that pair is the
+//! nearest all along. Samples on different segments take the bound of their difference in
+//! joint space.
 //!
 //! # Cost
 //! Per segment, the four bounds of its motion; per pair of samples on one segment, one
@@ -25,7 +30,19 @@ use crate::robot::JointVector;
 
 /// What every bound between two samples of one segment adds (metres) for the rounding of
 /// the sample positions.
-pub const ROUNDING_ALLOWANCE: f64 = 1e-9;
+pub const ROUNDING_ALLOWANCE: f64 = 1e-13;
+
+/// `whole` (a bound over the whole segment) over the part `h` of it, with the allowance for
+/// rounding: none where nothing moves (a bound of exactly zero is a sum of zero terms, each
+/// a joint that does not move, whose positions are not rounded, or one this bound does not
+/// depend on).
+fn part(whole: f64, h: f64) -> f64 {
+    if whole == 0.0 {
+        0.0
+    } else {
+        whole * h + ROUNDING_ALLOWANCE
+    }
+}
 
 const PAIRS: usize = SELF_COLLISION_PAIRS.len();
 
@@ -98,7 +115,7 @@ impl<'a> SampleTravel<'a> {
     /// Per link, how far it can have moved from sample `from` to sample `to`.
     pub fn links(&self, from: usize, to: usize) -> [f64; LINK_COUNT] {
         match self.along(from, to) {
-            Some((segment, h)) => segment.links.map(|whole| whole * h + ROUNDING_ALLOWANCE),
+            Some((segment, h)) => segment.links.map(|whole| part(whole, h)),
             None => self.checker.link_travel(&self.delta(from, to)),
         }
     }
@@ -106,7 +123,7 @@ impl<'a> SampleTravel<'a> {
     /// How far any arm point can have moved from sample `from` to sample `to`.
     pub fn arm(&self, from: usize, to: usize) -> f64 {
         match self.along(from, to) {
-            Some((segment, h)) => segment.arm * h + ROUNDING_ALLOWANCE,
+            Some((segment, h)) => part(segment.arm, h),
             None => self.checker.sweep(&self.delta(from, to)),
         }
     }
@@ -114,7 +131,7 @@ impl<'a> SampleTravel<'a> {
     /// How far any checked pair can have closed in from sample `from` to sample `to`.
     pub fn itself(&self, from: usize, to: usize) -> f64 {
         match self.along(from, to) {
-            Some((segment, h)) => segment.itself * h + ROUNDING_ALLOWANCE,
+            Some((segment, h)) => part(segment.itself, h),
             None => self.checker.self_sweep(&self.delta(from, to)),
         }
     }
@@ -122,7 +139,7 @@ impl<'a> SampleTravel<'a> {
     /// Per checked pair, how far its links can have closed in from sample `from` to `to`.
     pub fn pairs(&self, from: usize, to: usize) -> [f64; PAIRS] {
         match self.along(from, to) {
-            Some((segment, h)) => segment.pairs.map(|whole| whole * h + ROUNDING_ALLOWANCE),
+            Some((segment, h)) => segment.pairs.map(|whole| part(whole, h)),
             None => self.checker.pair_sweeps(&self.delta(from, to)),
         }
     }
@@ -198,5 +215,34 @@ mod tests {
             on_one_segment > 1000 && across > 500,
             "{on_one_segment}, {across}"
         );
+    }
+
+    /// Turning the base alone moves no checked pair's links against each other but the base
+    /// link's pairs: the others' bounds stay exactly zero, with no allowance, so a clearance
+    /// carried along such a motion keeps its value to the bit.
+    #[test]
+    fn what_the_segment_does_not_move_keeps_its_bound_exactly() {
+        let profile = RobotProfile::panda();
+        let motion = MotionLimits::streaming(&profile.limits);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+        let checker =
+            ValidityChecker::new(&cluttered(&mut rng), crate::collision::LinkModel::CAPSULES);
+        let start = JointVector::from([-1.2, 0.4, 0.7, -1.5, -0.2, 1.8, 0.707]);
+        let mut goal = start;
+        goal[0] = 1.2;
+        let trajectory = Trajectory::new(&[start, goal], &motion);
+        let travel = SampleTravel::new(&trajectory, CONTROL_PERIOD, &checker);
+        let last = travel.positions().len() - 1;
+        for (from, to) in [(0, 1), (0, last), (last / 3, last / 2), (last - 1, last)] {
+            let pairs = travel.pairs(from, to);
+            for (pair, &(first, _)) in SELF_COLLISION_PAIRS.iter().enumerate() {
+                if first == 0 {
+                    assert!(pairs[pair] > 0.0, "pair {pair} with the base link");
+                } else {
+                    assert_eq!(pairs[pair], 0.0, "pair {pair}, samples {from} to {to}");
+                }
+            }
+            assert!(travel.links(from, to)[LINK_COUNT - 1] > 0.0);
+        }
     }
 }
