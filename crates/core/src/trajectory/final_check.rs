@@ -18,7 +18,8 @@
 //! Every sample is checked, but not every sample needs a query. A clearance measured at one
 //! sample, less how far any arm point can have moved since ([`ValidityChecker::link_travel`]
 //! per link, [`ValidityChecker::self_sweep`] and, where that runs down,
-//! [`ValidityChecker::pair_sweeps`] per checked pair), bounds it at every later sample; the
+//! [`ValidityChecker::pair_sweeps`] per checked pair; along one segment `|Δs|` times the
+//! segment's, [`SampleTravel`]), bounds it at every later sample; the
 //! box, floor and self-clearances are measured again only where their bound falls to half
 //! its last value or to zero, the boxes through the sphere cover's SIMD bound
 //! ([`ValidityChecker::box_bound`]). A sample whose bounds stay above zero is free; every
