@@ -71,9 +71,9 @@ pub fn forward_kinematics(q: &JointVector) -> ArmState {
 }
 
 /// The sine and cosine of every joint's DH angle `θ_i = q_i + offset_i`, four joints per SIMD
-/// instruction ([`f64x4::sin_cos`], within about one unit in the last place of the scalar
-/// ones): one call of the scalar `sin_cos` per joint was two fifths of the forward
-/// kinematics' instructions (callgrind).
+/// instruction ([`f64x4::sin_cos`], within 2 × `f64::EPSILON` of the scalar ones, which a
+/// test holds it to): one call of the scalar `sin_cos` per joint was two fifths of the
+/// forward kinematics' instructions (callgrind).
 fn joint_sin_cos(q: &JointVector) -> ([f64; DOF], [f64; DOF]) {
     let angle = |i: usize| {
         if i < DOF {

@@ -34,7 +34,8 @@
 //! robot's); this check is there so that a broken assumption is never returned as success.
 //!
 //! # Cost
-//! A few vector differences per millisecond of motion, a forward kinematics and a bound
+//! A few multiplications per millisecond of motion (a joint-space difference where a bound
+//! crosses from one segment to the next), a forward kinematics and a bound
 //! wherever a bound has run down (every few samples far from obstacles, every sample in
 //! contact), and an exact state check where the bounds prove nothing; the closest pairs
 //! add a handful of exact queries near each closest approach.
