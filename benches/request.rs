@@ -10,8 +10,8 @@
 //! Printed per body: the median round trip as the client sees it, the answer's size, and the
 //! median of each stage the service reports in its `Server-Timing` header (validation,
 //! planning, shortcutting, timing, final check, serialisation); what the round trip spends
-//! beyond them is HTTP, the async side and the client. The bodies run in interleaved rounds, since this machine's
-//! speed drifts.
+//! beyond them is HTTP, the async side and the client. The bodies run in interleaved
+//! rounds, since this machine's speed drifts.
 
 #[path = "../tests/common/process.rs"]
 mod process;

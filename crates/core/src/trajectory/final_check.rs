@@ -209,7 +209,7 @@ pub fn final_check(
 ) -> FinalCheck {
     let travel = SampleTravel::new(trajectory, CONTROL_PERIOD, checker);
     let positions = travel.positions();
-    let bounds = SampleBounds::measure(&travel, checker);
+    let bounds = SampleBounds::measure(&travel);
     let collision = bounds.first_contact();
     let limit = first_limit_breach(positions, trajectory.start(), limits);
     let failure = match (collision, limit) {
@@ -425,8 +425,8 @@ impl<'a> SampleBounds<'a> {
     /// are taken again where that falls to half the anchor's least value or to zero: the box
     /// bounds from the sphere cover (one lane a link), the floor and the self-clearance
     /// exactly, and every clearance exactly where the cover proves nothing.
-    fn measure(travel: &'a SampleTravel<'a>, checker: &'a ValidityChecker) -> Self {
-        let positions = travel.positions();
+    fn measure(travel: &'a SampleTravel<'a>) -> Self {
+        let (positions, checker) = (travel.positions(), travel.checker());
         let mut bounds = SampleBounds {
             travel,
             positions,

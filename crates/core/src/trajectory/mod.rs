@@ -6,7 +6,8 @@
 //! [`crate::time_law`]), [`limits`] the caller's scaling of the envelope and sample period,
 //! [`sample`] the one evaluation at a fixed period
 //! (the 1 kHz command stream and the optional samples),
-//! [`command_stream`] the rules the robot holds a 1 kHz command stream to, and
+//! [`command_stream`] the rules the robot holds a 1 kHz command stream to,
+//! [`sample_travel`] how far the arm can move between two samples, and
 //! [`final_check`] the dense check of every 1 ms sample before a trajectory is returned.
 
 pub mod command_stream;

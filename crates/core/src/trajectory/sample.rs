@@ -5,12 +5,14 @@
 //! # Behaviour
 //! Sample `k` is the trajectory at `t = k × period` ([`Trajectory::at`]), from 0 to the first
 //! multiple of the period at or after the end, where the arm is at rest at the goal. The same
-//! trajectory gives the same samples, bit for bit, wherever it is evaluated.
+//! trajectory gives the same samples, bit for bit, wherever it is evaluated;
+//! [`Trajectory::positions_on_path`] gives the same positions with where each lies on the
+//! path, for the final check.
 //!
 //! # Cost
 //! One evaluation (a binary search over segments and phases) per sample.
 
-use super::timing::Trajectory;
+use super::timing::{PathPoint, Trajectory};
 use crate::robot::JointVector;
 use crate::time_law::CONTROL_PERIOD;
 use thiserror::Error;
@@ -82,8 +84,7 @@ impl Trajectory {
     /// The trajectory every `period` seconds, from 0 to the first multiple of `period` at
     /// or after the end (module doc). The count is [`sample_count`]; callers bound it first.
     pub fn samples(&self, period: f64) -> impl ExactSizeIterator<Item = Sample> + '_ {
-        (0..sample_count(self.duration(), period)).map(move |k| {
-            let t = k as f64 * period;
+        self.sample_times(period).map(move |t| {
             let motion = self.at(t);
             Sample {
                 t,
@@ -92,6 +93,21 @@ impl Trajectory {
                 acceleration: motion.acceleration,
             }
         })
+    }
+
+    /// The same samples' positions, to the bit, each with where it lies on the path
+    /// ([`Trajectory::on_path`]): what the final check carries its bounds along.
+    pub fn positions_on_path(
+        &self,
+        period: f64,
+    ) -> impl ExactSizeIterator<Item = (JointVector, Option<PathPoint>)> + '_ {
+        self.sample_times(period).map(move |t| self.on_path(t))
+    }
+
+    /// The times of the samples every `period`: `k × period` from 0 to the first at or after
+    /// the end.
+    fn sample_times(&self, period: f64) -> impl ExactSizeIterator<Item = f64> {
+        (0..sample_count(self.duration(), period)).map(move |k| k as f64 * period)
     }
 
     /// How many 1 ms commands the robot takes for this trajectory, when that is at most

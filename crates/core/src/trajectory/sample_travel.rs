@@ -65,13 +65,11 @@ pub struct SampleTravel<'a> {
 }
 
 impl<'a> SampleTravel<'a> {
-    /// The positions the robot is commanded, one per `period` from 0 ([`Trajectory::on_path`],
-    /// to the bit [`Trajectory::samples`]'), and the bounds of each segment by `checker`.
+    /// The positions the robot is commanded, one per `period` from 0
+    /// ([`Trajectory::positions_on_path`], to the bit [`Trajectory::samples`]'), and the
+    /// bounds of each segment by `checker`.
     pub fn new(trajectory: &Trajectory, period: f64, checker: &'a ValidityChecker) -> Self {
-        let count = super::sample::sample_count(trajectory.duration(), period);
-        let (positions, on_path) = (0..count)
-            .map(|k| trajectory.on_path(k as f64 * period))
-            .unzip();
+        let (positions, on_path) = trajectory.positions_on_path(period).unzip();
         let segments = trajectory
             .waypoints()
             .windows(2)
@@ -91,6 +89,11 @@ impl<'a> SampleTravel<'a> {
             on_path,
             segments,
         }
+    }
+
+    /// The checker the bounds are its own.
+    pub fn checker(&self) -> &'a ValidityChecker {
+        self.checker
     }
 
     /// The commanded positions, one per sample.
