@@ -13,8 +13,8 @@
 
 use super::link_frames::{FLANGE_OFFSET, FRANKA_LINK_COUNT, HAND, LinkFrames};
 use super::panda::{CONTROL_POINT_COUNT, ControlPoint, DH, DOF, JointVector, MOUNTS};
+use super::sin_cos::sin_cos8;
 use nalgebra::{Matrix3, SMatrix, Vector3};
-use wide::f64x4;
 
 /// A point's linear-velocity Jacobian: world-frame velocity per joint rate.
 pub type PointJacobian = SMatrix<f64, 3, DOF>;
@@ -71,28 +71,20 @@ pub fn forward_kinematics(q: &JointVector) -> ArmState {
 }
 
 /// The sine and cosine of every joint's DH angle `θ_i = q_i + offset_i`, four joints per SIMD
-/// instruction ([`f64x4::sin_cos`], within 2 × `f64::EPSILON` of the scalar ones, which a
-/// test holds it to): one call of the scalar `sin_cos` per joint was two fifths of the
-/// forward kinematics' instructions (callgrind).
+/// instruction ([`sin_cos8`]: `wide`'s [`f64x4::sin_cos`](wide::f64x4::sin_cos), within
+/// 2 × `f64::EPSILON` of the scalar ones, which a test holds it to): one call of the scalar
+/// `sin_cos` per joint was two fifths of the forward kinematics' instructions (callgrind).
 fn joint_sin_cos(q: &JointVector) -> ([f64; DOF], [f64; DOF]) {
-    let angle = |i: usize| {
+    let angles = std::array::from_fn(|i| {
         if i < DOF {
             q[i] + DH[i].theta_offset
         } else {
             0.0
         }
-    };
-    let lanes = |first: usize| f64x4::from(std::array::from_fn::<f64, 4, _>(|k| angle(first + k)));
-    let (low_sines, low_cosines) = lanes(0).sin_cos();
-    let (high_sines, high_cosines) = lanes(4).sin_cos();
-    let joined = |low: f64x4, high: f64x4| {
-        let (low, high) = (low.to_array(), high.to_array());
-        std::array::from_fn(|i| if i < 4 { low[i] } else { high[i - 4] })
-    };
-    (
-        joined(low_sines, high_sines),
-        joined(low_cosines, high_cosines),
-    )
+    });
+    let (sines, cosines) = sin_cos8(angles);
+    let joints = |values: [f64; 8]| std::array::from_fn(|i| values[i]);
+    (joints(sines), joints(cosines))
 }
 
 impl ArmState {

@@ -9,6 +9,7 @@ pub mod kinematics;
 pub mod link_frames;
 pub mod link_sweep;
 pub mod panda;
+pub mod sin_cos;
 
 pub use handout::HANDOUT_POSE;
 pub use kinematics::{ArmState, forward_kinematics};
