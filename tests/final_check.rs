@@ -342,7 +342,7 @@ fn broken_limit(failure: &Failure, label: &str) -> (Quantity, usize, f64, f64) {
 
 /// `profile`'s limits with every limit of one kind multiplied by `factor`.
 fn limits_with(profile: &RobotProfile, kind: Quantity, factor: f64) -> JointLimits {
-    let mut limits = profile.limits.clone();
+    let mut limits = profile.limits;
     let values = match kind {
         Quantity::Velocity => &mut limits.velocity,
         Quantity::Acceleration => &mut limits.acceleration,

@@ -196,7 +196,7 @@ fn a_stop_from_any_point_comes_to_rest_on_the_path_within_the_limits() {
         let sent: Vec<JointVector> = commands.iter().map(|c| c.position).collect();
         let label = format!("stop at {stop_at}");
         assert_within_robot_limits(&label, &sent, &limits);
-        let mut monitor = MotionMonitor::new(limits.clone(), plan.start());
+        let mut monitor = MotionMonitor::new(limits, plan.start());
         sent.iter()
             .try_for_each(|q| monitor.command(q))
             .and_then(|()| monitor.finish())

@@ -108,7 +108,7 @@ pub fn stream(
     let limits = &profile.limits;
     let mut playback = Playback::new(plan, reading.commanded, limits, stop);
     if options.preflight {
-        let mut monitor = MotionMonitor::new(limits.clone(), reading.commanded);
+        let mut monitor = MotionMonitor::new(*limits, reading.commanded);
         let checked = playback
             .planned_positions()
             .try_for_each(|q| monitor.command(&q))

@@ -21,7 +21,7 @@ pub fn problem_check(problem: &PlanningProblem) -> DenseCheck {
     };
     let scene = problem.scene();
     let world = World::new(scene, scene.floor.map(|floor| floor.height()));
-    DenseCheck::new(world, arm, problem.robot().limits.clone())
+    DenseCheck::new(world, arm, problem.robot().limits)
 }
 
 /// Re-checks `trajectory`, made for `problem`: its 1 ms commands, its limits and its

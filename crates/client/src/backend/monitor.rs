@@ -88,7 +88,6 @@ impl Violation {
 /// Checks commands one at a time, as the robot receives them.
 #[derive(Debug, Clone)]
 pub struct MotionMonitor {
-    limits: JointLimits,
     /// The commands accepted so far, as the robot has estimated their motion; before the
     /// first, the robot at rest at its position.
     stream: CommandStream,
@@ -99,8 +98,7 @@ impl MotionMonitor {
     /// A motion starting at rest at `position`.
     pub fn new(limits: JointLimits, position: JointVector) -> Self {
         MotionMonitor {
-            limits,
-            stream: CommandStream::at_rest(position),
+            stream: CommandStream::at_rest(position, &limits),
             commands: 0,
         }
     }
@@ -131,7 +129,7 @@ impl MotionMonitor {
         }
         let mut stream = self.stream;
         stream
-            .command(q, &self.limits)
+            .command(q)
             .map_err(|breach| Violation::of_limit(index, breach))?;
         self.stream = stream;
         self.commands += 1;

@@ -49,7 +49,7 @@ impl Backend for SimulatedPanda {
     }
 
     fn run(&mut self, controller: &mut dyn FnMut(&Cycle) -> Command) -> MotionRun {
-        let mut monitor = MotionMonitor::new(self.profile.limits.clone(), self.position);
+        let mut monitor = MotionMonitor::new(self.profile.limits, self.position);
         let mut timing = TimingRecorder::default();
         let started = Instant::now();
         let refuse = |errors: Vec<String>, detail: String| {

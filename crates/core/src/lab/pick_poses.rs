@@ -52,7 +52,7 @@ impl<'a> PickPoses<'a> {
             meshes,
             obstacles: Obstacles::new(scene),
             hand_parts,
-            limits: limits.clone(),
+            limits: *limits,
             rng: ChaCha8Rng::seed_from_u64(seed),
             draws: 0,
         }

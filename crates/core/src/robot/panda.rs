@@ -162,7 +162,7 @@ pub const LINKS: [Link; 8] = [
 ];
 
 /// Per-joint limits the robot enforces.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointLimits {
     pub lower: [f64; DOF],
     pub upper: [f64; DOF],

@@ -253,10 +253,10 @@ fn first_limit_breach(
     start: JointVector,
     limits: &JointLimits,
 ) -> Option<Failure> {
-    let mut stream = CommandStream::at_rest(start);
+    let mut stream = CommandStream::at_rest(start, limits);
     let motion = positions.iter().copied().enumerate();
     for (sample, q) in motion {
-        if let Err(breach) = stream.command(&q, limits) {
+        if let Err(breach) = stream.command(&q) {
             return Some(Failure {
                 sample,
                 violation: breach.into(),
@@ -264,13 +264,10 @@ fn first_limit_breach(
         }
     }
     (positions.len()..positions.len() + HOLD_CYCLES).find_map(|sample| {
-        stream
-            .command(&stream.last(), limits)
-            .err()
-            .map(|breach| Failure {
-                sample,
-                violation: breach.into(),
-            })
+        stream.command(&stream.last()).err().map(|breach| Failure {
+            sample,
+            violation: breach.into(),
+        })
     })
 }
 
@@ -696,7 +693,7 @@ mod tests {
                 })
                 .collect();
             let trajectory = Trajectory::new(&waypoints, &motion);
-            let mut limits = profile.limits.clone();
+            let mut limits = profile.limits;
             if round % 4 == 0 {
                 limits.velocity = limits.velocity.map(|v| v * 0.5);
             }
