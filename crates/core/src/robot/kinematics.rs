@@ -71,7 +71,7 @@ pub fn forward_kinematics(q: &JointVector) -> ArmState {
 }
 
 /// The sine and cosine of every joint's DH angle `θ_i = q_i + offset_i`, four joints per SIMD
-/// instruction ([`sin_cos8`]: `wide`'s [`f64x4::sin_cos`](wide::f64x4::sin_cos), within
+/// instruction ([`sin_cos8`]: `wide`'s algorithm, in AVX2 where the CPU has it, within
 /// 2 × `f64::EPSILON` of the scalar ones, which a test holds it to): one call of the scalar
 /// `sin_cos` per joint was two fifths of the forward kinematics' instructions (callgrind).
 fn joint_sin_cos(q: &JointVector) -> ([f64; DOF], [f64; DOF]) {

@@ -35,12 +35,23 @@ pub fn sin_cos8(angles: [f64; 8]) -> ([f64; 8], [f64; 8]) {
         // SAFETY: the CPU has AVX2, checked just above.
         return unsafe { avx2::sin_cos8(angles) };
     }
-    let half = |first: usize| {
-        let lanes: [f64; 4] = std::array::from_fn(|k| angles[first + k]);
+    with_wide(angles)
+}
+
+/// [`sin_cos8`] by `wide`'s [`f64x4::sin_cos`], on every target.
+fn with_wide(angles: [f64; 8]) -> ([f64; 8], [f64; 8]) {
+    let half = |lanes: [f64; 4]| {
         let (sines, cosines) = f64x4::from(lanes).sin_cos();
         (sines.to_array(), cosines.to_array())
     };
-    joined(half(0), half(4))
+    let [low, high] = halves(angles);
+    joined(half(low), half(high))
+}
+
+/// Eight angles as their two halves of four.
+fn halves(angles: [f64; 8]) -> [[f64; 4]; 2] {
+    let [a, b, c, d, e, f, g, h] = angles;
+    [[a, b, c, d], [e, f, g, h]]
 }
 
 /// Two halves' sines and cosines as one eight's.
@@ -120,15 +131,14 @@ mod avx2 {
     /// The CPU has AVX2, and every angle's magnitude is below [`super::AVX2_RANGE`].
     #[target_feature(enable = "avx2")]
     pub unsafe fn sin_cos8(angles: [f64; 8]) -> ([f64; 8], [f64; 8]) {
-        let (low, high) = angles.split_at(4);
+        let [low, high] = super::halves(angles);
         // SAFETY: as this function's.
         unsafe { super::joined(sin_cos4(low), sin_cos4(high)) }
     }
 
-    /// Four of them, from `angles[..4]`.
+    /// Four of them.
     #[inline(always)]
-    unsafe fn sin_cos4(angles: &[f64]) -> ([f64; 4], [f64; 4]) {
-        assert!(angles.len() >= 4);
+    unsafe fn sin_cos4(angles: [f64; 4]) -> ([f64; 4], [f64; 4]) {
         unsafe {
             let angle = _mm256_loadu_pd(angles.as_ptr());
             let sign_bit = _mm256_set1_pd(-0.0);
@@ -185,16 +195,10 @@ mod tests {
     use super::*;
     use rand::{RngExt, SeedableRng};
 
-    /// `wide`'s sines and cosines of `angles`, four at a time, as bits.
+    /// `wide`'s sines and cosines of `angles`, as bits.
     fn wide_bits(angles: [f64; 8]) -> [[u64; 8]; 2] {
-        let mut bits = [[0; 8]; 2];
-        for first in [0, 4] {
-            let lanes: [f64; 4] = std::array::from_fn(|k| angles[first + k]);
-            let (s, c) = f64x4::from(lanes).sin_cos();
-            bits[0][first..first + 4].copy_from_slice(&s.to_array().map(f64::to_bits));
-            bits[1][first..first + 4].copy_from_slice(&c.to_array().map(f64::to_bits));
-        }
-        bits
+        let (s, c) = with_wide(angles);
+        [s.map(f64::to_bits), c.map(f64::to_bits)]
     }
 
     /// Random joint angles, angles within 1e-15 of the odd multiples of π/4 (where the
