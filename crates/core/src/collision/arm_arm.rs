@@ -1,30 +1,36 @@
-//! The arm against itself: the smallest clearance between the self-collision capsules of the
-//! checked link pairs, and which pair it is.
+//! The arm against itself: the clearance between the self-collision capsules of every checked
+//! link pair, and which pair is nearest.
 //!
 //! # Behaviour
 //! For every pair of [`SELF_COLLISION_PAIRS`] and every capsule of each of its two links,
 //! the clearance is the distance between the capsules' axes less both radii, each widened by
-//! the margin. The smallest wins, ties going to the earlier pair. A clearance ≤ 0 is a
-//! self-collision. [`self_clearances_in`] also gives every pair a lower bound on its own
-//! clearance (exact where each of its combinations was measured), which the motion check
-//! carries per pair along a motion and into the next one from where it ends.
+//! the margin. A pair's clearance is the least over its capsule combinations, and the
+//! nearest pair the one with the least, ties going to the earlier pair. A clearance ≤ 0 is a
+//! self-collision. [`self_clearances_in`] gives every pair's clearance, which the motion
+//! check carries per pair along a motion and into the next one from where it ends.
+//!
+//! Every combination is measured, on four lanes at a time: each capsule that is the
+//! base-side one of a pair against a quad of four consecutive capsules
+//! ([`segment_to_four_distances`]), for every quad holding one of its combinations. On
+//! x86-64 CPUs with AVX the lanes run compiled for AVX, elsewhere for the build's target;
+//! both give the bits of the scalar [`segment_segment_distance`] that
+//! [`link_pair_clearance_in`] takes one combination at a time, and a test checks it.
 //!
 //! # Cost
-//! The link frames (free from the course's forward kinematics, [`self_clearance_in`]), 12
-//! capsule placements, and at most 29 segment–segment distances (the pairs' capsule
-//! combinations, visited from a table, [`CAPSULE_COMBINATIONS`]); combinations whose bounding
-//! spheres are farther apart than the best clearance so far are skipped. The per-pair bounds
-//! cost one comparison per combination, and nothing in [`self_clearance_in`], which does not
-//! keep them.
+//! The link frames (free from the course's forward kinematics, [`self_clearance_in`]), 24
+//! capsule endpoints placed, then [`LANE_GROUPS`] groups of four segment–segment distances
+//! (nine for the 29 combinations) and one comparison per combination. On this project's
+//! 2-core AMD EPYC VM the lanes replaced a scalar loop that skipped combinations whose
+//! bounding spheres were farther apart than the best so far (29 distances at most, about 10
+//! measured on average, the others bounded by the spheres).
 
-use super::segment_segment::segment_segment_distance;
+use super::segment_segment::{FourPoints, segment_segment_distance, segment_to_four_distances};
 use super::self_capsules::{
     CAPSULE_COMBINATIONS, SELF_CAPSULES, SELF_COLLISION_PAIRS, capsules_of,
 };
 use crate::robot::link_frames::{FRANKA_LINK_NAMES, LinkFrames, link_frames, sweep_radii_of};
 use crate::robot::{DOF, JointVector};
 use nalgebra::Vector3;
-use std::sync::LazyLock;
 
 /// The closest checked pair of links and their clearance, metres (≤ 0: in self-collision).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,48 +52,13 @@ impl SelfClearance {
     }
 }
 
-/// One capsule's axis in the base frame, its midpoint, and the radius of a sphere around
-/// the whole capsule (half the axis plus the radius) as a cheap lower bound.
-#[derive(Debug, Clone, Copy)]
-struct PlacedCapsule {
-    a: Vector3<f64>,
-    b: Vector3<f64>,
-    centre: Vector3<f64>,
-    bound: f64,
-    radius: f64,
-}
-
-/// Half of each capsule's axis, which every query's bounding spheres take: a square root
-/// each, taken once.
-static HALF_AXES: LazyLock<[f64; SELF_CAPSULES.len()]> =
-    LazyLock::new(|| SELF_CAPSULES.map(|c| (c.b - c.a).norm() * 0.5));
-
-/// The capsules in the base frame at one configuration, widened by `margin`.
-fn placed(frames: &LinkFrames, margin: f64) -> [PlacedCapsule; SELF_CAPSULES.len()] {
-    let half_axes = &*HALF_AXES;
-    std::array::from_fn(|i| {
-        let c = &SELF_CAPSULES[i];
-        let (a, b) = (frames.to_base(c.link, &c.a), frames.to_base(c.link, &c.b));
-        let radius = c.radius + margin;
-        PlacedCapsule {
-            a,
-            b,
-            centre: (a + b) * 0.5,
-            bound: half_axes[i] + radius,
-            radius,
-        }
-    })
-}
-
-/// Every checked pair's clearance, or a lower bound on it, alongside the nearest pair.
+/// Every checked pair's clearance alongside the nearest pair.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SelfClearances {
-    /// The exact smallest clearance and its pair.
+    /// The smallest clearance and its pair.
     pub nearest: SelfClearance,
-    /// Per pair of [`SELF_COLLISION_PAIRS`] (in that order), a lower bound on its clearance,
-    /// metres: the least over its capsule combinations of the measured clearance, or of the
-    /// bounding spheres' gap where the combination was skipped. Exact for the nearest pair,
-    /// and never below [`SelfClearances::nearest`].
+    /// Per pair of [`SELF_COLLISION_PAIRS`] (in that order), its clearance, metres: the
+    /// least over its capsule combinations. Never below [`SelfClearances::nearest`].
     pub pairs: [f64; SELF_COLLISION_PAIRS.len()],
 }
 
@@ -99,50 +70,58 @@ pub fn self_clearance(q: &JointVector, margin: f64) -> SelfClearance {
 /// The self-clearance of the arm whose Franka link frames are `frames` (for instance
 /// [`crate::robot::ArmState::franka_frames`]), every capsule widened by `margin`.
 pub fn self_clearance_in(frames: &LinkFrames, margin: f64) -> SelfClearance {
-    nearest_pair(frames, margin, |_, _| {})
+    self_clearances_in(frames, margin).nearest
 }
 
-/// The nearest pair of the arm whose link frames are `frames`, as [`self_clearance_in`], with
-/// a lower bound on every pair's clearance.
+/// Every checked pair's clearance of the arm whose link frames are `frames`, and the nearest
+/// pair, as [`self_clearance_in`].
 pub fn self_clearances_in(frames: &LinkFrames, margin: f64) -> SelfClearances {
-    let mut pairs = [f64::INFINITY; SELF_COLLISION_PAIRS.len()];
-    let nearest = nearest_pair(frames, margin, |pair, bound| {
-        pairs[pair] = pairs[pair].min(bound);
-    });
-    SelfClearances { nearest, pairs }
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX.
+        return unsafe { clearances_with_avx(frames, margin) };
+    }
+    clearances_on_lanes(frames, margin)
 }
 
-/// The nearest pair, telling `bound` for each capsule combination its pair's index and a
-/// lower bound on its clearance (the clearance itself where it was measured).
+/// [`clearances_on_lanes`] compiled for AVX.
 ///
-/// A capsule combination whose bounding spheres are already farther apart than the best
-/// clearance so far cannot beat it and is skipped, so the answer is the exhaustive one; the
-/// spheres' gap, which the skip computes anyway, bounds the skipped combination's clearance
-/// from below. A caller that wants no bounds passes a closure that does nothing, and its
-/// copy of this function compiles to the query without them.
-fn nearest_pair(
-    frames: &LinkFrames,
-    margin: f64,
-    mut bound: impl FnMut(usize, f64),
-) -> SelfClearance {
-    let capsules = placed(frames, margin);
+/// # Safety
+/// The CPU must have AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn clearances_with_avx(frames: &LinkFrames, margin: f64) -> SelfClearances {
+    clearances_on_lanes(frames, margin)
+}
+
+/// [`self_clearances_in`] for the target its caller is compiled for: loops and inlined
+/// functions only, since a closure passed to a library function (`array::map`) would be
+/// compiled apart from the caller and its target features.
+#[inline(always)]
+fn clearances_on_lanes(frames: &LinkFrames, margin: f64) -> SelfClearances {
+    let axes = PlacedAxes::new(frames, margin);
+    let mut groups = [[0.0; 4]; LANE_GROUPS];
+    for (group, &(capsule, quad)) in groups.iter_mut().zip(&GROUPS) {
+        let (start, end) = axes.axis(capsule);
+        let (starts, ends, radii) = axes.quad(quad);
+        let distances = segment_to_four_distances(start, end, &starts, &ends);
+        for lane in 0..4 {
+            group[lane] = distances[lane] - axes.radii[capsule] - radii[lane];
+        }
+    }
+    let mut pairs = [f64::INFINITY; SELF_COLLISION_PAIRS.len()];
+    for (&(pair, _, _), &(group, lane)) in CAPSULE_COMBINATIONS.iter().zip(&COMBINATION_LANES) {
+        if groups[group][lane] < pairs[pair] {
+            pairs[pair] = groups[group][lane];
+        }
+    }
     let mut nearest = SelfClearance {
         distance: f64::INFINITY,
         first: 0,
         second: 0,
     };
-    for (pair, i, k) in CAPSULE_COMBINATIONS {
-        let (a, b) = (&capsules[i], &capsules[k]);
-        let lower = (a.centre - b.centre).norm() - a.bound - b.bound;
-        if lower >= nearest.distance {
-            bound(pair, lower);
-            continue;
-        }
-        let axis = segment_segment_distance(&a.a, &a.b, &b.a, &b.b);
-        let distance = axis - a.radius - b.radius;
-        bound(pair, distance);
+    for (&distance, &(first, second)) in pairs.iter().zip(&SELF_COLLISION_PAIRS) {
         if distance < nearest.distance {
-            let (first, second) = SELF_COLLISION_PAIRS[pair];
             nearest = SelfClearance {
                 distance,
                 first,
@@ -150,8 +129,169 @@ fn nearest_pair(
             };
         }
     }
-    nearest
+    SelfClearances { nearest, pairs }
 }
+
+/// Capsule slots, [`SELF_CAPSULES`] padded to whole quads of four.
+const SLOTS: usize = SELF_CAPSULES.len().div_ceil(4) * 4;
+
+/// The capsules' axes in their links' frames, coordinate by coordinate, slot by slot; each
+/// padding slot is a point at link 0's origin.
+const LOCAL_AXES: ([[f64; SLOTS]; 3], [[f64; SLOTS]; 3]) = {
+    let (mut starts, mut ends) = ([[0.0; SLOTS]; 3], [[0.0; SLOTS]; 3]);
+    let mut slot = 0;
+    while slot < SELF_CAPSULES.len() {
+        let mut axis = 0;
+        while axis < 3 {
+            starts[axis][slot] = SELF_CAPSULES[slot].a.data.0[0][axis];
+            ends[axis][slot] = SELF_CAPSULES[slot].b.data.0[0][axis];
+            axis += 1;
+        }
+        slot += 1;
+    }
+    (starts, ends)
+};
+
+/// Each slot's link and radius without the margin (padding: link 0, radius 0).
+const SLOT_LINKS: [usize; SLOTS] = {
+    let mut links = [0; SLOTS];
+    let mut slot = 0;
+    while slot < SELF_CAPSULES.len() {
+        links[slot] = SELF_CAPSULES[slot].link;
+        slot += 1;
+    }
+    links
+};
+
+/// Each slot's radius without the margin (padding: 0).
+const SLOT_RADII: [f64; SLOTS] = {
+    let mut radii = [0.0; SLOTS];
+    let mut slot = 0;
+    while slot < SELF_CAPSULES.len() {
+        radii[slot] = SELF_CAPSULES[slot].radius;
+        slot += 1;
+    }
+    radii
+};
+
+/// The capsules' axes in the base frame at one configuration, coordinate by coordinate, and
+/// their radii widened by the margin.
+struct PlacedAxes {
+    starts: [[f64; SLOTS]; 3],
+    ends: [[f64; SLOTS]; 3],
+    radii: [f64; SLOTS],
+}
+
+impl PlacedAxes {
+    /// Every slot's axis placed by its link's frame, `origin + rotation · local` as
+    /// [`LinkFrames::to_base`] computes it (the rotation's columns scaled and summed in
+    /// order), slot by slot, so that the compiler can place several slots per instruction.
+    #[inline(always)]
+    fn new(frames: &LinkFrames, margin: f64) -> PlacedAxes {
+        let mut placed = PlacedAxes {
+            starts: [[0.0; SLOTS]; 3],
+            ends: [[0.0; SLOTS]; 3],
+            radii: [0.0; SLOTS],
+        };
+        let (local_starts, local_ends) = &LOCAL_AXES;
+        for slot in 0..SLOTS {
+            let link = SLOT_LINKS[slot];
+            let (rotation, origin) = (&frames.rotations[link], &frames.origins[link]);
+            for axis in 0..3 {
+                let place = |local: &[[f64; SLOTS]; 3]| {
+                    origin[axis]
+                        + (rotation[(axis, 0)] * local[0][slot]
+                            + rotation[(axis, 1)] * local[1][slot]
+                            + rotation[(axis, 2)] * local[2][slot])
+                };
+                placed.starts[axis][slot] = place(local_starts);
+                placed.ends[axis][slot] = place(local_ends);
+            }
+            placed.radii[slot] = SLOT_RADII[slot] + margin;
+        }
+        placed
+    }
+
+    /// Capsule `slot`'s axis.
+    #[inline(always)]
+    fn axis(&self, slot: usize) -> ([f64; 3], [f64; 3]) {
+        let (mut start, mut end) = ([0.0; 3], [0.0; 3]);
+        for axis in 0..3 {
+            start[axis] = self.starts[axis][slot];
+            end[axis] = self.ends[axis][slot];
+        }
+        (start, end)
+    }
+
+    /// The four axes of quad `quad`, slots `4 · quad` to `4 · quad + 3`, and their radii.
+    #[inline(always)]
+    fn quad(&self, quad: usize) -> (FourPoints, FourPoints, [f64; 4]) {
+        let (mut starts, mut ends, mut radii) = ([[0.0; 4]; 3], [[0.0; 4]; 3], [0.0; 4]);
+        for lane in 0..4 {
+            for axis in 0..3 {
+                starts[axis][lane] = self.starts[axis][4 * quad + lane];
+                ends[axis][lane] = self.ends[axis][4 * quad + lane];
+            }
+            radii[lane] = self.radii[4 * quad + lane];
+        }
+        (starts, ends, radii)
+    }
+}
+
+/// How many (capsule, quad) groups hold the capsule combinations: each base-side capsule
+/// with every quad of four slots that holds one of its partners.
+pub const LANE_GROUPS: usize = lane_groups().1;
+
+/// The groups, as `(capsule, quad)`, in the order of their first combination in
+/// [`CAPSULE_COMBINATIONS`].
+const GROUPS: [(usize, usize); LANE_GROUPS] = {
+    let (groups, count) = lane_groups();
+    let mut table = [(0, 0); LANE_GROUPS];
+    let mut i = 0;
+    while i < count {
+        table[i] = groups[i];
+        i += 1;
+    }
+    table
+};
+
+/// Every distinct `(first capsule, quad of the second)` of the combinations, and how many.
+const fn lane_groups() -> ([(usize, usize); CAPSULE_COMBINATIONS.len()], usize) {
+    let mut groups = [(0, 0); CAPSULE_COMBINATIONS.len()];
+    let (mut count, mut c) = (0, 0);
+    while c < CAPSULE_COMBINATIONS.len() {
+        let (_, first, second) = CAPSULE_COMBINATIONS[c];
+        let group = (first, second / 4);
+        let mut seen = false;
+        let mut g = 0;
+        while g < count {
+            seen |= groups[g].0 == group.0 && groups[g].1 == group.1;
+            g += 1;
+        }
+        if !seen {
+            groups[count] = group;
+            count += 1;
+        }
+        c += 1;
+    }
+    (groups, count)
+}
+
+/// Where each combination of [`CAPSULE_COMBINATIONS`] is measured: its group and lane.
+const COMBINATION_LANES: [(usize, usize); CAPSULE_COMBINATIONS.len()] = {
+    let mut lanes = [(0, 0); CAPSULE_COMBINATIONS.len()];
+    let mut c = 0;
+    while c < CAPSULE_COMBINATIONS.len() {
+        let (_, first, second) = CAPSULE_COMBINATIONS[c];
+        let mut g = 0;
+        while GROUPS[g].0 != first || GROUPS[g].1 != second / 4 {
+            g += 1;
+        }
+        lanes[c] = (g, second % 4);
+        c += 1;
+    }
+    lanes
+};
 
 /// For each pair of [`SELF_COLLISION_PAIRS`] (in that order) and each joint, a bound on how
 /// fast the pair's clearance can shrink per radian of that joint: a straight joint motion
@@ -184,23 +324,23 @@ pub fn pair_sweep_radii() -> [[f64; DOF]; SELF_COLLISION_PAIRS.len()] {
 /// The clearance between links `first` and `second` (indices into [`FRANKA_LINK_NAMES`],
 /// any two links, checked pair or not) of the arm whose link frames are `frames`, every
 /// capsule widened by `margin`: the least over their capsule combinations, each one
-/// measured. What the per-pair bounds and the sphere-skipping query are tested against, and
+/// measured one at a time by the scalar [`segment_segment_distance`]. What the lanes are
+/// tested against, and
 /// how a pair outside [`SELF_COLLISION_PAIRS`] is examined.
 pub fn link_pair_clearance_in(
     frames: &LinkFrames,
     margin: f64,
     (first, second): (usize, usize),
 ) -> f64 {
-    let capsules = placed(frames, margin);
-    let of = |link: usize| {
-        let capsules = &capsules;
-        (0..SELF_CAPSULES.len())
-            .filter(move |&i| SELF_CAPSULES[i].link == link)
-            .map(move |i| capsules[i])
+    let placed = |link: usize| {
+        capsules_of(link).map(move |c| {
+            let (a, b) = (frames.to_base(c.link, &c.a), frames.to_base(c.link, &c.b));
+            (a, b, c.radius + margin)
+        })
     };
-    of(first)
-        .flat_map(|a| of(second).map(move |b| (a, b)))
-        .map(|(a, b)| segment_segment_distance(&a.a, &a.b, &b.a, &b.b) - a.radius - b.radius)
+    placed(first)
+        .flat_map(|one| placed(second).map(move |other| (one, other)))
+        .map(|((a1, b1, r1), (a2, b2, r2))| segment_segment_distance(&a1, &b1, &a2, &b2) - r1 - r2)
         .fold(f64::INFINITY, f64::min)
 }
 
@@ -210,7 +350,7 @@ mod tests {
     use crate::robot::RobotProfile;
     use rand::{RngExt, SeedableRng};
 
-    /// Every capsule combination of every pair, without the sphere bound.
+    /// Every capsule combination of every pair, one at a time.
     fn exhaustive(q: &JointVector, margin: f64) -> SelfClearance {
         let frames = link_frames(q);
         let mut best = SelfClearance {
@@ -238,7 +378,7 @@ mod tests {
     }
 
     #[test]
-    fn skipping_by_bounding_spheres_gives_the_exhaustive_answer() {
+    fn the_lanes_give_the_exhaustive_answer() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
         for _ in 0..2000 {
             let q = random_panda_configuration(&mut rng);
@@ -247,23 +387,39 @@ mod tests {
     }
 
     #[test]
-    fn every_pair_bound_is_at_most_its_clearance_and_the_nearest_is_exact() {
+    fn every_pair_clearance_has_the_bits_of_the_scalar_one_on_both_backends() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         for _ in 0..2000 {
             let q = random_panda_configuration(&mut rng);
-            let clearances = self_clearances_in(&link_frames(&q), 0.03);
+            let frames = link_frames(&q);
+            let clearances = self_clearances_in(&frames, 0.03);
+            assert_eq!(clearances, clearances_on_lanes(&frames, 0.03));
             for (p, pair) in SELF_COLLISION_PAIRS.into_iter().enumerate() {
-                let bound = clearances.pairs[p];
-                assert!(
-                    bound <= link_pair_clearance_in(&link_frames(&q), 0.03, pair),
+                let scalar = link_pair_clearance_in(&frames, 0.03, pair);
+                assert_eq!(
+                    clearances.pairs[p].to_bits(),
+                    scalar.to_bits(),
                     "{pair:?} at {q:?}"
                 );
-                assert!(bound >= clearances.nearest.distance);
-                if pair == (clearances.nearest.first, clearances.nearest.second) {
-                    assert_eq!(bound, clearances.nearest.distance);
-                }
+                assert!(clearances.pairs[p] >= clearances.nearest.distance);
             }
         }
+    }
+
+    #[test]
+    fn every_combination_has_one_lane_and_the_groups_are_those_in_use() {
+        let mut lanes: Vec<(usize, usize)> = COMBINATION_LANES.to_vec();
+        for (&(_, first, second), &(group, lane)) in CAPSULE_COMBINATIONS.iter().zip(&lanes) {
+            assert_eq!(GROUPS[group], (first, second / 4));
+            assert_eq!(lane, second % 4);
+        }
+        lanes.sort();
+        lanes.dedup();
+        assert_eq!(lanes.len(), CAPSULE_COMBINATIONS.len());
+        for g in 0..LANE_GROUPS {
+            assert!(COMBINATION_LANES.iter().any(|&(group, _)| group == g));
+        }
+        assert_eq!(LANE_GROUPS, 9);
     }
 
     #[test]

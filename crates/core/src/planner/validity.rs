@@ -417,8 +417,7 @@ impl ValidityChecker {
         self_clearance_in(&arm.franka_frames(), SELF_COLLISION_MARGIN)
     }
 
-    /// The nearest checked pair at `arm`, measured, with a lower bound on every pair's
-    /// clearance.
+    /// The nearest checked pair at `arm` and every checked pair's clearance, measured.
     pub fn self_clearances_at(&self, arm: &ArmState) -> SelfClearances {
         self_clearances_in(&arm.franka_frames(), SELF_COLLISION_MARGIN)
     }
