@@ -533,7 +533,7 @@ fn pick_pose_rows(scale: &dyn Fn(usize) -> usize, meshes: &ArmMeshes, model: Lin
 
 /// The three ways of answering one clearance query, timed in nanoseconds per query.
 struct CheckCost {
-    every_pair_gjk: f64,
+    every_pair: f64,
     exhaustive: f64,
     broad_phase: f64,
 }
@@ -558,8 +558,8 @@ fn time_per_query(
 }
 
 /// One clearance query (forward kinematics included) at random configurations among
-/// `count` generated boxes: every link–box pair through GJK, the exhaustive query (bounds,
-/// closed form, one GJK) and the broad-phase query.
+/// `count` generated boxes: every link–box pair measured, the exhaustive query (bounds, then
+/// the closed forms they do not rule out) and the broad-phase query.
 fn check_cost(count: usize, queries: usize) -> CheckCost {
     let mut rng = ChaCha8Rng::seed_from_u64(1000 + count as u64);
     let scene = generated_scene(&mut rng, count);
@@ -584,7 +584,7 @@ fn check_cost(count: usize, queries: usize) -> CheckCost {
     let distance = |c: Option<Clearance>| c.map_or(0.0, |c| c.distance);
     let few = &configurations[..(queries / 10).max(1)];
     CheckCost {
-        every_pair_gjk: time_per_query(few, 5, &every_pair),
+        every_pair: time_per_query(few, 5, &every_pair),
         exhaustive: time_per_query(&configurations, 10, &|q| {
             distance(arm_clearance_exhaustive(
                 &forward_kinematics(q),
@@ -727,7 +727,7 @@ fn main() {
     }
     println!("\n## One clearance query (forward kinematics + arm vs every box), segment model\n");
     println!(
-        "| boxes | every pair through GJK ns | exhaustive ns | broad phase ns | exhaustive / broad phase |"
+        "| boxes | every pair measured ns | exhaustive ns | broad phase ns | exhaustive / broad phase |"
     );
     println!("|---|---|---|---|---|");
     let costs: Vec<(usize, CheckCost)> = [10, 30, 100, 300, 1000]
@@ -737,7 +737,7 @@ fn main() {
     for (count, cost) in &costs {
         println!(
             "| {count} | {:.0} | {:.0} | {:.0} | {:.1} |",
-            cost.every_pair_gjk,
+            cost.every_pair,
             cost.exhaustive,
             cost.broad_phase,
             cost.exhaustive / cost.broad_phase
@@ -759,8 +759,8 @@ fn main() {
     }
     let (first, last) = (&costs[0].1, &costs[costs.len() - 1].1);
     println!(
-        "\nFrom 10 to 1000 boxes (100× the boxes) one query costs {:.1}× more through GJK on every pair, {:.1}× more exhaustively and {:.1}× more through the broad phase.",
-        last.every_pair_gjk / first.every_pair_gjk,
+        "\nFrom 10 to 1000 boxes (100× the boxes) one query costs {:.1}× more measuring every pair, {:.1}× more exhaustively and {:.1}× more through the broad phase.",
+        last.every_pair / first.every_pair,
         last.exhaustive / first.exhaustive,
         last.broad_phase / first.broad_phase
     );

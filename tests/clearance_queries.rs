@@ -39,7 +39,7 @@ fn random_configuration(rng: &mut ChaCha8Rng) -> JointVector {
     JointVector::from_fn(|j, _| rng.random_range(limits.lower[j]..=limits.upper[j]))
 }
 
-/// Every link against every box with GJK, the smallest clearance first, ties to the lower
+/// Every link against every box measured, the smallest clearance first, ties to the lower
 /// link and then the lower box.
 fn reference_clearance(
     arm: &ArmState,

@@ -13,9 +13,9 @@ use panda_planner::core::collision::arm_boxes::{
 };
 use panda_planner::core::collision::point_obstacle::closest_point;
 use panda_planner::core::collision::segment_obstacle::{
-    segment_distance, segment_distance_bound, segment_touches,
+    segment_distance, segment_distance_bound, segment_touches, touches_box,
 };
-use panda_planner::core::collision::{Geometry, LinkModel, ObstacleShape, Obstacles};
+use panda_planner::core::collision::{LinkModel, ObstacleShape, Obstacles};
 use panda_planner::core::pipeline::{self, PlanJob};
 use panda_planner::core::planner::apf::ApfParams;
 use panda_planner::core::planner::rrt::RrtParams;
@@ -93,21 +93,19 @@ fn link_queries_on_every_primitive_agree_with_point_projection() {
         let (a, b) = (point(), point());
         let distance = segment_distance(&a, &b, &shape);
         let (low, high) = bracket(&a, &b, &shape);
-        // Boxes report GJK (5e-8 relative); cylinders and spheres are exact to rounding.
-        let tolerance = match shape.geometry {
-            Geometry::Oriented { .. } => 1e-7 * (1.0 + distance),
-            _ => 1e-12,
-        };
+        // Every kind reports its distance exact to rounding.
+        let tolerance = 1e-12;
         assert!(
             distance >= low - tolerance && distance <= high + tolerance,
             "trial {trial}: {distance} outside [{low}, {high}] for {:?}",
             shape.geometry
         );
         let bound = segment_distance_bound(&a, &b, &shape);
-        assert!(
-            (bound - distance).abs() <= 1e-7 * (1.0 + distance),
-            "{bound} vs {distance}"
-        );
+        if touches_box(&a, &b, &shape) {
+            assert!(distance == 0.0 && bound < 1e-12, "{bound} vs {distance}");
+        } else {
+            assert_eq!(bound, distance);
+        }
         let touches = segment_touches(&a, &b, &shape);
         assert_eq!(
             touches,

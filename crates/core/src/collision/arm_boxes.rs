@@ -3,18 +3,19 @@
 //!
 //! # Behaviour
 //! Link `i` is the segment of [`LINKS`]`[i]` widened by the model's radius for it. The
-//! clearance is the smallest GJK `segment distance − radius` over every link and box, ties
+//! clearance is the smallest `segment distance − radius` over every link and box
+//! ([`segment_distance`]: exact up to rounding, 0 where the bare segment touches a box), ties
 //! going to the lower link and then the lower box index, so every way of computing it
 //! returns the same value and the same pair.
 //!
 //! # Cost
 //! Contact is `links × boxes` slab tests and stops at the first hit. Clearance finds the
 //! smallest closed-form clearance, skipping every pair whose bounding boxes are already
-//! farther apart, and remembers the pairs that came within [`gjk_margin`](super::link_box::gjk_margin) of it
-//! ([`NearPairs`],
-//! nearly always one). Only those get the GJK distance that is reported: GJK agrees with the
-//! closed form to within its relative tolerance of 5e-8, so no other pair can hold the
-//! smallest GJK clearance. (When more pairs are that close than fit, a second pass visits them
+//! farther apart, and remembers the pairs that came within
+//! [`near_margin`](super::link_box::near_margin) of it ([`NearPairs`], nearly always one).
+//! Their closed forms are the reported values, but for a box the bare segment touches (one
+//! slab test each), so no other pair can hold the smallest reported clearance and nothing is
+//! measured twice. (When more pairs are that close than fit, a second pass visits them
 //! again.) Pairs are visited through the scene's broad phase when it has one
 //! ([`arm_clearance_broad_phase`]), or all of them otherwise ([`arm_clearance_exhaustive`]).
 //!
@@ -24,7 +25,7 @@
 
 use super::arm_meshes::ArmMeshes;
 use super::broad_phase::BroadPhase;
-use super::link_box::{Clearance, LinkVolume, NearPairs, gjk_margin};
+use super::link_box::{Clearance, LinkVolume, NearPairs, near_margin};
 use super::segment_obstacle::{segment_distance, segment_touches};
 use super::{ArmPart, LinkModel, Obstacles};
 use crate::robot::{ArmState, LINKS};
@@ -109,8 +110,12 @@ pub fn arm_clearance_exhaustive(
     let mut best: Option<Clearance> = None;
     for link in links(arm, model) {
         for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
-            if link.may_reach(shape, reach) && link.closed_form(shape) <= reach {
-                let candidate = link.clearance(shape, obstacle);
+            if !link.may_reach(shape, reach) {
+                continue;
+            }
+            let closed_form = link.closed_form(shape);
+            if closed_form <= reach {
+                let candidate = link.clearance(shape, obstacle, closed_form);
                 if best.is_none_or(|b| candidate.beats(&b)) {
                     best = Some(candidate);
                 }
@@ -139,8 +144,9 @@ pub fn arm_clearance_broad_phase(
     for link in links(arm, model) {
         broad_phase.for_each_within(&link, reach, |obstacle| {
             let shape = &obstacles.shapes[obstacle];
-            if link.closed_form(shape) <= reach {
-                let candidate = link.clearance(shape, obstacle);
+            let closed_form = link.closed_form(shape);
+            if closed_form <= reach {
+                let candidate = link.clearance(shape, obstacle, closed_form);
                 if best.is_none_or(|b| candidate.beats(&b)) {
                     best = Some(candidate);
                 }
@@ -150,10 +156,10 @@ pub fn arm_clearance_broad_phase(
     best
 }
 
-/// A lower bound on [`arm_clearance`]'s distance that skips its GJK step: the least
-/// closed-form clearance less [`gjk_margin`](super::link_box::gjk_margin), which covers how
-/// far GJK may lie from the closed form. Infinite without obstacles; `None` for the meshes,
-/// whose only query is GJK.
+/// A lower bound on [`arm_clearance`]'s distance that skips its search for the reported pair:
+/// the least closed-form clearance less [`near_margin`](super::link_box::near_margin), which
+/// covers how far a touched box's 0 may lie below its closed form. Infinite without
+/// obstacles; `None` for the meshes, whose only query is GJK.
 pub fn arm_clearance_lower_bound(
     arm: &ArmState,
     obstacles: &Obstacles,
@@ -179,12 +185,12 @@ pub fn arm_clearance_lower_bound(
             }
         }
     }
-    Some(less_gjk_margin(near.bound()))
+    Some(less_near_margin(near.bound()))
 }
 
-/// Per link, a lower bound on its clearance from the scene that skips GJK, as
+/// Per link, a lower bound on its clearance from the scene, as
 /// [`arm_clearance_lower_bound`] gives for the whole arm: the link's least closed-form
-/// clearance less [`gjk_margin`](super::link_box::gjk_margin). Infinite for a link with no
+/// clearance less [`near_margin`](super::link_box::near_margin). Infinite for a link with no
 /// obstacle; `None` for the meshes. Each link searches the pairs with its own nearest so far,
 /// so it visits more pairs than the whole arm's bound, which prunes by the nearest link.
 pub fn link_clearance_lower_bounds(
@@ -208,14 +214,14 @@ pub fn link_clearance_lower_bounds(
                 }
             }
         }
-        less_gjk_margin(near.bound())
+        less_near_margin(near.bound())
     }))
 }
 
-/// A closed-form clearance less how far GJK may lie below it.
-fn less_gjk_margin(bound: f64) -> f64 {
+/// A closed-form clearance less how far the reported one may lie below it.
+fn less_near_margin(bound: f64) -> f64 {
     if bound.is_finite() {
-        bound - gjk_margin(bound)
+        bound - near_margin(bound)
     } else {
         bound
     }
@@ -247,8 +253,8 @@ mod tests {
     use crate::scene::cluttered::cluttered;
     use rand::{RngExt, SeedableRng};
 
-    /// Each link's bound lies below its exact (GJK) clearance from every obstacle and within
-    /// GJK's margin of it, with and without the broad phase, and the least of them is the
+    /// Each link's bound lies below its reported clearance from every obstacle and within the
+    /// near margin of it, with and without the broad phase, and the least of them is the
     /// whole arm's bound.
     #[test]
     fn each_links_bound_lies_just_below_its_exact_clearance() {
@@ -265,10 +271,8 @@ mod tests {
                 for (index, &bound) in bounds.iter().enumerate() {
                     let exact = exact_link_clearance(&arm, &obstacles, model, index);
                     assert!(bound <= exact, "link {index}: {bound} > {exact} at {q:?}");
-                    // GJK's tolerance, and parry's cylinders, which it places up to 10 µm
-                    // too far.
                     assert!(
-                        exact - bound <= 2.0 * gjk_margin(exact) + 1e-5,
+                        exact - bound <= 2.0 * near_margin(exact),
                         "link {index}: {bound} far below {exact}"
                     );
                 }

@@ -3,7 +3,7 @@
 //! came near the smallest one ([`NearPairs`]). The whole-arm queries ([`super::arm_boxes`])
 //! and the broad phase ([`super::broad_phase`]) are both built on these.
 
-use super::segment_obstacle::{segment_distance, segment_distance_bound};
+use super::segment_obstacle::{segment_distance_bound, touches_box};
 use super::{ArmPart, LinkModel, ObstacleShape, Obstacles};
 use crate::robot::{ArmState, LINKS};
 use nalgebra::Vector3;
@@ -26,10 +26,12 @@ impl Clearance {
     }
 }
 
-/// How far above the smallest closed-form clearance `bound` a pair's closed form may lie and
-/// still need its GJK value: well above GJK's relative tolerance at any scale.
+/// How far above the smallest ranked clearance `bound` a pair's may lie and still hold the
+/// smallest reported clearance: a reported distance lies below its rank only where a box is
+/// touched (0 against a closed form a rounding above it), so this is far above any rounding
+/// at any scale. It also keeps the per-link lower bounds below the reported clearances.
 #[inline]
-pub fn gjk_margin(bound: f64) -> f64 {
+pub fn near_margin(bound: f64) -> f64 {
     1e-6 * (1.0 + bound.abs())
 }
 
@@ -78,17 +80,23 @@ impl<'a> LinkVolume<'a> {
         x * x + y * y + z * z <= limit * limit
     }
 
-    /// The cheap clearance from `shape` (the closed form of a box; see
+    /// The clearance from `shape` the arm queries rank pairs by (the closed form of a box; see
     /// [`segment_distance_bound`]).
     #[inline]
     pub fn closed_form(&self, shape: &ObstacleShape) -> f64 {
         segment_distance_bound(self.a, self.b, shape) - self.radius
     }
 
-    /// The clearance from `shape`, the value reported (GJK for boxes and cylinders).
+    /// The clearance reported for `shape` (obstacle `obstacle`), whose
+    /// [`LinkVolume::closed_form`] is `closed_form`: that value, or less the radius alone for
+    /// a box the bare segment touches ([`touches_box`]); nothing is measured again.
     #[inline]
-    pub fn clearance(&self, shape: &ObstacleShape, obstacle: usize) -> Clearance {
-        let distance = segment_distance(self.a, self.b, shape) - self.radius;
+    pub fn clearance(&self, shape: &ObstacleShape, obstacle: usize, closed_form: f64) -> Clearance {
+        let distance = if touches_box(self.a, self.b, shape) {
+            -self.radius
+        } else {
+            closed_form
+        };
         Clearance {
             distance,
             part: ArmPart::Link(self.index),
@@ -101,7 +109,7 @@ impl<'a> LinkVolume<'a> {
 const NEAR_PAIR_CAPACITY: usize = 8;
 
 /// The first pass's result: the smallest closed-form clearance `bound`, and the pairs whose
-/// closed form came within [`gjk_margin`] of the smallest one seen so far.
+/// closed form came within [`near_margin`] of the smallest one seen so far.
 #[derive(Debug, Clone, Copy)]
 pub struct NearPairs {
     bound: f64,
@@ -126,10 +134,11 @@ impl NearPairs {
         self.bound
     }
 
-    /// The largest closed-form clearance a pair may have and still need its GJK value.
+    /// The largest closed-form clearance a pair may have and still hold the smallest
+    /// reported clearance.
     #[inline]
     pub fn reach(&self) -> f64 {
-        self.bound + gjk_margin(self.bound)
+        self.bound + near_margin(self.bound)
     }
 
     /// Records the closed-form clearance of link `link` from box `obstacle`.
@@ -146,8 +155,8 @@ impl NearPairs {
         }
     }
 
-    /// The smallest GJK clearance over the near pairs, or `None` when the pairs did not fit
-    /// (or there are none).
+    /// The smallest reported clearance over the near pairs, or `None` when the pairs did not
+    /// fit (or there are none).
     pub(super) fn best(
         &self,
         arm: &ArmState,
@@ -161,8 +170,11 @@ impl NearPairs {
         let mut best: Option<Clearance> = None;
         for &(link, obstacle, closed_form) in &self.pairs[..self.len] {
             if closed_form <= reach {
-                let candidate = LinkVolume::new(arm, link, model)
-                    .clearance(&obstacles.shapes[obstacle], obstacle);
+                let candidate = LinkVolume::new(arm, link, model).clearance(
+                    &obstacles.shapes[obstacle],
+                    obstacle,
+                    closed_form,
+                );
                 if best.is_none_or(|b| candidate.beats(&b)) {
                     best = Some(candidate);
                 }
@@ -172,7 +184,7 @@ impl NearPairs {
     }
 }
 
-/// Link `index`'s exact (GJK) clearance from every obstacle, the least; what the tests of the
+/// Link `index`'s reported clearance from every obstacle, the least; what the tests of the
 /// per-link bounds compare with.
 #[cfg(test)]
 pub(crate) fn exact_link_clearance(
@@ -186,6 +198,9 @@ pub(crate) fn exact_link_clearance(
         .shapes
         .iter()
         .enumerate()
-        .map(|(obstacle, shape)| link.clearance(shape, obstacle).distance)
+        .map(|(obstacle, shape)| {
+            link.clearance(shape, obstacle, link.closed_form(shape))
+                .distance
+        })
         .fold(f64::INFINITY, f64::min)
 }

@@ -3,22 +3,21 @@
 //!
 //! # Behaviour
 //! [`segment_touches_box`] is the course checker's slab test: the segment from `a` to `b`
-//! meets the closed box, so touching a face, edge or corner counts. [`segment_box_distance`]
-//! is the Euclidean distance between the segment and the box, 0 when they meet, as parry's
-//! GJK measures it: this is the value every clearance reports. [`segment_box_distance_closed_form`]
-//! is the same distance by direct minimisation; it agrees with GJK to within GJK's relative
-//! tolerance (about 5e-8) and tells the arm queries which pairs need the GJK value at all.
+//! meets the closed box, so touching a face, edge or corner counts.
+//! [`segment_box_distance_closed_form`] is the Euclidean distance between the segment and the
+//! box by direct minimisation, exact up to rounding: the value every clearance reports, 0
+//! where the slab test finds contact ([`super::segment_obstacle::segment_distance`]). parry's
+//! GJK, which the clearances reported before, agrees with it to within GJK's relative
+//! tolerance (about 5e-8); a test holds them together, and another against a dense sampling
+//! of the segment.
 //!
 //! # Cost
-//! The slab test is a handful of comparisons per axis. The GJK distance costs a few hundred
-//! nanoseconds and is skipped when the slab test already reports contact; the closed form is
-//! a sort of at most eight numbers and at most seven quadratic minimisations.
+//! The slab test is a handful of comparisons per axis; the closed form a sort of at most
+//! eight numbers and at most seven quadratic minimisations, 40–63 ns (`cargo bench --bench
+//! core`, `primitive` table), where parry's GJK took 370–390 ns.
 
 use super::{AxisBox, from_parry, to_parry};
 use nalgebra::Vector3;
-use parry3d_f64::math::Pose;
-use parry3d_f64::query::details::distance_support_map_support_map;
-use parry3d_f64::shape::Segment;
 
 /// Whether the segment `a`–`b` meets the closed box.
 #[inline]
@@ -31,16 +30,6 @@ pub fn segment_touches_box(a: &Vector3<f64>, b: &Vector3<f64>, shape: &AxisBox) 
         Some((t_enter, t_exit)) => t_enter <= 1.0 && t_exit >= 0.0,
         None => false,
     }
-}
-
-/// The distance between the segment `a`–`b` and the box (0 when they meet).
-#[inline]
-pub fn segment_box_distance(a: &Vector3<f64>, b: &Vector3<f64>, shape: &AxisBox) -> f64 {
-    if segment_touches_box(a, b, shape) {
-        return 0.0;
-    }
-    let segment = Segment::new(to_parry(a) - shape.center, to_parry(b) - shape.center);
-    distance_support_map_support_map(&Pose::IDENTITY, &segment, &shape.cuboid)
 }
 
 /// The distance between the segment `a`–`b` and the box, by minimising the squared distance
@@ -84,7 +73,7 @@ pub fn segment_box_distance_closed_form(
         let (t0, t1) = (piece[0], piece[1]);
         let middle = a + direction * (0.5 * (t0 + t1));
         // On this piece each axis contributes (u + v t)² or nothing.
-        let (mut quadratic, mut linear, mut constant) = (0.0, 0.0, 0.0);
+        let (mut quadratic, mut linear) = (0.0, 0.0);
         for axis in 0..3 {
             let (u, v) = if middle[axis] < lo[axis] {
                 (lo[axis] - a[axis], -direction[axis])
@@ -95,15 +84,18 @@ pub fn segment_box_distance_closed_form(
             };
             quadratic += v * v;
             linear += 2.0 * u * v;
-            constant += u * u;
         }
         let vertex = if quadratic > 0.0 {
             -linear / (2.0 * quadratic)
         } else {
             f64::NEG_INFINITY
         };
+        // The squared distance at the piece's minimum, taken from the point itself: the
+        // expanded quadratic cancels to an error of about 1e-16 m² whatever the distance,
+        // which would be 1e-8 m at a distance of 1e-8 m; the point's excesses are exact to
+        // a rounding of their own size.
         let t = vertex.clamp(t0, t1);
-        best = best.min(((quadratic * t + linear) * t + constant).max(0.0));
+        best = best.min(squared_excess(&(a + direction * t), &lo, &hi));
         if vertex <= t0 {
             // Convex: the squared distance only grows from here on.
             break;
@@ -112,10 +104,32 @@ pub fn segment_box_distance_closed_form(
     best.sqrt()
 }
 
+/// The squared distance from the point `p` to the box `[lo, hi]`: the sum over the axes of
+/// how far `p` lies outside the box's slab.
+#[inline]
+fn squared_excess(p: &Vector3<f64>, lo: &Vector3<f64>, hi: &Vector3<f64>) -> f64 {
+    let mut sum = 0.0;
+    for axis in 0..3 {
+        let excess = (lo[axis] - p[axis]).max(p[axis] - hi[axis]).max(0.0);
+        sum += excess * excess;
+    }
+    sum
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::scene::BoxObstacle;
+    use parry3d_f64::math::Pose;
+    use parry3d_f64::query::details::distance_support_map_support_map;
+    use parry3d_f64::shape::Segment;
+
+    /// parry's GJK distance between the segment and the box, the reference the closed form
+    /// is held to.
+    fn gjk_distance(a: &Vector3<f64>, b: &Vector3<f64>, shape: &AxisBox) -> f64 {
+        let segment = Segment::new(to_parry(a) - shape.center, to_parry(b) - shape.center);
+        distance_support_map_support_map(&Pose::IDENTITY, &segment, &shape.cuboid)
+    }
 
     fn shape(bounds: [f64; 6]) -> AxisBox {
         let b = BoxObstacle::from_bounds(bounds).unwrap();
@@ -170,7 +184,7 @@ mod tests {
             &unit
         ));
         assert_eq!(
-            segment_box_distance(&v(1.0, -1.0, 0.5), &v(1.0, 2.0, 0.5), &unit),
+            segment_box_distance_closed_form(&v(1.0, -1.0, 0.5), &v(1.0, 2.0, 0.5), &unit),
             0.0
         );
     }
@@ -188,10 +202,10 @@ mod tests {
             &v(2.0, 1.1, 0.5),
             &unit
         ));
-        let d = segment_box_distance(&v(-2.0, 0.5, 0.5), &v(-0.1, 0.5, 0.5), &unit);
-        assert!((d - 0.1).abs() < 1e-9, "{d}");
-        let d = segment_box_distance(&v(2.0, 2.0, 0.5), &v(3.0, 2.0, 0.5), &unit);
-        assert!((d - 2f64.sqrt()).abs() < 1e-9, "{d}");
+        let d = segment_box_distance_closed_form(&v(-2.0, 0.5, 0.5), &v(-0.1, 0.5, 0.5), &unit);
+        assert!((d - 0.1).abs() < 1e-15, "{d}");
+        let d = segment_box_distance_closed_form(&v(2.0, 2.0, 0.5), &v(3.0, 2.0, 0.5), &unit);
+        assert!((d - 2f64.sqrt()).abs() < 1e-15, "{d}");
     }
 
     #[test]
@@ -213,7 +227,7 @@ mod tests {
             let (a, b) = (point(), point());
             for unit in &boxes {
                 let (gjk, closed) = (
-                    segment_box_distance(&a, &b, unit),
+                    gjk_distance(&a, &b, unit),
                     segment_box_distance_closed_form(&a, &b, unit),
                 );
                 assert!(
@@ -221,6 +235,33 @@ mod tests {
                     "{a} {b}: gjk {gjk}, closed form {closed}"
                 );
             }
+        }
+    }
+
+    /// The closed form against the least distance over 2001 points of the segment, each
+    /// measured to the box exactly (the clamped point): never above it, and below it by no
+    /// more than the sampling's half step.
+    #[test]
+    fn the_closed_form_is_the_least_distance_along_the_segment() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let unit = shape([0.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
+        let (lo, hi) = (from_parry(unit.aabb.mins), from_parry(unit.aabb.maxs));
+        let point_distance = |p: Vector3<f64>| (p - p.sup(&lo).inf(&hi)).norm();
+        for _ in 0..2000 {
+            let mut point = || Vector3::from_fn(|_, _| rng.random_range(-1.5..2.5));
+            let (a, b) = (point(), point());
+            let closed = segment_box_distance_closed_form(&a, &b, &unit);
+            let n = 2000;
+            let sampled = (0..=n)
+                .map(|i| point_distance(a + (b - a) * (i as f64 / n as f64)))
+                .fold(f64::INFINITY, f64::min);
+            let half_step = 0.5 * (b - a).norm() / n as f64;
+            assert!(closed <= sampled + 1e-15, "{a} {b}: {closed} > {sampled}");
+            assert!(
+                sampled - closed <= half_step + 1e-15,
+                "{a} {b}: {closed} vs {sampled}"
+            );
         }
     }
 

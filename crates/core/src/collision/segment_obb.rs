@@ -4,17 +4,15 @@
 //! The segment's end points are carried into the box's own frame (an isometry, so distances
 //! are unchanged up to rounding of about 1e-16 m), where the box is axis-aligned and centred
 //! at the origin, and the queries of [`super::segment_box`] answer: the slab test for contact
-//! (touching counts), GJK for the reported distance, the closed form for the cheap bound.
+//! (touching counts), the closed form for the distance.
 //!
 //! # Cost
 //! Two point transforms on top of the axis-aligned queries' own cost: `cargo bench --bench
-//! core` (`primitive` table, median over 256 seeded segments) measures 392 ns for the reported
-//! GJK distance (386 ns for a course box) and 84 ns for the closed form (63 ns).
+//! core` (`primitive` table, median over 256 seeded segments) measured 84 ns for the closed
+//! form (63 ns for a course box).
 
 use super::AxisBox;
-use super::segment_box::{
-    segment_box_distance, segment_box_distance_closed_form, segment_touches_box,
-};
+use super::segment_box::{segment_box_distance_closed_form, segment_touches_box};
 use nalgebra::{Isometry3, Point3, Vector3};
 
 #[inline]
@@ -31,17 +29,6 @@ pub fn segment_touches_obb(
     frame: &Isometry3<f64>,
 ) -> bool {
     segment_touches_box(&local(frame, a), &local(frame, b), local_box)
-}
-
-/// The GJK distance between the segment and the oriented box (0 when they meet).
-#[inline]
-pub fn segment_obb_distance(
-    a: &Vector3<f64>,
-    b: &Vector3<f64>,
-    local_box: &AxisBox,
-    frame: &Isometry3<f64>,
-) -> f64 {
-    segment_box_distance(&local(frame, a), &local(frame, b), local_box)
 }
 
 /// The closed-form distance between the segment and the oriented box.
@@ -80,8 +67,6 @@ mod tests {
         // Along the box's turned x axis its face is 0.1 m from the centre.
         let axis = v(1.0, 1.0, 0.0).normalize();
         let (a, b) = (v(0.5, 0.0, 0.3) + axis * 0.3, v(0.5, 0.0, 0.3) + axis * 0.5);
-        let d = segment_obb_distance(&a, &b, &local_box, &frame);
-        assert!((d - 0.2).abs() < 1e-12, "{d}");
         let closed = segment_obb_distance_closed_form(&a, &b, &local_box, &frame);
         assert!((closed - 0.2).abs() < 1e-12, "{closed}");
         assert!(!segment_touches_obb(&a, &b, &local_box, &frame));
@@ -89,7 +74,7 @@ mod tests {
         // 0.05 / sin 45° = 0.0707 m from its centre along x.
         let c = v(0.61, 0.0, 0.3);
         assert!(!segment_touches_obb(&c, &c, &local_box, &frame));
-        let d = segment_obb_distance(&c, &c, &local_box, &frame);
+        let d = segment_obb_distance_closed_form(&c, &c, &local_box, &frame);
         assert!(d > 0.0);
         let inside = v(0.57, 0.0, 0.3);
         assert!(segment_touches_obb(

@@ -38,8 +38,8 @@
 //! lower bounds: where the sphere cover of the capsules ([`crate::collision::arm_spheres`])
 //! is clear of every obstacle by [`CHEAP_STEP_MIN`] or more, its SIMD bounds (one lane a
 //! link) stand in for the exact query; nearer, each link's least closed-form clearance less
-//! GJK's tolerance ([`link_clearance_lower_bounds`]) does while above zero, without the GJK
-//! re-measure of the nearest pair; the floor's height is exact per link. Only at or below
+//! a margin for rounding ([`link_clearance_lower_bounds`]) does while above zero, without the
+//! exact query's ranking of the whole arm's pairs; the floor's height is exact per link. Only at or below
 //! zero, and at the motion's end, is the exact clearance measured. A bound never exceeds the
 //! exact clearance, so no step is longer than the exact one and the guarantee above holds;
 //! contact is only ever decided by the exact query, and the state a check returns carries the
@@ -517,7 +517,7 @@ impl ValidityChecker {
                 pairs.measure(&arm, t)
             };
             // On the way, lower bounds stand in for the exact box clearance: the sphere
-            // cover's where they allow a step nearly as long, else the closed forms' (no GJK)
+            // cover's where they allow a step nearly as long, else each link's closed forms'
             // where they are above zero; the end state is always measured.
             let cheap = (t < 1.0)
                 .then(|| self.step_bounds(&arm, least_of_links(&bounds)))
