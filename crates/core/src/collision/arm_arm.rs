@@ -18,11 +18,15 @@
 //!
 //! # Cost
 //! The link frames (free from the course's forward kinematics, [`self_clearance_in`]), 24
-//! capsule endpoints placed, then [`LANE_GROUPS`] groups of four segment–segment distances
-//! (nine for the 29 combinations) and one comparison per combination. On this project's
-//! 2-core AMD EPYC VM the lanes replaced a scalar loop that skipped combinations whose
-//! bounding spheres were farther apart than the best so far (29 distances at most, about 10
-//! measured on average, the others bounded by the spheres).
+//! capsule endpoints placed four at a time, then [`LANE_GROUPS`] groups of four
+//! segment–segment distances (nine for the 29 combinations) and one comparison per
+//! combination. On this project's 2-core AMD EPYC VM, over the 19,503 queries of 30 seeded
+//! 5-box plans (callgrind, `PLANNERS_QUICK=1 cargo bench --bench planners -- pipeline`,
+//! counting inside the queries), they took 52.6 M instructions (2,700 a query); the scalar
+//! loop they replaced, which skipped combinations whose bounding spheres were farther apart
+//! than the best so far (about 10 of the 29 measured, the others bounded by the spheres),
+//! took 79.8 M over 19,724 (4,050 a query), with a mispredicted branch or more per
+//! combination.
 
 use super::segment_segment::{FourPoints, segment_segment_distance, segment_to_four_distances};
 use super::self_capsules::{
@@ -185,7 +189,8 @@ struct PlacedAxes {
 impl PlacedAxes {
     /// Every slot's axis placed by its link's frame, `origin + rotation · local` as
     /// [`LinkFrames::to_base`] computes it (the rotation's columns scaled and summed in
-    /// order), slot by slot, so that the compiler can place several slots per instruction.
+    /// order), four slots at a time: each quad's frames are gathered lane by lane, so that the
+    /// compiler places the four slots with one instruction per operation.
     #[inline(always)]
     fn new(frames: &LinkFrames, margin: f64) -> PlacedAxes {
         let mut placed = PlacedAxes {
@@ -194,20 +199,34 @@ impl PlacedAxes {
             radii: [0.0; SLOTS],
         };
         let (local_starts, local_ends) = &LOCAL_AXES;
-        for slot in 0..SLOTS {
-            let link = SLOT_LINKS[slot];
-            let (rotation, origin) = (&frames.rotations[link], &frames.origins[link]);
-            for axis in 0..3 {
-                let place = |local: &[[f64; SLOTS]; 3]| {
-                    origin[axis]
-                        + (rotation[(axis, 0)] * local[0][slot]
-                            + rotation[(axis, 1)] * local[1][slot]
-                            + rotation[(axis, 2)] * local[2][slot])
-                };
-                placed.starts[axis][slot] = place(local_starts);
-                placed.ends[axis][slot] = place(local_ends);
+        for quad in 0..SLOTS / 4 {
+            let slots = 4 * quad..4 * quad + 4;
+            let (mut rotation, mut origin) = ([[[0.0; 4]; 3]; 3], [[0.0; 4]; 3]);
+            for (lane, slot) in slots.clone().enumerate() {
+                let link = SLOT_LINKS[slot];
+                for (row, entries) in rotation.iter_mut().enumerate() {
+                    origin[row][lane] = frames.origins[link][row];
+                    for (column, entry) in entries.iter_mut().enumerate() {
+                        entry[lane] = frames.rotations[link][(row, column)];
+                    }
+                }
             }
-            placed.radii[slot] = SLOT_RADII[slot] + margin;
+            for axis in 0..3 {
+                for (lane, slot) in slots.clone().enumerate() {
+                    let r = &rotation[axis];
+                    let place = |local: &[[f64; SLOTS]; 3]| {
+                        origin[axis][lane]
+                            + (r[0][lane] * local[0][slot]
+                                + r[1][lane] * local[1][slot]
+                                + r[2][lane] * local[2][slot])
+                    };
+                    placed.starts[axis][slot] = place(local_starts);
+                    placed.ends[axis][slot] = place(local_ends);
+                }
+            }
+            for slot in slots {
+                placed.radii[slot] = SLOT_RADII[slot] + margin;
+            }
         }
         placed
     }
