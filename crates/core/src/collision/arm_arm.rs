@@ -139,43 +139,37 @@ fn clearances_on_lanes(frames: &LinkFrames, margin: f64) -> SelfClearances {
 /// Capsule slots, [`SELF_CAPSULES`] padded to whole quads of four.
 const SLOTS: usize = SELF_CAPSULES.len().div_ceil(4) * 4;
 
-/// The capsules' axes in their links' frames, coordinate by coordinate, slot by slot; each
-/// padding slot is a point at link 0's origin.
-const LOCAL_AXES: ([[f64; SLOTS]; 3], [[f64; SLOTS]; 3]) = {
-    let (mut starts, mut ends) = ([[0.0; SLOTS]; 3], [[0.0; SLOTS]; 3]);
+/// The capsules slot by slot, as the lanes take them: each slot's link, its radius without
+/// the margin, and its axis in the link's frame coordinate by coordinate. A padding slot is
+/// a point of radius 0 at link 0's origin.
+struct SlotTable {
+    links: [usize; SLOTS],
+    radii: [f64; SLOTS],
+    starts: [[f64; SLOTS]; 3],
+    ends: [[f64; SLOTS]; 3],
+}
+
+const SLOT_TABLE: SlotTable = {
+    let mut table = SlotTable {
+        links: [0; SLOTS],
+        radii: [0.0; SLOTS],
+        starts: [[0.0; SLOTS]; 3],
+        ends: [[0.0; SLOTS]; 3],
+    };
     let mut slot = 0;
     while slot < SELF_CAPSULES.len() {
+        let capsule = &SELF_CAPSULES[slot];
+        table.links[slot] = capsule.link;
+        table.radii[slot] = capsule.radius;
         let mut axis = 0;
         while axis < 3 {
-            starts[axis][slot] = SELF_CAPSULES[slot].a.data.0[0][axis];
-            ends[axis][slot] = SELF_CAPSULES[slot].b.data.0[0][axis];
+            table.starts[axis][slot] = capsule.a.data.0[0][axis];
+            table.ends[axis][slot] = capsule.b.data.0[0][axis];
             axis += 1;
         }
         slot += 1;
     }
-    (starts, ends)
-};
-
-/// Each slot's link and radius without the margin (padding: link 0, radius 0).
-const SLOT_LINKS: [usize; SLOTS] = {
-    let mut links = [0; SLOTS];
-    let mut slot = 0;
-    while slot < SELF_CAPSULES.len() {
-        links[slot] = SELF_CAPSULES[slot].link;
-        slot += 1;
-    }
-    links
-};
-
-/// Each slot's radius without the margin (padding: 0).
-const SLOT_RADII: [f64; SLOTS] = {
-    let mut radii = [0.0; SLOTS];
-    let mut slot = 0;
-    while slot < SELF_CAPSULES.len() {
-        radii[slot] = SELF_CAPSULES[slot].radius;
-        slot += 1;
-    }
-    radii
+    table
 };
 
 /// The capsules' axes in the base frame at one configuration, coordinate by coordinate, and
@@ -198,12 +192,12 @@ impl PlacedAxes {
             ends: [[0.0; SLOTS]; 3],
             radii: [0.0; SLOTS],
         };
-        let (local_starts, local_ends) = &LOCAL_AXES;
+        let table = &SLOT_TABLE;
         for quad in 0..SLOTS / 4 {
             let slots = 4 * quad..4 * quad + 4;
             let (mut rotation, mut origin) = ([[[0.0; 4]; 3]; 3], [[0.0; 4]; 3]);
             for (lane, slot) in slots.clone().enumerate() {
-                let link = SLOT_LINKS[slot];
+                let link = table.links[slot];
                 for (row, entries) in rotation.iter_mut().enumerate() {
                     origin[row][lane] = frames.origins[link][row];
                     for (column, entry) in entries.iter_mut().enumerate() {
@@ -220,12 +214,12 @@ impl PlacedAxes {
                                 + r[1][lane] * local[1][slot]
                                 + r[2][lane] * local[2][slot])
                     };
-                    placed.starts[axis][slot] = place(local_starts);
-                    placed.ends[axis][slot] = place(local_ends);
+                    placed.starts[axis][slot] = place(&table.starts);
+                    placed.ends[axis][slot] = place(&table.ends);
                 }
             }
             for slot in slots {
-                placed.radii[slot] = SLOT_RADII[slot] + margin;
+                placed.radii[slot] = table.radii[slot] + margin;
             }
         }
         placed

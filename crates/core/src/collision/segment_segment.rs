@@ -130,6 +130,11 @@ mod tests {
         Vector3::new(x, y, z)
     }
 
+    /// A point drawn uniformly from the cube `[-1, 1)³`.
+    fn random_point(rng: &mut rand_chacha::ChaCha8Rng) -> Vector3<f64> {
+        Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0))
+    }
+
     /// The distance by brute force over a fine grid of both parameters.
     fn sampled(p1: &Vector3<f64>, q1: &Vector3<f64>, p2: &Vector3<f64>, q2: &Vector3<f64>) -> f64 {
         let n = 400;
@@ -181,13 +186,7 @@ mod tests {
     #[test]
     fn four_lanes_give_the_bits_of_the_scalar_form() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
-        let mut point = || {
-            v(
-                rng.random_range(-1.0..1.0),
-                rng.random_range(-1.0..1.0),
-                rng.random_range(-1.0..1.0),
-            )
-        };
+        let mut point = || random_point(&mut rng);
         let lanes = |points: [Vector3<f64>; 4]| -> FourPoints {
             std::array::from_fn(|axis| points.map(|p| p[axis]))
         };
@@ -221,13 +220,7 @@ mod tests {
     #[test]
     fn agrees_with_brute_force_on_random_segments() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-        let mut point = || {
-            v(
-                rng.random_range(-1.0..1.0),
-                rng.random_range(-1.0..1.0),
-                rng.random_range(-1.0..1.0),
-            )
-        };
+        let mut point = || random_point(&mut rng);
         for _ in 0..200 {
             let (p1, q1, p2, q2) = (point(), point(), point(), point());
             let exact = segment_segment_distance(&p1, &q1, &p2, &q2);
