@@ -88,8 +88,8 @@ impl<'a> LinkVolume<'a> {
     }
 
     /// The clearance reported for `shape` (obstacle `obstacle`), whose
-    /// [`LinkVolume::closed_form`] is `closed_form`: that value, or less the radius alone for
-    /// a box the bare segment touches ([`touches_box`]); nothing is measured again.
+    /// [`LinkVolume::closed_form`] is `closed_form`: that value, or `−radius` (a distance of
+    /// 0) for a box the bare segment touches ([`touches_box`]); nothing is measured again.
     #[inline]
     pub fn clearance(&self, shape: &ObstacleShape, obstacle: usize, closed_form: f64) -> Clearance {
         let distance = if touches_box(self.a, self.b, shape) {
