@@ -338,8 +338,7 @@ pub fn pair_sweep_radii() -> [[f64; DOF]; SELF_COLLISION_PAIRS.len()] {
 /// any two links, checked pair or not) of the arm whose link frames are `frames`, every
 /// capsule widened by `margin`: the least over their capsule combinations, each one
 /// measured one at a time by the scalar [`segment_segment_distance`]. What the lanes are
-/// tested against, and
-/// how a pair outside [`SELF_COLLISION_PAIRS`] is examined.
+/// tested against, and how a pair outside [`SELF_COLLISION_PAIRS`] is examined.
 pub fn link_pair_clearance_in(
     frames: &LinkFrames,
     margin: f64,

@@ -239,15 +239,15 @@ mod tests {
     }
 
     /// The closed form against the least distance over 2001 points of the segment, each
-    /// measured to the box exactly (the clamped point): never above it, and below it by no
-    /// more than the sampling's half step.
+    /// measured to the box by parry's point projection ([`closest_point`]): never above it,
+    /// and below it by no more than the sampling's half step.
     #[test]
     fn the_closed_form_is_the_least_distance_along_the_segment() {
+        use crate::collision::point_box::closest_point;
         use rand::{RngExt, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
         let unit = shape([0.0, 0.0, 0.0, 1.0, 1.0, 1.0]);
-        let (lo, hi) = (from_parry(unit.aabb.mins), from_parry(unit.aabb.maxs));
-        let point_distance = |p: Vector3<f64>| (p - p.sup(&lo).inf(&hi)).norm();
+        let point_distance = |p: Vector3<f64>| closest_point(&p, &unit).1;
         for _ in 0..2000 {
             let mut point = || Vector3::from_fn(|_, _| rng.random_range(-1.5..2.5));
             let (a, b) = (point(), point());
