@@ -11,8 +11,8 @@
 //! [`super::command_stream`] that the simulated Panda enforces too: backward differences of
 //! the positions at 1 ms, with the robot at rest at the first sample before the motion and
 //! holding the last one after it. The first sample that breaks a rule is reported with its
-//! index, time, the rule and by how much. The check also keeps the smallest clearance from a box, from the floor
-//! and between the self-collision capsules over every sample, so it runs to the end even
+//! index, time, the rule and by how much. The check also keeps the smallest clearance from a
+//! box, from the floor and between the self-collision capsules over every sample, so it runs to the end even
 //! after a failure: the closest pairs it reports are those of the whole trajectory.
 //!
 //! Every sample is checked, but not every sample needs a query. A clearance measured at one
@@ -29,20 +29,27 @@
 //! bound and, where that does not prove it larger, the exact query; no sample passed over can
 //! hold the least. A test compares the whole answer with measuring every sample, bit for bit.
 //!
+//! Along one segment every bound falls in proportion to `|Δs|`, so how far a bound carries
+//! before it runs down is worked out once, where it is taken: a reach in `s`
+//! ([`SampleTravel::links_reach`], [`SampleTravel::self_reach`],
+//! [`SampleTravel::arm_reach`]), confirmed by the same arithmetic that bounds each sample.
+//! Every later sample only compares its own `s` with it. A sample on another segment than
+//! the bound's takes the bound again.
+//!
 //! The planner's checks and the time law make a failure impossible by construction (the arm
 //! moves only on motion-checked segments, under limits with Franka's margins below the
 //! robot's); this check is there so that a broken assumption is never returned as success.
 //!
 //! # Cost
-//! A few multiplications per millisecond of motion (a joint-space difference where a bound
-//! crosses from one segment to the next), a forward kinematics and a bound
-//! wherever a bound has run down (every few samples far from obstacles, every sample in
-//! contact), and an exact state check where the bounds prove nothing; the closest pairs
-//! add a handful of exact queries near each closest approach.
+//! Per 1 ms sample, a position on the path, the robot's rules and one comparison of `s` per
+//! pass; where a bound runs down (every few samples far from obstacles, every sample in
+//! contact), a forward kinematics, a bound and its reach (a division per link or pair);
+//! an exact state check where the bounds prove nothing; the closest pairs add a handful of
+//! exact queries near each closest approach.
 
 pub use super::command_stream::Quantity;
 use super::command_stream::{CommandStream, HOLD_CYCLES, LimitBreach};
-use super::sample_travel::SampleTravel;
+use super::sample_travel::{Reach, SampleTravel};
 use super::timing::Trajectory;
 use crate::collision::arm_clearance;
 use crate::collision::link_model::{LINK_COUNT, least_of_links};
@@ -300,40 +307,64 @@ impl Exact {
     }
 }
 
-/// Where the box and floor bounds were last taken, and their values there per link.
+/// Per link, its value less how far it can have moved: the least over the links.
+fn least_less_moved(values: &[f64; LINK_COUNT], moved: &[f64; LINK_COUNT]) -> f64 {
+    (0..LINK_COUNT)
+        .map(|link| values[link] - moved[link])
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Where the box and floor bounds were taken, their values there per link, and the samples
+/// they carry to without running down to half their least value or to zero.
 #[derive(Debug, Clone, Copy)]
 struct EnvironmentAnchor {
     sample: usize,
     boxes: [f64; LINK_COUNT],
     floor: [f64; LINK_COUNT],
-    least: f64,
+    reach: Option<Reach>,
+    /// Lower bounds on the box and floor clearance at every sample within `reach`.
+    within: [f64; 2],
 }
 
 impl EnvironmentAnchor {
-    fn new(sample: usize, boxes: [f64; LINK_COUNT], floor: [f64; LINK_COUNT]) -> Self {
-        let least = boxes
-            .iter()
-            .chain(&floor)
-            .copied()
-            .fold(f64::INFINITY, f64::min);
+    fn new(
+        travel: &SampleTravel,
+        sample: usize,
+        boxes: [f64; LINK_COUNT],
+        floor: [f64; LINK_COUNT],
+    ) -> Self {
+        let least = least_of_links(&boxes).min(least_of_links(&floor));
+        let reach = travel.links_reach(sample, &[&boxes, &floor], 0.5 * least);
+        let within = reach.map_or([f64::NEG_INFINITY; 2], |reach| {
+            let moved = travel.links_within(&reach);
+            [
+                least_less_moved(&boxes, &moved),
+                least_less_moved(&floor, &moved),
+            ]
+        });
         EnvironmentAnchor {
             sample,
             boxes,
             floor,
-            least,
+            reach,
+            within,
         }
+    }
+
+    /// Whether `sample` is within the bounds' reach.
+    fn holds_at(&self, travel: &SampleTravel, sample: usize) -> bool {
+        self.reach
+            .is_some_and(|reach| travel.within(&reach, sample))
     }
 
     /// Lower bounds on the box and floor clearance at `sample`: per link, its value here less
     /// how far it can have moved since, the least over the links.
     fn moved(&self, travel: &SampleTravel, sample: usize) -> [f64; 2] {
-        let travel = travel.links(self.sample, sample);
-        let least = |values: &[f64; LINK_COUNT]| {
-            (0..LINK_COUNT)
-                .map(|link| values[link] - travel[link])
-                .fold(f64::INFINITY, f64::min)
-        };
-        [least(&self.boxes), least(&self.floor)]
+        let moved = travel.links(self.sample, sample);
+        [
+            least_less_moved(&self.boxes, &moved),
+            least_less_moved(&self.floor, &moved),
+        ]
     }
 }
 
@@ -381,36 +412,72 @@ impl SelfAnchor {
             .fold(f64::INFINITY, f64::min);
         whole.max(per_pair)
     }
-}
 
-/// A bound on one clearance taken at a sample, which later samples carry: a box or floor
-/// clearance less how far any arm point can have moved since, or the self-clearance bounds
-/// of [`SelfAnchor`].
-#[derive(Debug, Clone, Copy)]
-enum Fresh {
-    Scene { sample: usize, bound: f64 },
-    Itself(SelfAnchor),
-}
-
-impl Fresh {
-    /// The bound at `sample`; for the self-clearance, per pair where the whole arm's is not
-    /// above `wanted`.
-    fn at(&self, travel: &SampleTravel, sample: usize, wanted: f64) -> f64 {
-        match self {
-            Fresh::Scene { sample: at, bound } => bound - travel.arm(*at, sample),
-            Fresh::Itself(anchor) => anchor.moved(travel, sample, wanted),
+    /// The samples the bounds carry to without running down to half the nearest pair's
+    /// value or to zero, and a lower bound on the self-clearance at every one of them.
+    fn hold(self, travel: &SampleTravel) -> HeldSelf {
+        let reach = travel.self_reach(self.sample, self.value, &self.pairs, 0.5 * self.value);
+        let within = reach.map_or(f64::NEG_INFINITY, |reach| {
+            let per_pair = travel
+                .pairs_within(&reach)
+                .iter()
+                .zip(&self.pairs)
+                .map(|(approach, bound)| bound - approach)
+                .fold(f64::INFINITY, f64::min);
+            (self.value - travel.itself_within(&reach)).max(per_pair)
+        });
+        HeldSelf {
+            anchor: self,
+            reach,
+            within,
         }
     }
 }
 
-/// Lower bounds on every sample's clearances, and the exact clearances of the samples that
-/// were measured.
+/// A self-clearance anchor with where its bounds hold ([`SelfAnchor::hold`]).
+#[derive(Debug, Clone, Copy)]
+struct HeldSelf {
+    anchor: SelfAnchor,
+    reach: Option<Reach>,
+    within: f64,
+}
+
+impl HeldSelf {
+    fn holds_at(&self, travel: &SampleTravel, sample: usize) -> bool {
+        self.reach
+            .is_some_and(|reach| travel.within(&reach, sample))
+    }
+
+    /// The bound at `sample`, per pair where the whole arm's runs below half the value.
+    fn moved(&self, travel: &SampleTravel, sample: usize) -> f64 {
+        self.anchor.moved(travel, sample, 0.5 * self.anchor.value)
+    }
+}
+
+/// A run of samples whose bounds come from the same two anchors: its first sample, where
+/// at least one of them was taken, and every later sample up to the next stretch, each within
+/// both anchors' reach.
+#[derive(Debug, Clone, Copy)]
+struct Stretch {
+    first: usize,
+    /// The first sample's lower bounds on the box, floor and self-clearance.
+    at_first: [f64; 3],
+    /// Lower bounds on the same at every later sample of the stretch.
+    within: [f64; 3],
+    /// The anchors: indices into [`SampleBounds`]' environments and selves.
+    environment: usize,
+    itself: usize,
+}
+
+/// Lower bounds on every sample's clearances, as stretches of samples carried from their
+/// anchors, and the exact clearances of the samples that were measured.
 struct SampleBounds<'a> {
     travel: &'a SampleTravel<'a>,
     positions: &'a [JointVector],
     checker: &'a ValidityChecker,
-    /// Per sample: lower bounds on the box, floor and self-clearance.
-    lower: Vec<[f64; 3]>,
+    stretches: Vec<Stretch>,
+    environments: Vec<EnvironmentAnchor>,
+    selves: Vec<HeldSelf>,
     exact: BTreeMap<usize, Exact>,
 }
 
@@ -422,41 +489,47 @@ impl<'a> SampleBounds<'a> {
     /// are taken again where that falls to half the anchor's least value or to zero: the box
     /// bounds from the sphere cover (one lane a link), the floor and the self-clearance
     /// exactly, and every clearance exactly where the cover proves nothing.
+    ///
+    /// Along one segment every bound loses `|Δs|` times a constant, so where it runs down is
+    /// found once per anchor, as a reach in `s` ([`SampleTravel::links_reach`],
+    /// [`SampleTravel::self_reach`]); each later sample only compares its `s` with it. A
+    /// sample on another segment than its anchor takes the bounds again.
     fn measure(travel: &'a SampleTravel<'a>) -> Self {
         let (positions, checker) = (travel.positions(), travel.checker());
         let mut bounds = SampleBounds {
             travel,
             positions,
             checker,
-            lower: Vec::with_capacity(positions.len()),
+            stretches: Vec::new(),
+            environments: Vec::new(),
+            selves: Vec::new(),
             exact: BTreeMap::new(),
         };
-        let mut environment: Option<EnvironmentAnchor> = None;
-        let mut itself: Option<SelfAnchor> = None;
-        let runs_down = |least: Option<f64>, lower: &[f64]| {
-            least.is_none_or(|least| lower.iter().any(|&l| l <= 0.0 || l < 0.5 * least))
-        };
         for (sample, q) in positions.iter().enumerate() {
-            let [boxes, floor] =
-                environment.map_or([f64::NEG_INFINITY; 2], |a| a.moved(travel, sample));
-            let self_clearance = itself.map_or(f64::NEG_INFINITY, |a| {
-                a.moved(travel, sample, 0.5 * a.value)
-            });
-            let remeasure_environment = runs_down(environment.map(|a| a.least), &[boxes, floor]);
-            let remeasure_self = runs_down(itself.map(|a| a.value), &[self_clearance]);
-            if !(remeasure_environment || remeasure_self) {
-                bounds.lower.push([boxes, floor, self_clearance]);
+            let environment = bounds
+                .environments
+                .last()
+                .filter(|anchor| anchor.holds_at(travel, sample));
+            let itself = bounds
+                .selves
+                .last()
+                .filter(|anchor| anchor.holds_at(travel, sample));
+            let (environment_holds, self_holds) = (environment.is_some(), itself.is_some());
+            if environment_holds && self_holds {
                 continue;
             }
+            let [boxes, floor] =
+                environment.map_or([f64::NEG_INFINITY; 2], |a| a.moved(travel, sample));
+            let self_clearance = itself.map_or(f64::NEG_INFINITY, |a| a.moved(travel, sample));
             let arm = forward_kinematics(q);
             // `None`: the environment's bounds still stand; `Some(None)`: the cover proves
             // nothing here.
-            let fresh = remeasure_environment.then(|| {
+            let fresh = (!environment_holds).then(|| {
                 checker
                     .link_box_bounds(&arm)
                     .map(|boxes| (boxes, checker.link_floors_at(&arm)))
             });
-            let measured_self = remeasure_self.then(|| checker.self_clearances_at(&arm));
+            let measured_self = (!self_holds).then(|| checker.self_clearances_at(&arm));
             let self_value = measured_self.map_or(self_clearance, |c| c.nearest.distance);
             let cheap = match fresh {
                 None => Some([boxes, floor]),
@@ -465,32 +538,62 @@ impl<'a> SampleBounds<'a> {
                 }
                 Some(None) => None,
             };
-            match cheap {
+            let at_first = match cheap {
                 Some([boxes, floor]) if floor > 0.0 && self_value > 0.0 => {
                     if let Some(Some((boxes, floor))) = fresh {
-                        environment = Some(EnvironmentAnchor::new(sample, boxes, floor));
+                        bounds
+                            .environments
+                            .push(EnvironmentAnchor::new(travel, sample, boxes, floor));
                     }
                     if let Some(clearances) = measured_self {
-                        itself = Some(SelfAnchor::new(sample, &clearances));
+                        bounds
+                            .selves
+                            .push(SelfAnchor::new(sample, &clearances).hold(travel));
                     }
-                    bounds.lower.push([boxes, floor, self_value]);
+                    [boxes, floor, self_value]
                 }
                 _ => {
                     let [boxes, floor, exact_self] = bounds.exact_at(sample).bounds();
-                    environment = Some(EnvironmentAnchor::new(
+                    bounds.environments.push(EnvironmentAnchor::new(
+                        travel,
                         sample,
                         [boxes; LINK_COUNT],
                         [floor; LINK_COUNT],
                     ));
-                    itself = Some(measured_self.map_or_else(
+                    let anchor = measured_self.map_or_else(
                         || SelfAnchor::nearest_only(sample, exact_self),
                         |clearances| SelfAnchor::new(sample, &clearances),
-                    ));
-                    bounds.lower.push([boxes, floor, exact_self]);
+                    );
+                    bounds.selves.push(anchor.hold(travel));
+                    [boxes, floor, exact_self]
                 }
-            }
+            };
+            let (environment, itself) = (bounds.environments.len() - 1, bounds.selves.len() - 1);
+            let [boxes_within, floor_within] = bounds.environments[environment].within;
+            bounds.stretches.push(Stretch {
+                first: sample,
+                at_first,
+                within: [boxes_within, floor_within, bounds.selves[itself].within],
+                environment,
+                itself,
+            });
         }
         bounds
+    }
+
+    /// The later samples of `stretch` where its bound on clearance `column` (box, floor,
+    /// self) is above `least`: carried from the stretch's anchor, as in [`SampleBounds::measure`].
+    fn above(&self, stretch: &Stretch, column: usize, least: f64) -> Option<Reach> {
+        let floor = least.next_up();
+        if column == ClearanceKind::SelfCollision as usize {
+            let anchor = &self.selves[stretch.itself].anchor;
+            self.travel
+                .self_reach(anchor.sample, anchor.value, &anchor.pairs, floor)
+        } else {
+            let anchor = &self.environments[stretch.environment];
+            let values = [&anchor.boxes, &anchor.floor][column];
+            self.travel.links_reach(anchor.sample, &[values], floor)
+        }
     }
 
     /// Measures sample `sample` exactly and keeps it.
@@ -534,12 +637,15 @@ impl<'a> SampleBounds<'a> {
         distance: impl Fn(&T) -> f64,
     ) -> Option<AtSample<T>> {
         let column = quantity as usize;
-        let lowest_bound = (0..self.lower.len())
-            .min_by(|&a, &b| self.lower[a][column].total_cmp(&self.lower[b][column]))?;
-        if self.lower[lowest_bound][column].is_infinite() {
+        let lowest = self
+            .stretches
+            .iter()
+            .min_by(|a, b| a.at_first[column].total_cmp(&b.at_first[column]))?;
+        if lowest.at_first[column] == f64::INFINITY {
             // Nothing of the kind in the scene (no boxes, or no floor).
             return None;
         }
+        let lowest_bound = lowest.first;
         let mut measured: BTreeMap<usize, T> = self
             .exact
             .iter()
@@ -556,41 +662,70 @@ impl<'a> SampleBounds<'a> {
             .values()
             .map(&distance)
             .fold(f64::INFINITY, f64::min);
-        let mut fresh: Option<Fresh> = None;
-        let carry = |sample: usize, bound: f64| match quantity {
-            ClearanceKind::SelfCollision => Fresh::Itself(SelfAnchor::nearest_only(sample, bound)),
-            ClearanceKind::Boxes | ClearanceKind::Floor => Fresh::Scene { sample, bound },
+        // The samples after the last fresh bound where it stays above the least found (the
+        // least only falls, so they stay passed over): a box or floor bound less how far any
+        // arm point can have moved, or the self-clearance's as in `measure`.
+        let mut fresh: Option<Reach> = None;
+        let carry = |sample: usize, bound: f64, least: f64| match quantity {
+            ClearanceKind::SelfCollision => self.travel.self_reach(
+                sample,
+                bound,
+                &[bound; SELF_COLLISION_PAIRS.len()],
+                least.next_up(),
+            ),
+            ClearanceKind::Boxes | ClearanceKind::Floor => {
+                self.travel.arm_reach(sample, bound, least.next_up())
+            }
         };
-        for (sample, q) in self.positions.iter().enumerate() {
-            let lower = self.lower[sample][column];
-            if lower > least
-                || fresh.is_some_and(|fresh| fresh.at(self.travel, sample, least) > least)
-            {
-                continue;
-            }
-            if let Some(value) = measured.get(&sample) {
-                fresh = Some(carry(sample, distance(value)));
-                continue;
-            }
-            let arm = forward_kinematics(q);
-            let cheap = matches!(quantity, ClearanceKind::Boxes)
-                .then(|| self.checker.box_bound(&arm))
-                .flatten()
-                .filter(|&bound| bound > least);
-            fresh = match cheap {
-                Some(bound) => Some(carry(sample, bound)),
-                None => {
-                    let Some((value, pairs)) = measure(self.checker, &arm) else {
-                        continue;
-                    };
-                    measured.insert(sample, value);
-                    least = least.min(distance(&value));
-                    Some(match pairs {
-                        Some(clearances) => Fresh::Itself(SelfAnchor::new(sample, &clearances)),
-                        None => carry(sample, distance(&value)),
-                    })
+        for (index, stretch) in self.stretches.iter().enumerate() {
+            let end = self
+                .stretches
+                .get(index + 1)
+                .map_or(self.positions.len(), |next| next.first);
+            // The stretch's later samples where its bound is above the least found, taken
+            // when first needed; the least only falls, so they stay passed over.
+            let mut above_least: Option<Option<Reach>> = None;
+            for sample in stretch.first..end {
+                let above = if sample == stretch.first {
+                    stretch.at_first[column] > least
+                } else {
+                    stretch.within[column] > least
+                        || above_least
+                            .get_or_insert_with(|| self.above(stretch, column, least))
+                            .is_some_and(|reach| self.travel.within(&reach, sample))
+                };
+                if above || fresh.is_some_and(|reach| self.travel.within(&reach, sample)) {
+                    continue;
                 }
-            };
+                if let Some(value) = measured.get(&sample) {
+                    fresh = carry(sample, distance(value), least);
+                    continue;
+                }
+                let arm = forward_kinematics(&self.positions[sample]);
+                let cheap = matches!(quantity, ClearanceKind::Boxes)
+                    .then(|| self.checker.box_bound(&arm))
+                    .flatten()
+                    .filter(|&bound| bound > least);
+                fresh = match cheap {
+                    Some(bound) => carry(sample, bound, least),
+                    None => {
+                        let Some((value, pairs)) = measure(self.checker, &arm) else {
+                            continue;
+                        };
+                        measured.insert(sample, value);
+                        least = least.min(distance(&value));
+                        match pairs {
+                            Some(clearances) => self.travel.self_reach(
+                                sample,
+                                clearances.nearest.distance,
+                                &clearances.pairs,
+                                least.next_up(),
+                            ),
+                            None => carry(sample, distance(&value), least),
+                        }
+                    }
+                };
+            }
         }
         measured
             .into_iter()

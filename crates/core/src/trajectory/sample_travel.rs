@@ -18,9 +18,17 @@
 //! nearest all along. Samples on different segments take the bound of their difference in
 //! joint space.
 //!
+//! A bound taken at one sample thus falls in proportion to `|Δs|` along its segment, and how
+//! far it stays at or above a floor is a [`Reach`]: the quotient of its margin by the
+//! segment's bound, shrunk by 1e-12 of itself and then confirmed by the same arithmetic as
+//! the bound at a sample. That arithmetic only grows with `|Δs|`, so every sample within the
+//! reach keeps the bound above the floor, and a sample asks only whether its own `s` is
+//! within it.
+//!
 //! # Cost
 //! Per segment, the four bounds of its motion; per pair of samples on one segment, one
-//! multiplication per link or pair instead of one per link or pair and joint.
+//! multiplication per link or pair instead of one per link or pair and joint; per reach, one
+//! division and one confirmation per link or pair, then one comparison per sample.
 
 use super::timing::{PathPoint, Trajectory};
 use crate::collision::link_model::LINK_COUNT;
@@ -42,6 +50,39 @@ fn part(whole: f64, h: f64) -> f64 {
     } else {
         whole * h + ROUNDING_ALLOWANCE
     }
+}
+
+/// The largest part `h` of a segment over which every bound `value` that loses
+/// `part(whole, h)` (one per pair of `bounds`) stays at or above `floor` and above zero, if
+/// they do so at all. The least exact quotient is shrunk a little and then confirmed by
+/// `part` itself; `part` only grows with `h`, so the bounds hold over every part up to the
+/// answer. An infinite value (no obstacle of its kind) never runs down.
+fn reach(bounds: impl Iterator<Item = (f64, f64)> + Clone, floor: f64) -> Option<f64> {
+    let target = floor.max(0.0);
+    let quotient = bounds
+        .clone()
+        .filter(|&(value, whole)| whole != 0.0 && value != f64::INFINITY)
+        .map(|(value, whole)| (value - ROUNDING_ALLOWANCE - target) / whole)
+        .fold(f64::INFINITY, f64::min);
+    let h = if quotient == f64::INFINITY {
+        quotient
+    } else {
+        quotient * (1.0 - 1e-12)
+    };
+    let holds = bounds.into_iter().all(|(value, whole)| {
+        let left = value - part(whole, h);
+        value == f64::INFINITY || (left >= floor && left > 0.0)
+    });
+    (h >= 0.0 && holds).then_some(h)
+}
+
+/// The samples where a bound taken at one sample still holds: those on the same segment
+/// no farther from it in `s` than `h`.
+#[derive(Debug, Clone, Copy)]
+pub struct Reach {
+    segment: usize,
+    s: f64,
+    h: f64,
 }
 
 const PAIRS: usize = SELF_COLLISION_PAIRS.len();
@@ -123,14 +164,6 @@ impl<'a> SampleTravel<'a> {
         }
     }
 
-    /// How far any arm point can have moved from sample `from` to sample `to`.
-    pub fn arm(&self, from: usize, to: usize) -> f64 {
-        match self.along(from, to) {
-            Some((segment, h)) => part(segment.arm, h),
-            None => self.checker.sweep(&self.delta(from, to)),
-        }
-    }
-
     /// How far any checked pair can have closed in from sample `from` to sample `to`.
     pub fn itself(&self, from: usize, to: usize) -> f64 {
         match self.along(from, to) {
@@ -145,6 +178,84 @@ impl<'a> SampleTravel<'a> {
             Some((segment, h)) => segment.pairs.map(|whole| part(whole, h)),
             None => self.checker.pair_sweeps(&self.delta(from, to)),
         }
+    }
+
+    /// The segment sample `from` lies on, its bounds and the sample's place on it.
+    fn segment_of(&self, from: usize) -> Option<(usize, &SegmentSweeps, f64)> {
+        self.on_path[from].map(|point| (point.segment, &self.segments[point.segment], point.s))
+    }
+
+    /// Where the links' bounds taken at sample `from` (each of `values`, per link, less how
+    /// far that link can have moved: [`SampleTravel::links`]) all stay at or above `floor` and
+    /// above zero; `None` where that is at no other sample, or where `from` lies on no segment.
+    pub fn links_reach(
+        &self,
+        from: usize,
+        values: &[&[f64; LINK_COUNT]],
+        floor: f64,
+    ) -> Option<Reach> {
+        let (segment, sweeps, s) = self.segment_of(from)?;
+        let bounds = values
+            .iter()
+            .flat_map(|values| values.iter().copied().zip(sweeps.links));
+        reach(bounds, floor).map(|h| Reach { segment, s, h })
+    }
+
+    /// Where a bound `value` on every arm point's clearance taken at sample `from`, less how
+    /// far any arm point can have moved ([`SampleTravel::arm`]), stays at or above `floor`
+    /// and above zero.
+    pub fn arm_reach(&self, from: usize, value: f64, floor: f64) -> Option<Reach> {
+        let (segment, sweeps, s) = self.segment_of(from)?;
+        reach(std::iter::once((value, sweeps.arm)), floor).map(|h| Reach { segment, s, h })
+    }
+
+    /// Where the self-clearance bound taken at sample `from` stays at or above `floor` and
+    /// above zero: the nearest pair's `value` less the most any pair can have closed in
+    /// ([`SampleTravel::itself`]), or else each pair's `pairs` bound less its own approach
+    /// ([`SampleTravel::pairs`]), whichever holds farther.
+    pub fn self_reach(
+        &self,
+        from: usize,
+        value: f64,
+        pairs: &[f64; PAIRS],
+        floor: f64,
+    ) -> Option<Reach> {
+        let (segment, sweeps, s) = self.segment_of(from)?;
+        let whole = reach(std::iter::once((value, sweeps.itself)), floor);
+        let per_pair = reach(pairs.iter().copied().zip(sweeps.pairs), floor);
+        let h = match (whole, per_pair) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        };
+        h.map(|h| Reach { segment, s, h })
+    }
+
+    /// Whether `sample` is within `reach`.
+    pub fn within(&self, reach: &Reach, sample: usize) -> bool {
+        self.on_path[sample].is_some_and(|point| {
+            point.segment == reach.segment && (point.s - reach.s).abs() <= reach.h
+        })
+    }
+
+    /// Per link, the most it can move between a reach's sample and any sample within it.
+    pub fn links_within(&self, reach: &Reach) -> [f64; LINK_COUNT] {
+        self.segments[reach.segment]
+            .links
+            .map(|whole| part(whole, reach.h))
+    }
+
+    /// The most any checked pair can close in between a reach's sample and any sample
+    /// within it.
+    pub fn itself_within(&self, reach: &Reach) -> f64 {
+        part(self.segments[reach.segment].itself, reach.h)
+    }
+
+    /// Per checked pair, the most its links can close in between a reach's sample and any
+    /// sample within it.
+    pub fn pairs_within(&self, reach: &Reach) -> [f64; PAIRS] {
+        self.segments[reach.segment]
+            .pairs
+            .map(|whole| part(whole, reach.h))
     }
 }
 
@@ -198,7 +309,6 @@ mod tests {
                 for (bound, exact) in links.iter().zip(checker.link_travel(&delta)) {
                     within(*bound, exact);
                 }
-                within(travel.arm(from, to), checker.sweep(&delta));
                 within(travel.itself(from, to), checker.self_sweep(&delta));
                 for (bound, exact) in travel
                     .pairs(from, to)
@@ -247,5 +357,81 @@ mod tests {
             }
             assert!(travel.links(from, to)[LINK_COUNT - 1] > 0.0);
         }
+    }
+
+    /// Within a reach every bound it was taken for stays at or above its floor, measured by
+    /// the checker's own bounds of the samples' difference in joint space; the first sample
+    /// of the segment past the reach is within a hair of running below it; and a reach is
+    /// not empty where the bound starts well above its floor.
+    #[test]
+    fn within_a_reach_the_bounds_stay_above_their_floor() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let profile = RobotProfile::panda();
+        let motion = MotionLimits::streaming(&profile.limits);
+        let checker =
+            ValidityChecker::new(&cluttered(&mut rng), crate::collision::LinkModel::CAPSULES);
+        let (mut inside, mut past) = (0, 0);
+        for _ in 0..20 {
+            let waypoints: Vec<JointVector> = (0..3)
+                .map(|_| {
+                    let mut q = JointVector::from_fn(|_, _| rng.random_range(-2.5..=2.5));
+                    profile.limits.clamp(&mut q);
+                    q
+                })
+                .collect();
+            let trajectory = Trajectory::new(&waypoints, &motion);
+            let travel = SampleTravel::new(&trajectory, CONTROL_PERIOD, &checker);
+            let positions = travel.positions();
+            for _ in 0..50 {
+                let from = rng.random_range(0..positions.len());
+                let links: [f64; LINK_COUNT] = std::array::from_fn(|_| rng.random_range(0.05..0.5));
+                let pairs: [f64; PAIRS] = std::array::from_fn(|_| rng.random_range(0.05..0.5));
+                let value = pairs.iter().copied().fold(f64::INFINITY, f64::min);
+                let floor = rng.random_range(0.0..0.04);
+                let reaches = [
+                    travel.links_reach(from, &[&links], floor),
+                    travel.self_reach(from, value, &pairs, floor),
+                    travel.arm_reach(from, value, floor),
+                ];
+                let bounds = |to: usize| {
+                    let delta = positions[to] - positions[from];
+                    let per_link = links
+                        .iter()
+                        .zip(checker.link_travel(&delta))
+                        .map(|(value, moved)| value - moved)
+                        .fold(f64::INFINITY, f64::min);
+                    let per_pair = pairs
+                        .iter()
+                        .zip(checker.pair_sweeps(&delta))
+                        .map(|(value, moved)| value - moved)
+                        .fold(f64::INFINITY, f64::min);
+                    let itself = (value - checker.self_sweep(&delta)).max(per_pair);
+                    [per_link, itself, value - checker.sweep(&delta)]
+                };
+                for (kind, reach) in reaches.iter().enumerate() {
+                    let reach = reach.expect("every bound starts above its floor");
+                    let segment = |to: usize| travel.on_path[to].map(|point| point.segment);
+                    let mut to = from;
+                    while to + 1 < positions.len() && travel.within(&reach, to + 1) {
+                        to += 1;
+                        let bound = bounds(to)[kind];
+                        assert!(
+                            bound >= floor && bound > 0.0,
+                            "{kind}: {bound} below {floor}"
+                        );
+                        inside += 1;
+                    }
+                    if to + 1 < positions.len() && segment(to + 1) == segment(from) {
+                        let bound = bounds(to + 1)[kind];
+                        assert!(bound < floor + 1e-9, "{kind}: past the reach at {bound}");
+                        past += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            inside > 10_000 && past > 500,
+            "{inside} inside, {past} past"
+        );
     }
 }
