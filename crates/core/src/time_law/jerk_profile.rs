@@ -277,17 +277,39 @@ impl JerkProfile {
 
     /// The state at time `t`; before 0 the start state, after the end rest at the end.
     pub fn at(&self, t: f64) -> Kinematics1 {
+        self.at_by(t, || {
+            self.phases
+                .partition_point(|p| p.start_time <= t)
+                .saturating_sub(1)
+        })
+    }
+
+    /// The state at time `t`, to the bit [`JerkProfile::at`]'s, for times asked in order:
+    /// `phase` is the phase of the last time asked (0 before the first), from which the phase
+    /// of `t`, no earlier, is found by walking forward instead of by a binary search. The
+    /// phases start in order, so the walk stops at the phase the search finds.
+    pub fn at_onward(&self, t: f64, phase: &mut usize) -> Kinematics1 {
+        self.at_by(t, || {
+            while self
+                .phases
+                .get(*phase + 1)
+                .is_some_and(|next| next.start_time <= t)
+            {
+                *phase += 1;
+            }
+            *phase
+        })
+    }
+
+    /// The state at time `t`, in the phase `phase` finds where `t` falls inside the motion.
+    fn at_by(&self, t: f64, phase: impl FnOnce() -> usize) -> Kinematics1 {
         if t >= self.duration {
             return Kinematics1 {
                 position: self.end_position,
                 ..Kinematics1::default()
             };
         }
-        let index = self
-            .phases
-            .partition_point(|p| p.start_time <= t)
-            .saturating_sub(1);
-        let phase = &self.phases[index];
+        let phase = &self.phases[phase()];
         phase.at((t - phase.start_time).max(0.0))
     }
 
@@ -400,6 +422,27 @@ mod tests {
         assert!((profile.duration() - (distance / v + v / a + a / j)).abs() < 1e-12);
         let peaks = profile.peaks();
         assert!((peaks.velocity - v).abs() < 1e-12 && (peaks.acceleration - a).abs() < 1e-12);
+    }
+
+    /// Walking the phases onward answers what the binary search answers, to the bit, at
+    /// every time of a sweep in order: before the start, on every phase boundary, repeated
+    /// times, inside phases and after the end.
+    #[test]
+    fn walking_the_phases_onward_answers_as_the_search_does() {
+        for distance in [1e-6, 0.1, 1.0, 10.0] {
+            let profile = JerkProfile::rest_to_rest(distance, PANDA_JOINT2);
+            let mut times: Vec<f64> = profile.phases.iter().map(|p| p.start_time).collect();
+            let duration = profile.duration();
+            times.extend((0..=1000).map(|k| k as f64 * duration / 997.0));
+            times.extend([-1.0, 0.0, duration, duration * 1.5]);
+            times.sort_by(f64::total_cmp);
+            let repeated: Vec<f64> = times.iter().flat_map(|&t| [t, t]).collect();
+            let mut phase = 0;
+            for t in repeated {
+                assert_eq!(profile.at_onward(t, &mut phase), profile.at(t), "t = {t}");
+            }
+            assert_eq!(phase, profile.phases.len() - 1);
+        }
     }
 
     #[test]

@@ -10,9 +10,11 @@
 //! path, for the final check.
 //!
 //! # Cost
-//! One evaluation (a binary search over segments and phases) per sample.
+//! One evaluation (a binary search over segments and phases) per sample; the positions on
+//! the path walk forward over the segments and phases instead, since the samples come in
+//! order.
 
-use super::timing::{PathPoint, Trajectory};
+use super::timing::{PathCursor, PathPoint, Trajectory};
 use crate::robot::JointVector;
 use crate::time_law::CONTROL_PERIOD;
 use thiserror::Error;
@@ -101,7 +103,9 @@ impl Trajectory {
         &self,
         period: f64,
     ) -> impl ExactSizeIterator<Item = (JointVector, Option<PathPoint>)> + '_ {
-        self.sample_times(period).map(move |t| self.on_path(t))
+        let mut cursor = PathCursor::default();
+        self.sample_times(period)
+            .map(move |t| self.on_path(t, &mut cursor))
     }
 
     /// The times of the samples every `period`: `k × period` from 0 to the first at or after

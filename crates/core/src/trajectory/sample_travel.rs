@@ -267,26 +267,31 @@ mod tests {
     use crate::time_law::{CONTROL_PERIOD, MotionLimits};
     use rand::{RngExt, SeedableRng};
 
+    /// A trajectory through three random configurations in the Panda's joint ranges, timed
+    /// for streaming.
+    fn random_trajectory(rng: &mut rand_chacha::ChaCha8Rng) -> Trajectory {
+        let profile = RobotProfile::panda();
+        let waypoints: Vec<JointVector> = (0..3)
+            .map(|_| {
+                let mut q = JointVector::from_fn(|_, _| rng.random_range(-2.5..=2.5));
+                profile.limits.clamp(&mut q);
+                q
+            })
+            .collect();
+        Trajectory::new(&waypoints, &MotionLimits::streaming(&profile.limits))
+    }
+
     /// The positions are the command stream's to the bit, and between any two samples of a
     /// trajectory, on one segment or not, each bound is at least the checker's bound of their
     /// difference in joint space, and within the allowance of it.
     #[test]
     fn the_bounds_along_a_segment_hold_the_checkers_bounds_of_the_samples_difference() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
-        let profile = RobotProfile::panda();
-        let motion = MotionLimits::streaming(&profile.limits);
         let checker =
             ValidityChecker::new(&cluttered(&mut rng), crate::collision::LinkModel::CAPSULES);
         let (mut on_one_segment, mut across) = (0, 0);
         for _ in 0..20 {
-            let waypoints: Vec<JointVector> = (0..3)
-                .map(|_| {
-                    let mut q = JointVector::from_fn(|_, _| rng.random_range(-2.5..=2.5));
-                    profile.limits.clamp(&mut q);
-                    q
-                })
-                .collect();
-            let trajectory = Trajectory::new(&waypoints, &motion);
+            let trajectory = random_trajectory(&mut rng);
             let travel = SampleTravel::new(&trajectory, CONTROL_PERIOD, &checker);
             let commanded: Vec<JointVector> = trajectory
                 .samples(CONTROL_PERIOD)
@@ -366,20 +371,11 @@ mod tests {
     #[test]
     fn within_a_reach_the_bounds_stay_above_their_floor() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-        let profile = RobotProfile::panda();
-        let motion = MotionLimits::streaming(&profile.limits);
         let checker =
             ValidityChecker::new(&cluttered(&mut rng), crate::collision::LinkModel::CAPSULES);
         let (mut inside, mut past) = (0, 0);
         for _ in 0..20 {
-            let waypoints: Vec<JointVector> = (0..3)
-                .map(|_| {
-                    let mut q = JointVector::from_fn(|_, _| rng.random_range(-2.5..=2.5));
-                    profile.limits.clamp(&mut q);
-                    q
-                })
-                .collect();
-            let trajectory = Trajectory::new(&waypoints, &motion);
+            let trajectory = random_trajectory(&mut rng);
             let travel = SampleTravel::new(&trajectory, CONTROL_PERIOD, &checker);
             let positions = travel.positions();
             for _ in 0..50 {

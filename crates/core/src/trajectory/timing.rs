@@ -15,7 +15,8 @@
 //!
 //! # Cost
 //! Building is O(segments); evaluating at a time is a binary search over the segments and
-//! over one profile's phases.
+//! over one profile's phases, or, for times in order ([`Trajectory::on_path`] with a
+//! [`PathCursor`]), a walk forward from where the last one lay.
 
 use crate::robot::{DOF, JointVector};
 use crate::time_law::{JerkProfile, MotionLimits, segment_profile};
@@ -65,15 +66,24 @@ impl Segment {
         }
     }
 
-    /// The position at `t` and the path parameter there (1 once the profile is over).
-    fn on_path(&self, t: f64) -> (JointVector, f64) {
+    /// The position at `t` and the path parameter there (1 once the profile is over), the
+    /// profile's phase found onward from `phase` ([`JerkProfile::at_onward`]).
+    fn on_path(&self, t: f64, phase: &mut usize) -> (JointVector, f64) {
         if t >= self.end_time() {
             (self.to, 1.0)
         } else {
-            let s = self.profile.at(t - self.start_time).position;
+            let s = self.profile.at_onward(t - self.start_time, phase).position;
             (self.position_at(t, s), s)
         }
     }
+}
+
+/// Where the last position asked of [`Trajectory::on_path`] lay (the segment and its
+/// profile's phase), from which the next, no earlier, is found by walking forward.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct PathCursor {
+    segment: usize,
+    phase: usize,
 }
 
 /// Where a position lies on a trajectory's path: on segment `segment` (from waypoint
@@ -218,36 +228,55 @@ impl Trajectory {
     }
 
     /// The position at `t`, to the bit [`Trajectory::at`]'s, and where it lies on the path;
-    /// `None` for a trajectory without segments.
-    pub fn on_path(&self, t: f64) -> (JointVector, Option<PathPoint>) {
+    /// `None` for a trajectory without segments. For times asked in order: `cursor` (from
+    /// its default before the first) is where the last one lay, and the segment and phase of
+    /// `t` are found by walking forward from it instead of by binary searches. The segments
+    /// and phases start in order, so the walk stops where the searches would.
+    pub fn on_path(&self, t: f64, cursor: &mut PathCursor) -> (JointVector, Option<PathPoint>) {
         let last = self.segments.len().checked_sub(1);
-        match self.locate(t) {
+        let onward = || {
+            while self
+                .segments
+                .get(cursor.segment + 1)
+                .is_some_and(|next| next.start_time <= t)
+            {
+                cursor.segment += 1;
+                cursor.phase = 0;
+            }
+            cursor.segment
+        };
+        match self.locate_by(t, onward) {
             Located::Start => (self.start(), last.map(|_| PathPoint { segment: 0, s: 0.0 })),
             Located::Goal => (
                 self.goal(),
                 last.map(|segment| PathPoint { segment, s: 1.0 }),
             ),
             Located::On(segment) => {
-                let (position, s) = self.segments[segment].on_path(t);
+                let (position, s) = self.segments[segment].on_path(t, &mut cursor.phase);
                 (position, Some(PathPoint { segment, s }))
             }
         }
     }
 
     /// The part of the trajectory `t` falls in: before the motion (or without segments),
-    /// after it, or on one segment.
+    /// after it, or on one segment, found by a binary search.
     fn locate(&self, t: f64) -> Located {
+        self.locate_by(t, || {
+            self.segments
+                .partition_point(|s| s.start_time <= t)
+                .saturating_sub(1)
+        })
+    }
+
+    /// [`Trajectory::locate`] with the segment of a time inside the motion found by `segment`.
+    fn locate_by(&self, t: f64, segment: impl FnOnce() -> usize) -> Located {
         if t <= 0.0 || self.segments.is_empty() {
             return Located::Start;
         }
         if t >= self.duration() {
             return Located::Goal;
         }
-        Located::On(
-            self.segments
-                .partition_point(|s| s.start_time <= t)
-                .saturating_sub(1),
-        )
+        Located::On(segment())
     }
 
     /// The peaks each joint reaches over the whole trajectory.
