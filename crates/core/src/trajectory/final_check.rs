@@ -496,13 +496,15 @@ impl<'a> SampleBounds<'a> {
     /// sample on another segment than its anchor takes the bounds again.
     fn measure(travel: &'a SampleTravel<'a>) -> Self {
         let (positions, checker) = (travel.positions(), travel.checker());
+        // On the 5-box problems of `cargo bench --bench planners` about one sample in seven
+        // takes its bounds again: room for one in four spares most of the growing.
         let mut bounds = SampleBounds {
             travel,
             positions,
             checker,
-            stretches: Vec::new(),
-            environments: Vec::new(),
-            selves: Vec::new(),
+            stretches: Vec::with_capacity(positions.len() / 4),
+            environments: Vec::with_capacity(positions.len() / 4),
+            selves: Vec::with_capacity(positions.len() / 4),
             exact: BTreeMap::new(),
         };
         for (sample, q) in positions.iter().enumerate() {
