@@ -624,13 +624,17 @@ impl<'a> SampleBounds<'a> {
 
     /// The least exact value of one clearance over every sample, at the first sample that
     /// has it. The samples are visited in order with the least found so far: a sample whose
-    /// lower bound (its own, or the last fresh one less how far the arm has moved since, per
-    /// checked pair for the self-clearance: [`Fresh`]) exceeds it cannot hold the least and
-    /// is passed over; any other gets a fresh bound (the sphere cover's for the boxes) and,
-    /// where that does not exceed it either, that clearance is measured exactly (`measure`,
-    /// the query [`ValidityChecker::check_state`] makes, with every checked pair's bound for
-    /// the self-clearance). The least found only falls, so no sample passed over can hold it;
-    /// then the least of the measured samples is taken, ties going to the first.
+    /// lower bound exceeds it cannot hold the least and is passed over. That bound is its
+    /// stretch's (its own at the stretch's first sample; at the later ones, the stretch's
+    /// least where that exceeds the least found, else its anchor's carried, within the reach
+    /// where it stays above: [`SampleBounds::above`]), or the last fresh one's, within its
+    /// reach (a box or floor bound less how far any arm point can have moved, the
+    /// self-clearance's per checked pair). Any other sample gets a fresh bound (the sphere
+    /// cover's for the boxes) and, where that does not exceed the least either, that
+    /// clearance is measured exactly (`measure`, the query [`ValidityChecker::check_state`]
+    /// makes, with every checked pair's bound for the self-clearance). The least found only
+    /// falls, so no sample passed over can hold it; then the least of the measured samples is
+    /// taken, ties going to the first.
     fn least<T: Copy>(
         &self,
         quantity: ClearanceKind,

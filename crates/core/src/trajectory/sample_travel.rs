@@ -202,8 +202,8 @@ impl<'a> SampleTravel<'a> {
     }
 
     /// Where a bound `value` on every arm point's clearance taken at sample `from`, less how
-    /// far any arm point can have moved ([`SampleTravel::arm`]), stays at or above `floor`
-    /// and above zero.
+    /// far any arm point can have moved (the segment's [`ValidityChecker::sweep`], in part),
+    /// stays at or above `floor` and above zero.
     pub fn arm_reach(&self, from: usize, value: f64, floor: f64) -> Option<Reach> {
         let (segment, sweeps, s) = self.segment_of(from)?;
         reach(std::iter::once((value, sweeps.arm)), floor).map(|h| Reach { segment, s, h })
