@@ -852,4 +852,37 @@ mod tests {
             "{passed} passed, {failed} failed"
         );
     }
+
+    /// Trajectories with nothing, or in part nothing, to move: one waypoint, the start
+    /// twice, and still segments before, between and after moves. Along a segment that moves
+    /// nothing every bound holds without end; the answer is still, to the last bit, that of
+    /// measuring every sample.
+    #[test]
+    fn still_trajectories_answer_what_measuring_every_sample_answers() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let profile = RobotProfile::panda();
+        let motion = MotionLimits::streaming(&profile.limits);
+        let ready = JointVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+        let mut bent = ready;
+        bent[3] += 0.4;
+        bent[6] -= 0.5;
+        let paths = [
+            vec![ready],
+            vec![ready, ready],
+            vec![ready, ready, bent],
+            vec![ready, bent, bent, ready],
+            vec![bent, ready, ready],
+        ];
+        for round in 0..8 {
+            let checker = ValidityChecker::new(&cluttered(&mut rng), LinkModel::CAPSULES);
+            for (path, waypoints) in paths.iter().enumerate() {
+                let trajectory = Trajectory::new(waypoints, &motion);
+                assert_eq!(
+                    final_check(&trajectory, &checker, &profile.limits),
+                    every_sample_measured(&trajectory, &checker, &profile.limits),
+                    "round {round}, path {path}"
+                );
+            }
+        }
+    }
 }
