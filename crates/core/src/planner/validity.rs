@@ -40,8 +40,9 @@
 //! link) stand in for the exact query; nearer, each link's least closed-form clearance less
 //! a margin for rounding ([`link_clearance_lower_bounds`]) does while above zero, without the
 //! exact query's ranking of the whole arm's pairs; the floor's height is exact per link.
-//! Only at or below zero, and at the motion's end, is the exact clearance measured. A bound never exceeds the
-//! exact clearance, so no step is longer than the exact one and the guarantee above holds;
+//! Only at or below zero, and at the motion's end, is the exact clearance measured. A bound
+//! never exceeds the exact clearance, so no step is longer than the exact one and the
+//! guarantee above holds;
 //! contact is only ever decided by the exact query, and the state a check returns carries the
 //! exact clearances of its configuration. The meshes have no cover and are
 //! always measured exactly.

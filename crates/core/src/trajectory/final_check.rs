@@ -12,8 +12,9 @@
 //! the positions at 1 ms, with the robot at rest at the first sample before the motion and
 //! holding the last one after it. The first sample that breaks a rule is reported with its
 //! index, time, the rule and by how much. The check also keeps the smallest clearance from a
-//! box, from the floor and between the self-collision capsules over every sample, so it runs to the end even
-//! after a failure: the closest pairs it reports are those of the whole trajectory.
+//! box, from the floor and between the self-collision capsules over every sample, so it runs
+//! to the end even after a failure: the closest pairs it reports are those of the whole
+//! trajectory.
 //!
 //! Every sample is checked, but not every sample needs a query. A clearance measured at one
 //! sample, less how far any arm point can have moved since ([`ValidityChecker::link_travel`]
