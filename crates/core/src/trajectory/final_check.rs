@@ -463,7 +463,10 @@ struct Stretch {
     first: usize,
     /// The first sample's lower bounds on the box, floor and self-clearance.
     at_first: [f64; 3],
-    /// Lower bounds on the same at every later sample of the stretch.
+    /// Lower bounds on the same at every later sample of the stretch: the anchors' own
+    /// `within`, copied here because the closest-pair search reads them at every sample (read
+    /// through the anchors, the final check took 138.1 M instructions instead of 137.6 M on
+    /// the quick 5-box pipeline, callgrind).
     within: [f64; 3],
     /// The anchors: indices into [`SampleBounds`]' environments and selves.
     environment: usize,
@@ -754,6 +757,9 @@ mod tests {
     use crate::time_law::MotionLimits;
     use rand::{RngExt, SeedableRng};
 
+    /// The Panda's ready pose, which the tests' trajectories start from or around.
+    const READY: [f64; 7] = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+
     /// What the check did before it took bounds: every sample measured exactly.
     fn every_sample_measured(
         trajectory: &Trajectory,
@@ -820,7 +826,7 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let profile = RobotProfile::panda();
         let motion = MotionLimits::streaming(&profile.limits);
-        let ready = JointVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+        let ready = JointVector::from(READY);
         let padded = LinkModel::new(LinkShape::Capsules, 0.03).unwrap();
         let (mut failed, mut passed) = (0, 0);
         for round in 0..60 {
@@ -863,7 +869,7 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
         let profile = RobotProfile::panda();
         let motion = MotionLimits::streaming(&profile.limits);
-        let ready = JointVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+        let ready = JointVector::from(READY);
         let mut bent = ready;
         bent[3] += 0.4;
         bent[6] -= 0.5;
