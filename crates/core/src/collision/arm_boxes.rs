@@ -77,6 +77,37 @@ pub fn first_contact(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) ->
     None
 }
 
+/// Whether link `index` touches an obstacle: whether its clearance from one, as
+/// [`arm_clearance`] reports it, is at most zero. Only the obstacles whose bounding boxes
+/// meet the link's are measured (through the broad phase when the scene has one). Not for
+/// the meshes, whose parts are not links.
+pub fn link_touches_scene(
+    arm: &ArmState,
+    obstacles: &Obstacles,
+    model: LinkModel,
+    index: usize,
+) -> bool {
+    let link = LinkVolume::new(arm, index, model);
+    let touches = |obstacle: usize, shape| {
+        let closed_form = link.closed_form(shape);
+        link.clearance(shape, obstacle, closed_form).distance <= 0.0
+    };
+    match obstacles.broad_phase() {
+        Some(broad_phase) => {
+            let mut touched = false;
+            broad_phase.for_each_within(&link, 0.0, |obstacle| {
+                touched = touched || touches(obstacle, &obstacles.shapes[obstacle]);
+            });
+            touched
+        }
+        None => obstacles
+            .shapes
+            .iter()
+            .enumerate()
+            .any(|(obstacle, shape)| link.may_reach(shape, 0.0) && touches(obstacle, shape)),
+    }
+}
+
 /// The arm's clearance from the scene, or `None` for a scene without boxes; through the
 /// broad phase when the scene has one; the meshes' when the model is theirs.
 pub fn arm_clearance(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) -> Option<Clearance> {
@@ -189,10 +220,8 @@ pub fn arm_clearance_lower_bound(
 }
 
 /// Per link, a lower bound on its clearance from the scene, as
-/// [`arm_clearance_lower_bound`] gives for the whole arm: the link's least closed-form
-/// clearance less [`near_margin`](super::link_box::near_margin). Infinite for a link with no
-/// obstacle; `None` for the meshes. Each link searches the pairs with its own nearest so far,
-/// so it visits more pairs than the whole arm's bound, which prunes by the nearest link.
+/// [`arm_clearance_lower_bound`] gives for the whole arm: [`link_clearance_lower_bound`] of
+/// every link. Infinite for a link with no obstacle; `None` for the meshes.
 pub fn link_clearance_lower_bounds(
     arm: &ArmState,
     obstacles: &Obstacles,
@@ -202,20 +231,34 @@ pub fn link_clearance_lower_bounds(
         return None;
     }
     Some(std::array::from_fn(|index| {
-        let link = LinkVolume::new(arm, index, model);
-        let mut near = NearPairs::new();
-        match obstacles.broad_phase() {
-            Some(broad_phase) => broad_phase.offer_near_pairs(&obstacles.shapes, &link, &mut near),
-            None => {
-                for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
-                    if link.may_reach(shape, near.reach()) {
-                        near.offer(index, obstacle, link.closed_form(shape));
-                    }
+        link_clearance_lower_bound(arm, obstacles, model, index)
+    }))
+}
+
+/// A lower bound on link `index`'s clearance from the scene: its least closed-form clearance
+/// less [`near_margin`](super::link_box::near_margin); infinite with no obstacle. Each link
+/// searches the pairs with its own nearest so far, so it visits more pairs than the whole
+/// arm's bound, which prunes by the nearest link. Not for the meshes, whose parts are not
+/// links.
+pub fn link_clearance_lower_bound(
+    arm: &ArmState,
+    obstacles: &Obstacles,
+    model: LinkModel,
+    index: usize,
+) -> f64 {
+    let link = LinkVolume::new(arm, index, model);
+    let mut near = NearPairs::new();
+    match obstacles.broad_phase() {
+        Some(broad_phase) => broad_phase.offer_near_pairs(&obstacles.shapes, &link, &mut near),
+        None => {
+            for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
+                if link.may_reach(shape, near.reach()) {
+                    near.offer(index, obstacle, link.closed_form(shape));
                 }
             }
         }
-        less_near_margin(near.bound())
-    }))
+    }
+    less_near_margin(near.bound())
 }
 
 /// A closed-form clearance less how far the reported one may lie below it.
@@ -283,5 +326,61 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Whether a link touches the scene is decided as the exact clearance decides it, link by
+    /// link and for the whole arm, with and without the broad phase: at random
+    /// configurations and at configurations bisected to within 1e-12 rad of where contact
+    /// begins.
+    #[test]
+    fn a_link_touches_the_scene_where_its_exact_clearance_is_at_most_zero() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(37);
+        let padded = LinkModel::new(LinkShape::Capsules, 0.02).unwrap();
+        let (mut touching, mut free, mut bisected) = (0, 0, 0);
+        for round in 0..30 {
+            let scene = cluttered(&mut rng);
+            let model = [LinkModel::CAPSULES, LinkModel::SEGMENTS, padded][round % 3];
+            let obstacles = Obstacles::with_broad_phase(&scene, round % 2 == 0);
+            let touches = |q: &JointVector| {
+                let arm = forward_kinematics(q);
+                let links: Vec<bool> = (0..LINKS.len())
+                    .map(|link| link_touches_scene(&arm, &obstacles, model, link))
+                    .collect();
+                for (link, &touched) in links.iter().enumerate() {
+                    let exact = exact_link_clearance(&arm, &obstacles, model, link);
+                    assert_eq!(touched, exact <= 0.0, "link {link} at {q:?}: {exact}");
+                }
+                let arm_touches =
+                    arm_clearance(&arm, &obstacles, model).is_some_and(|c| c.distance <= 0.0);
+                assert_eq!(links.contains(&true), arm_touches, "at {q:?}");
+                arm_touches
+            };
+            let mut seen = (None, None);
+            for _ in 0..100 {
+                let q = JointVector::from_fn(|_, _| rng.random_range(-2.5..=2.5));
+                if touches(&q) {
+                    touching += 1;
+                    seen.0 = Some(q);
+                } else {
+                    free += 1;
+                    seen.1 = Some(q);
+                }
+            }
+            if let (Some(mut inside), Some(mut outside)) = seen {
+                while (inside - outside).norm() > 1e-12 {
+                    let middle = (inside + outside) / 2.0;
+                    if touches(&middle) {
+                        inside = middle;
+                    } else {
+                        outside = middle;
+                    }
+                    bisected += 1;
+                }
+            }
+        }
+        assert!(
+            touching > 100 && free > 1000 && bisected > 500,
+            "{touching} {free} {bisected}"
+        );
     }
 }

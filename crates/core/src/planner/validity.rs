@@ -35,17 +35,33 @@
 //! as every pair's bound.
 //!
 //! Between a motion's ends the per-link clearances a step divides need not be exact, only
-//! lower bounds: where the sphere cover of the capsules ([`crate::collision::arm_spheres`])
-//! is clear of every obstacle by [`CHEAP_STEP_MIN`] or more, its SIMD bounds (one lane a
-//! link) stand in for the exact query; nearer, each link's least closed-form clearance less
-//! a margin for rounding ([`link_clearance_lower_bounds`]) does while above zero, without the
-//! exact query's ranking of the whole arm's pairs; the floor's height is exact per link.
-//! Only at or below zero, and at the motion's end, is the exact clearance measured. A bound
-//! never exceeds the exact clearance, so no step is longer than the exact one and the
-//! guarantee above holds;
-//! contact is only ever decided by the exact query, and the state a check returns carries the
-//! exact clearances of its configuration. The meshes have no cover and are
-//! always measured exactly.
+//! lower bounds, taken link by link: where a link's sphere cover
+//! ([`crate::collision::arm_spheres`]) is clear of every obstacle by [`CHEAP_STEP_MIN`] or
+//! more, its SIMD bound (one lane a link) stands in for the exact query; a nearer link takes
+//! the larger of that and its least closed-form clearance less a margin for rounding
+//! ([`link_clearance_lower_bound`]), without the exact query's ranking of the whole arm's
+//! pairs; the floor's height is exact per link. So only the links near a box pay for closed
+//! forms. Only where the least bound is at or below zero, and at the motion's end, is the
+//! exact clearance measured. A bound never exceeds the exact clearance, so no step is longer
+//! than the exact one and the guarantee above holds; contact is only ever decided by the
+//! exact query, and the state a check returns carries the exact clearances of its
+//! configuration. The meshes have no cover and are always measured exactly.
+//!
+//! Whether a single configuration is clear of the scene ([`ValidityChecker::is_free`], the
+//! probes of [`super::motion`]) is decided the same way: a link whose cover lane is above
+//! zero is clear, and only the others are asked whether they touch a box
+//! ([`link_touches_scene`], which measures only the boxes whose bounding boxes meet the
+//! link's). That decides as the exact clearance does.
+//!
+//! Link by link, on 30 of the seeded 5-box problems (capsules, `auto`, `PLANNERS_QUICK=1 cargo
+//! bench --bench planners -- pipeline`, callgrind), the planner took 237.7 M instructions
+//! before, 215.1 M with the steps' bounds link by link, and 201.3 M with the probes too; the
+//! `lab` section's RRT-Connect solves (oriented boxes, cylinders, table, shelf and cage,
+//! whose closed forms cost more) 373.6 M instead of 604.0 M. Every path was the same.
+//! Before, a step near a box
+//! took every link's closed forms (6,500 instructions a step, 40 bounding-box tests and about
+//! nine closed forms), and a probe the cover, then the whole arm's closed forms, then nearly
+//! always (1,872 of 1,952 times) the exact query as well.
 //!
 //! Each link's advance is the larger of its static bound and the one from the configuration
 //! where the step starts ([`crate::robot::link_sweep`]). On 30 of the seeded 5-box problems
@@ -58,13 +74,16 @@
 //! # Cost
 //! Far from obstacles a step costs one forward kinematics and the sphere cover's SIMD bound
 //! (about 30 spheres against each obstacle, eight per instruction), plus a self-collision
-//! query when the bound has run down, and a few operations per checked pair; within
-//! `CHEAP_STEP_MIN` of an obstacle each link's closed forms replace the cover, and the steps
+//! query when the bound has run down, and a few operations per checked pair; the links
+//! within `CHEAP_STEP_MIN` of an obstacle add their closed forms to the cover, and the steps
 //! shrink with the nearest link's clearance: a head-on approach takes a few dozen down to
 //! the contact margin, a graze at clearance `c` about one per `c` of the link's travel.
 
 use crate::collision::arm_arm::pair_sweep_radii;
-use crate::collision::arm_boxes::{arm_clearance_lower_bound, link_clearance_lower_bounds};
+use crate::collision::arm_boxes::{
+    arm_clearance_lower_bound, link_clearance_lower_bound, link_clearance_lower_bounds,
+    link_touches_scene,
+};
 use crate::collision::arm_spheres::{COVER_SLACK, SphereCover};
 use crate::collision::link_floor::link_floor_clearances;
 use crate::collision::link_model::{LINK_COUNT, least_of_links};
@@ -381,12 +400,25 @@ impl ValidityChecker {
         self.scene_clear_at(&forward_kinematics(q))
     }
 
+    /// Whether `arm` is clear of every box and of the floor: the floor's height, then each
+    /// link's sphere-cover lane where it is above zero, else whether that link touches a box
+    /// ([`link_touches_scene`]); without a cover, the closed forms' bound, else the exact
+    /// clearance.
     fn scene_clear_at(&self, arm: &ArmState) -> bool {
-        let boxes_free = self.box_bound(arm).is_some()
-            || arm_clearance_lower_bound(arm, &self.obstacles, self.model)
-                .is_some_and(|bound| bound > 0.0)
-            || arm_clearance(arm, &self.obstacles, self.model).is_none_or(|c| c.distance > 0.0);
-        boxes_free && self.floor_at(arm) > 0.0
+        if self.floor_at(arm) <= 0.0 {
+            return false;
+        }
+        match self.cover_lanes(arm) {
+            Some(lanes) => lanes.iter().enumerate().all(|(link, &lane)| {
+                lane > 0.0 || !link_touches_scene(arm, &self.obstacles, self.model, link)
+            }),
+            None => {
+                arm_clearance_lower_bound(arm, &self.obstacles, self.model)
+                    .is_some_and(|bound| bound > 0.0)
+                    || arm_clearance(arm, &self.obstacles, self.model)
+                        .is_none_or(|c| c.distance > 0.0)
+            }
+        }
     }
 
     /// The state at `q` with arm `arm`, its box and floor clearances measured and its
@@ -444,22 +476,28 @@ impl ValidityChecker {
         Some(lanes.lower_bounds(cover.place(arm)))
     }
 
-    /// Per link, a lower bound above zero on the box clearance at `arm`, for a motion step
-    /// whose least bound was `last`: the sphere cover's lanes when their least is at least
-    /// [`CHEAP_STEP_MIN`] (tried only when `last` was, since near obstacles it rarely is),
-    /// else the closed forms' when their least is above zero.
-    fn step_bounds(&self, arm: &ArmState, last: f64) -> Option<[f64; LINK_COUNT]> {
+    /// Per link, a lower bound above zero on the box clearance at `arm` for a motion step:
+    /// the sphere cover's lane where it is at least [`CHEAP_STEP_MIN`], else the larger of it
+    /// and the link's closed forms' ([`link_clearance_lower_bound`]); every link's closed
+    /// forms without a cover. `None` when their least is not above zero, or for the meshes.
+    fn step_bounds(&self, arm: &ArmState) -> Option<[f64; LINK_COUNT]> {
         if !self.step_bounds {
             return None;
         }
-        let cover = (last >= CHEAP_STEP_MIN)
-            .then(|| self.cover_lanes(arm))
-            .flatten()
-            .filter(|bounds| least_of_links(bounds) >= CHEAP_STEP_MIN);
-        cover.or_else(|| {
-            link_clearance_lower_bounds(arm, &self.obstacles, self.model)
-                .filter(|bounds| least_of_links(bounds) > 0.0)
-        })
+        let bounds = match self.cover_lanes(arm) {
+            Some(mut lanes) => {
+                for (link, lane) in lanes.iter_mut().enumerate() {
+                    if *lane < CHEAP_STEP_MIN {
+                        let closed_form =
+                            link_clearance_lower_bound(arm, &self.obstacles, self.model, link);
+                        *lane = lane.max(closed_form);
+                    }
+                }
+                lanes
+            }
+            None => link_clearance_lower_bounds(arm, &self.obstacles, self.model)?,
+        };
+        (least_of_links(&bounds) > 0.0).then_some(bounds)
     }
 
     /// Per link, a lower bound on its box clearance at `arm` from the sphere cover's lanes,
@@ -517,12 +555,11 @@ impl ValidityChecker {
             } else {
                 pairs.measure(&arm, t)
             };
-            // On the way, lower bounds stand in for the exact box clearance: the sphere
-            // cover's where they allow a step nearly as long, else each link's closed forms'
-            // where they are above zero; the end state is always measured.
-            let cheap = (t < 1.0)
-                .then(|| self.step_bounds(&arm, least_of_links(&bounds)))
-                .flatten();
+            // On the way, lower bounds stand in for the exact box clearance, link by link:
+            // the sphere cover's where it allows a step nearly as long, else the link's
+            // closed forms' too, while their least is above zero; the end state is always
+            // measured.
+            let cheap = (t < 1.0).then(|| self.step_bounds(&arm)).flatten();
             if let Some(boxes) = cheap {
                 if self_clearance.0.distance <= 0.0 {
                     return Err(Blocked {
@@ -707,6 +744,72 @@ mod tests {
         assert!(
             free >= 500 && blocked >= 500,
             "{free} free, {blocked} blocked"
+        );
+    }
+
+    /// A motion step's bound of each link never exceeds the link's exact clearance, and is
+    /// either the cover's at [`CHEAP_STEP_MIN`] or more, or within the closed forms' margin of
+    /// the exact clearance; no bound is given only where some link is within that margin of
+    /// a box.
+    #[test]
+    fn a_steps_link_bounds_lie_below_the_exact_clearances_and_near_them_near_boxes() {
+        use crate::collision::link_box::{exact_link_clearance, near_margin};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(41);
+        let limits = RobotProfile::panda().limits;
+        let (mut near, mut refused) = (0, 0);
+        for round in 0..40 {
+            let scene = crate::scene::cluttered::cluttered(&mut rng);
+            let model = [LinkModel::CAPSULES, LinkModel::SEGMENTS][round % 2];
+            let checker = ValidityChecker::new(&scene, model);
+            // Whether `q` gets bounds, after checking them against the exact clearances.
+            let mut bounded = |q: &JointVector| {
+                let arm = forward_kinematics(q);
+                let exact: [f64; LINK_COUNT] = std::array::from_fn(|link| {
+                    exact_link_clearance(&arm, checker.obstacles(), model, link)
+                });
+                let within_margin = |link: usize| exact[link] <= 2.0 * near_margin(exact[link]);
+                let Some(bounds) = checker.step_bounds(&arm) else {
+                    assert!((0..LINK_COUNT).any(within_margin), "{q:?}: {exact:?}");
+                    refused += 1;
+                    return false;
+                };
+                for link in 0..LINK_COUNT {
+                    let (bound, exact) = (bounds[link], exact[link]);
+                    assert!(bound <= exact, "link {link}: {bound} > {exact} at {q:?}");
+                    assert!(
+                        bound >= CHEAP_STEP_MIN || exact - bound <= 2.0 * near_margin(exact),
+                        "link {link}: {bound} far below {exact} at {q:?}"
+                    );
+                    near += usize::from(exact < CHEAP_STEP_MIN);
+                }
+                true
+            };
+            let (mut with, mut without) = (None, None);
+            for _ in 0..50 {
+                let q = JointVector::from_fn(|j, _| {
+                    rng.random_range(limits.lower[j]..=limits.upper[j])
+                });
+                if bounded(&q) {
+                    with = Some(q)
+                } else {
+                    without = Some(q)
+                }
+            }
+            // Towards where the bounds stop: nearer and nearer a box.
+            if let (Some(mut with), Some(mut without)) = (with, without) {
+                while (with - without).norm() > 1e-9 {
+                    let middle = (with + without) / 2.0;
+                    if bounded(&middle) {
+                        with = middle
+                    } else {
+                        without = middle
+                    }
+                }
+            }
+        }
+        assert!(
+            near >= 200 && refused >= 100,
+            "{near} near links, {refused} refused"
         );
     }
 
