@@ -11,7 +11,9 @@
 //! finds it if it is. A motion that passes the probes is decided by
 //! [`ValidityChecker::check_motion`], so an accepted motion is exactly what the checker
 //! accepts, at its resolution. A motion short enough to be
-//! cleared by the first advancement step skips the probes.
+//! cleared by the first advancement step skips the probes. The probes alone
+//! ([`probes_clear`]) need no state at the motion's start, so a caller that would have to
+//! measure it first (the random shortcuts) can probe before it does.
 //!
 //! # Cost
 //! At most eight state checks before the motion check (which measure the box clearance
@@ -37,16 +39,20 @@ pub fn probed_motion(
     from: &CheckedState,
     to: &JointVector,
 ) -> Option<CheckedState> {
-    let delta = to - from.q;
-    if checker.sweep(&delta) > from.distance() {
-        if !checker.is_free(to) {
-            return None;
-        }
-        for t in INNER_PROBES {
-            if !checker.is_clear_of_scene(&(from.q + delta * t)) {
-                return None;
-            }
-        }
+    if checker.sweep(&(to - from.q)) > from.distance() && !probes_clear(checker, &from.q, to) {
+        return None;
     }
     checker.check_motion(from, to).ok()
+}
+
+/// Whether the probes of the straight motion from `from` to `to` find no contact: `to`
+/// whole, then the points inside against the boxes and the floor. A motion they refuse
+/// touches something, so the motion check refuses it too; one they pass may still be
+/// refused by it.
+pub fn probes_clear(checker: &ValidityChecker, from: &JointVector, to: &JointVector) -> bool {
+    let delta = to - from;
+    checker.is_free(to)
+        && INNER_PROBES
+            .iter()
+            .all(|&t| checker.is_clear_of_scene(&(from + delta * t)))
 }
