@@ -3,7 +3,7 @@
 //! # Behaviour
 //! Attempt 0 (the request's own seed) is admitted like any plan: a full pool refuses the
 //! request with 503. Further attempts start only while the request holds fewer than its
-//! share of the workers ([`AppState::attempt_workers`], half of them) and a worker is idle,
+//! share of the workers (`AppState::attempt_workers`, half of them) and a worker is idle,
 //! so they never wait in the admission queue and never hold a place another request could
 //! take; the rest start as the request's own attempts finish. Every attempt shares the
 //! request's deadline and cancel flag: once either stops them, no further attempt starts,

@@ -1,6 +1,6 @@
 //! The HTTP shell: extract, convert through `api`, plan on the bounded pool, answer.
 //!
-//! [`router`] builds the whole application from an [`AppState`]; [`serve`] runs it on a
+//! [`router()`] builds the whole application from an [`AppState`]; [`serve`] runs it on a
 //! listener until a shutdown future resolves, then finishes the plans in flight.
 
 pub mod access;

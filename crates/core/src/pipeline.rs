@@ -5,7 +5,7 @@
 //! # Behaviour
 //! The job's planner solves its problem under the caller's termination value. A reached path
 //! is shortened, timed and sampled ([`TimedPath`]), and the timed trajectory is checked at
-//! every 1 ms sample ([`final_check`]); a path its planner already shortened (RRT-Connect's,
+//! every 1 ms sample ([`final_check()`]); a path its planner already shortened (RRT-Connect's,
 //! also inside `auto`) is timed as it is, so every path is shortened exactly once; a trajectory that fails the check is never returned
 //! and turns the status into [`Status::FinalCheckFailed`]. Every stage asks the problem's one
 //! [`ValidityChecker`](crate::planner::ValidityChecker), built when the problem was. The path

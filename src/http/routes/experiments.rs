@@ -5,7 +5,7 @@
 //! The document is validated on a blocking thread (it converts one plan request per problem
 //! and setting) before the stream starts, so a bad document gets the usual problem answer.
 //! A driver task then starts cells while it holds permits of the experiments' share of the
-//! workers ([`AppState::experiment_slots`]), waits for a free place when the pool is full of
+//! workers (`AppState::experiment_slots`), waits for a free place when the pool is full of
 //! plans, and sends the cells in index order whatever order they finish in. A cell's slot
 //! travels back with its answer and is released when the driver takes that answer (or, once
 //! the client is gone, when the pool drops it), always after the pool counted the cell's

@@ -6,7 +6,7 @@
 //! list, a grid key also fixed, too many cells (checked before any pair is drawn), a
 //! problem that cannot be planned, a grid value out of its range, or a setting that cannot
 //! be planned with a problem. Every cell's plan request goes through
-//! [`plan_job`](crate::convert::plan_job), the validation of `POST /v1/plan`, so an
+//! [`plan_job`], the validation of `POST /v1/plan`, so an
 //! experiment accepts exactly the values a plan request accepts. Cells are numbered
 //! `(problem × settings + setting) × seeds + seed position`.
 //!

@@ -12,7 +12,7 @@
 //! Contact is `links × boxes` slab tests and stops at the first hit. Clearance finds the
 //! smallest closed-form clearance, skipping every pair whose bounding boxes are already
 //! farther apart, and remembers the pairs that came within
-//! [`near_margin`](super::link_box::near_margin) of it ([`NearPairs`], nearly always one).
+//! [`near_margin`] of it ([`NearPairs`], nearly always one).
 //! Their closed forms are the reported values, but for a box the bare segment touches (one
 //! slab test each), so no other pair can hold the smallest reported clearance and nothing is
 //! measured twice. (When more pairs are that close than fit, a second pass visits them
@@ -20,7 +20,7 @@
 //! ([`arm_clearance_broad_phase`]), or all of them otherwise ([`arm_clearance_exhaustive`]).
 //!
 //! The meshes model ([`LinkShape::Meshes`](super::LinkShape::Meshes)) answers both queries
-//! with [`ArmMeshes`](super::arm_meshes::ArmMeshes)' exact GJK distances instead, less the
+//! with [`ArmMeshes`]' exact GJK distances instead, less the
 //! model's margin ([`mesh_clearance`]), naming the mesh part.
 
 use super::arm_meshes::ArmMeshes;
@@ -188,7 +188,7 @@ pub fn arm_clearance_broad_phase(
 }
 
 /// A lower bound on [`arm_clearance`]'s distance that skips its search for the reported pair:
-/// the least closed-form clearance less [`near_margin`](super::link_box::near_margin), which
+/// the least closed-form clearance less [`near_margin`], which
 /// covers how far a touched box's 0 may lie below its closed form. Infinite without
 /// obstacles; `None` for the meshes, whose only query is GJK.
 pub fn arm_clearance_lower_bound(
@@ -236,7 +236,7 @@ pub fn link_clearance_lower_bounds(
 }
 
 /// A lower bound on link `index`'s clearance from the scene: its least closed-form clearance
-/// less [`near_margin`](super::link_box::near_margin); infinite with no obstacle. Each link
+/// less [`near_margin`]; infinite with no obstacle. Each link
 /// searches the pairs with its own nearest so far, so it visits more pairs than the whole
 /// arm's bound, which prunes by the nearest link. Not for the meshes, whose parts are not
 /// links.

@@ -2,7 +2,7 @@
 //! parameter study compares.
 //!
 //! # Behaviour
-//! [`run_cell`] runs [`pipeline::run`](crate::pipeline::run) on the job (the status is the
+//! [`run_cell`] runs [`pipeline::run`] on the job (the status is the
 //! pipeline's, so a trajectory that fails the final check is no success here either) and
 //! keeps the plan's diagnostics and its convergence: ‖q − q_goal‖ along the planner's path
 //! against the row index, downsampled to at most [`CONVERGENCE_POINTS`] rows, the first and

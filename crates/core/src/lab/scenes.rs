@@ -7,7 +7,7 @@
 //! # Behaviour
 //! [`SceneKind::generate`] is a pure function of (kind, seed): the same seed gives the same
 //! scene, bit for bit. Each scene is built in its own frame (x pointing away from the robot,
-//! z up) and then placed in the robot base frame by a seeded [`Placement`]: an azimuth about
+//! z up) and then placed in the robot base frame by a seeded `Placement`: an azimuth about
 //! the base's z axis, a distance in front of the base, a height, and a yaw of the whole
 //! structure about its own vertical axis. So boxes come out as oriented boxes (an unturned box
 //! would be an axis-aligned one, see [`Obstacle::posed_box`]), cans and posts as upright

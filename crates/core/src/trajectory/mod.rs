@@ -8,7 +8,7 @@
 //! (the 1 kHz command stream and the optional samples),
 //! [`command_stream`] the rules the robot holds a 1 kHz command stream to,
 //! [`sample_travel`] how far the arm can move between two samples, and
-//! [`final_check`] the dense check of every 1 ms sample before a trajectory is returned.
+//! [`final_check()`] the dense check of every 1 ms sample before a trajectory is returned.
 
 pub mod command_stream;
 pub mod final_check;
