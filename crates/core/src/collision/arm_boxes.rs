@@ -1,15 +1,16 @@
-//! The whole arm against every box: the first contact, and the clearance with the link and
-//! box where it is smallest.
+//! The whole arm against every box: the clearance with the link and box where it is
+//! smallest, its lower bounds, and whether one link touches the scene.
 //!
 //! # Behaviour
 //! Link `i` is the segment of [`LINKS`]`[i]` widened by the model's radius for it. The
 //! clearance is the smallest `segment distance − radius` over every link and box
-//! ([`segment_distance`]: exact up to rounding, 0 where the bare segment touches a box), ties
+//! ([`segment_distance`](super::segment_obstacle::segment_distance): exact up to rounding, 0 where the bare segment touches a box), ties
 //! going to the lower link and then the lower box index, so every way of computing it
 //! returns the same value and the same pair.
 //!
 //! # Cost
-//! Contact is `links × boxes` slab tests and stops at the first hit. Clearance finds the
+//! Whether a link touches ([`link_touches_scene`]) measures only the obstacles whose bounding
+//! boxes meet the link's. Clearance finds the
 //! smallest closed-form clearance, skipping every pair whose bounding boxes are already
 //! farther apart, and remembers the pairs that came within
 //! [`near_margin`] of it ([`NearPairs`], nearly always one).
@@ -26,16 +27,8 @@
 use super::arm_meshes::ArmMeshes;
 use super::broad_phase::BroadPhase;
 use super::link_box::{Clearance, LinkVolume, NearPairs, near_margin};
-use super::segment_obstacle::{segment_distance, segment_touches};
 use super::{ArmPart, LinkModel, Obstacles};
 use crate::robot::{ArmState, LINKS};
-
-/// A link (or mesh part) in contact with an obstacle (index into the scene).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Contact {
-    pub part: ArmPart,
-    pub obstacle: usize,
-}
 
 /// The links from the hand back to the base: the hand is most often nearest a box, and an
 /// early small bound lets the search skip more pairs (the answer does not depend on order).
@@ -45,36 +38,6 @@ fn links(arm: &ArmState, model: LinkModel) -> impl Iterator<Item = LinkVolume<'_
     SEARCH_ORDER
         .into_iter()
         .map(move |index| LinkVolume::new(arm, index, model))
-}
-
-/// The first link–box contact in link-then-box order, or `None` if the arm is free; with
-/// the meshes, the nearest part and obstacle when they touch.
-pub fn first_contact(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) -> Option<Contact> {
-    if let Some(meshes) = model.meshes() {
-        return mesh_clearance(meshes, arm, obstacles, model.margin())
-            .filter(|c| c.distance <= 0.0)
-            .map(|c| Contact {
-                part: c.part,
-                obstacle: c.obstacle,
-            });
-    }
-    for index in 0..LINKS.len() {
-        let link = LinkVolume::new(arm, index, model);
-        for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
-            let hit = if link.radius > 0.0 {
-                segment_distance(link.a, link.b, shape) <= link.radius
-            } else {
-                segment_touches(link.a, link.b, shape)
-            };
-            if hit {
-                return Some(Contact {
-                    part: ArmPart::Link(link.index),
-                    obstacle,
-                });
-            }
-        }
-    }
-    None
 }
 
 /// Whether link `index` touches an obstacle: whether its clearance from one, as

@@ -49,7 +49,7 @@ pub use arm_arm::{
     SelfClearance, SelfClearances, link_pair_clearance_in, self_clearance, self_clearance_in,
     self_clearances_in,
 };
-pub use arm_boxes::{Contact, arm_clearance, first_contact};
+pub use arm_boxes::arm_clearance;
 pub use arm_part::ArmPart;
 pub use broad_phase::BroadPhase;
 pub use link_box::Clearance;
