@@ -8,8 +8,8 @@
 //! kind, dispatched by [`segment_obstacle`] (which also gives a capsule's clearance, so any
 //! capsule arm model can use them); [`point_box`] and [`point_obstacle`] for the repulsive
 //! field; [`arm_boxes`] for the whole arm against every obstacle, [`arm_arm`] for the arm
-//! against itself (through [`segment_segment`]) and [`link_floor`] for the links against the
-//! floor. [`arm_spheres`] covers the capsules with spheres and [`spheres_obstacles`] bounds
+//! against itself (through [`segment_segment`], with [`pair_sweep`] bounding how fast its
+//! pairs close in along a motion) and [`link_floor`] for the links against the floor. [`arm_spheres`] covers the capsules with spheres and [`spheres_obstacles`] bounds
 //! their clearance from below, eight spheres per SIMD instruction, so that the checks can
 //! skip an exact query wherever the cheap bound already proves enough. Scenes of [`BROAD_PHASE_MIN_BOXES`] obstacles or more also get a [`broad_phase`]
 //! (parry's BVH over the obstacles' bounding boxes), which the arm queries and the repulsive
@@ -32,6 +32,7 @@ pub mod lanes;
 pub mod link_box;
 pub mod link_floor;
 pub mod link_model;
+pub mod pair_sweep;
 pub mod point_box;
 pub mod point_obstacle;
 pub mod segment_box;

@@ -15,8 +15,11 @@
 //! [`ArmMeshes::sweep_radii`](crate::collision::arm_meshes::ArmMeshes::sweep_radii) from the
 //! hull vertices of every part and the nearest part's clearance); the two links of a checked
 //! pair with clearance `s` cannot touch before the far one has moved `s` relative to the
-//! base-side one, which only the joints between them do, by at most [`pair_sweep_radii`] per
-//! radian. The check jumps ahead by the least of those steps over the links and every pair.
+//! base-side one, which only the joints between them do, by at most
+//! [`pair_sweep_radii`](crate::collision::arm_arm::pair_sweep_radii) per radian, or, where
+//! that static bound is what stops the step short, by what the pair's capsule endpoints'
+//! distances from those joints' axes where the step starts allow ([`PairMotionSweeps`]).
+//! The check jumps ahead by the least of those steps over the links and every pair.
 //! A link never moves as far as its clearance bound within a step, so no configuration of an
 //! accepted motion touches a box or the floor, at any resolution: map1's 6.35 mm plate, or a
 //! thinner one, cannot be skipped, nor can a link dip into a face and out again between two
@@ -79,7 +82,6 @@
 //! shrink with the nearest link's clearance: a head-on approach takes a few dozen down to
 //! the contact margin, a graze at clearance `c` about one per `c` of the link's travel.
 
-use crate::collision::arm_arm::pair_sweep_radii;
 use crate::collision::arm_boxes::{
     arm_clearance_lower_bound, link_clearance_lower_bound, link_clearance_lower_bounds,
     link_touches_scene,
@@ -87,6 +89,7 @@ use crate::collision::arm_boxes::{
 use crate::collision::arm_spheres::{COVER_SLACK, SphereCover};
 use crate::collision::link_floor::link_floor_clearances;
 use crate::collision::link_model::{LINK_COUNT, least_of_links};
+use crate::collision::pair_sweep::{PairMotionSweeps, PairSpeeds, PairSweeps};
 use crate::collision::self_capsules::{SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS};
 use crate::collision::spheres_obstacles::ObstacleLanes;
 use crate::collision::{
@@ -315,7 +318,8 @@ pub struct ValidityChecker {
     /// How far each link can move along a motion ([`LinkSweeps::segments`]; the meshes'
     /// whole-arm radii for every link with the meshes, whose parts are not links).
     link_sweeps: LinkSweeps,
-    pair_sweep_radii: [[f64; DOF]; PAIRS],
+    /// How far each checked self-collision pair can close in along a motion.
+    pair_sweeps: PairSweeps,
     /// Per joint, the most of any pair's sweep radius.
     self_sweep_radii: [f64; DOF],
     /// The link model's sphere cover and the scene's obstacles in its lanes, when both exist.
@@ -328,9 +332,10 @@ impl ValidityChecker {
     pub fn new(scene: &Scene, model: LinkModel) -> Self {
         let obstacles = Obstacles::new(scene);
         let sphere_bound = SphereCover::new(model).zip(ObstacleLanes::new(&obstacles));
-        let pair_sweep_radii = pair_sweep_radii();
+        let pair_sweeps = PairSweeps::new();
         let self_sweep_radii = std::array::from_fn(|j| {
-            pair_sweep_radii
+            pair_sweeps
+                .radii()
                 .iter()
                 .map(|radii| radii[j])
                 .fold(0.0, f64::max)
@@ -350,7 +355,7 @@ impl ValidityChecker {
             model,
             sweep_radii,
             link_sweeps,
-            pair_sweep_radii,
+            pair_sweeps,
             self_sweep_radii,
         }
     }
@@ -532,28 +537,31 @@ impl ValidityChecker {
     ) -> Result<CheckedState, Blocked> {
         let delta = to - from.q;
         let link_sweeps = self.link_sweeps.along(&delta);
-        let mut pairs = PairBounds::starting_at(from, self.pair_sweeps(&delta));
+        let mut pairs = PairBounds::starting_at(from, self.pair_sweeps.along(&delta));
         // Per link, a lower bound on its box and floor clearance where the check stands.
         let mut bounds = [from.box_or_floor_distance(); LINK_COUNT];
         let mut t = 0.0;
         // The arm where the bounds were taken.
         let mut at = from.arm;
         loop {
-            let safe_advance = link_sweeps
-                .advance(&at, &bounds, 1.0 - t)
-                .min(pairs.safe_advance(t));
+            let remaining = 1.0 - t;
+            let links_advance = link_sweeps.advance(&at, &bounds, remaining);
+            let safe_advance =
+                links_advance.min(pairs.safe_advance(&at, links_advance.min(remaining)));
+            let step_start = t;
             t = if safe_advance.is_finite() {
                 (t + safe_advance).min(1.0)
             } else {
                 1.0
             };
+            pairs.advance_by(t - step_start);
             let q = if t < 1.0 { from.q + delta * t } else { *to };
             let arm = forward_kinematics(&q);
-            let bound = pairs.nearest_at(t);
+            let bound = pairs.nearest();
             let self_clearance = if pairs.stands_in(&bound) {
-                (bound, pairs.bounds_at(t))
+                (bound, pairs.bounds())
             } else {
-                pairs.measure(&arm, t)
+                pairs.measure(&arm)
             };
             // On the way, lower bounds stand in for the exact box clearance, link by link:
             // the sphere cover's where it allows a step nearly as long, else the link's
@@ -608,72 +616,61 @@ impl ValidityChecker {
     /// Per checked pair of [`SELF_COLLISION_PAIRS`], how far (metres) its links can close in
     /// on each other over the joint-space motion `delta`.
     pub fn pair_sweeps(&self, delta: &JointVector) -> [f64; PAIRS] {
-        self.pair_sweep_radii
-            .map(|radii| (0..DOF).map(|j| delta[j].abs() * radii[j]).sum())
+        self.pair_sweeps.travel(delta)
     }
 }
 
-/// Lower bounds on every checked pair's clearance along one motion `t ∈ [0, 1]`: each pair's
-/// clearance as last measured (or as the start state bounds it), at `measured_at`, less how
-/// far its links can have closed in since.
+/// Lower bounds on every checked pair's clearance where a motion check stands along one
+/// motion: each pair's clearance as last measured (or as the start state bounds it), less
+/// how far its links can have closed in since ([`PairMotionSweeps`]).
 #[derive(Debug, Clone, Copy)]
-struct PairBounds {
-    /// How far each pair's links can close in over the whole motion.
-    sweeps: [f64; PAIRS],
-    /// Each pair's clearance, or a lower bound on it, at `measured_at`.
-    measured: [f64; PAIRS],
-    measured_at: f64,
-    /// The pair nearest at `measured_at`.
+struct PairBounds<'a> {
+    sweeps: PairMotionSweeps<'a>,
+    /// Each pair's clearance, or a lower bound on it, where the check stands.
+    bounds: [f64; PAIRS],
+    /// The pairs' closing speeds where the current step starts, when its length needed them.
+    speeds: Option<PairSpeeds>,
+    /// The pair nearest when last measured.
     nearest: usize,
     /// The self-clearance measured last, here or on the way to the motion's start.
     reference: f64,
 }
 
-impl PairBounds {
+impl<'a> PairBounds<'a> {
     /// The bounds at a motion's start, as `start` carries them.
-    fn starting_at(start: &CheckedState, sweeps: [f64; PAIRS]) -> Self {
+    fn starting_at(start: &CheckedState, sweeps: PairMotionSweeps<'a>) -> Self {
         PairBounds {
             sweeps,
-            measured: start.self_bounds.pairs,
-            measured_at: 0.0,
+            bounds: start.self_bounds.pairs,
+            speeds: None,
             nearest: pair_index(&start.self_clearance),
             reference: start.self_bounds.measured,
         }
     }
 
-    /// Measures the self-clearances of `arm`, at `t` along the motion, as the new bounds, and
+    /// Measures the self-clearances of `arm`, where the check stands, as the new bounds, and
     /// returns the nearest pair with them.
-    fn measure(&mut self, arm: &ArmState, t: f64) -> (SelfClearance, SelfBounds) {
+    fn measure(&mut self, arm: &ArmState) -> (SelfClearance, SelfBounds) {
         let SelfClearances { nearest, pairs } =
             self_clearances_in(&arm.franka_frames(), SELF_COLLISION_MARGIN);
-        *self = PairBounds {
-            measured: pairs,
-            measured_at: t,
-            nearest: pair_index(&nearest),
-            reference: nearest.distance,
-            ..*self
-        };
-        (nearest, self.bounds_at(t))
+        self.bounds = pairs;
+        self.nearest = pair_index(&nearest);
+        self.reference = nearest.distance;
+        (nearest, self.bounds())
     }
 
-    /// Every pair's bound at `t`, as the state there carries them.
-    fn bounds_at(&self, t: f64) -> SelfBounds {
+    /// Every pair's bound, as the state where the check stands carries them.
+    fn bounds(&self) -> SelfBounds {
         SelfBounds {
-            pairs: std::array::from_fn(|pair| self.at(pair, t)),
+            pairs: self.bounds,
             measured: self.reference,
         }
     }
 
-    /// Pair `pair`'s bound at `t`.
-    fn at(&self, pair: usize, t: f64) -> f64 {
-        self.measured[pair] - self.sweeps[pair] * (t - self.measured_at)
-    }
-
-    /// The lowest bound at `t` and its pair, the pair measured nearest on ties.
-    fn nearest_at(&self, t: f64) -> SelfClearance {
-        let mut nearest = (self.nearest, self.at(self.nearest, t));
-        for pair in 0..PAIRS {
-            let bound = self.at(pair, t);
+    /// The lowest bound and its pair, the pair measured nearest on ties.
+    fn nearest(&self) -> SelfClearance {
+        let mut nearest = (self.nearest, self.bounds[self.nearest]);
+        for (pair, &bound) in self.bounds.iter().enumerate() {
             if bound < nearest.1 {
                 nearest = (pair, bound);
             }
@@ -693,13 +690,39 @@ impl PairBounds {
         bound.distance > 0.5 * self.reference && bound.distance > 0.0
     }
 
-    /// How far along the motion from `t` no pair can close its bound at `t` (at least
-    /// [`MOTION_RESOLUTION`]); infinite when no pair's links move relative to each other.
-    fn safe_advance(&self, t: f64) -> f64 {
-        (0..PAIRS)
-            .filter(|&pair| self.sweeps[pair] > 0.0)
-            .map(|pair| self.at(pair, t).max(MOTION_RESOLUTION) / self.sweeps[pair])
-            .fold(f64::INFINITY, f64::min)
+    /// How far along the motion from `arm`, where the check stands, no pair can close its
+    /// bound (at least [`MOTION_RESOLUTION`]); infinite when no pair's links move relative to
+    /// each other. The static bound alone answers when it already allows `wanted`; otherwise
+    /// the pairs it stops short of take the closing speeds at `arm` too.
+    fn safe_advance(&mut self, arm: &ArmState, wanted: f64) -> f64 {
+        let distance = |pair: usize| self.bounds[pair].max(MOTION_RESOLUTION);
+        let static_only: [f64; PAIRS] =
+            std::array::from_fn(|pair| self.sweeps.within(pair, distance(pair), None));
+        let short: [bool; PAIRS] = static_only.map(|advance| advance < wanted);
+        if !short.contains(&true) {
+            self.speeds = None;
+            return static_only.into_iter().fold(f64::INFINITY, f64::min);
+        }
+        let speeds = self.sweeps.speeds_at(arm, &short);
+        let advance = (0..PAIRS)
+            .map(|pair| {
+                if short[pair] {
+                    self.sweeps.within(pair, distance(pair), Some(&speeds))
+                } else {
+                    static_only[pair]
+                }
+            })
+            .fold(f64::INFINITY, f64::min);
+        self.speeds = Some(speeds);
+        advance
+    }
+
+    /// Moves the check on by `h` of the motion from where [`Self::safe_advance`] was last
+    /// asked: every bound falls by how far its pair can have closed in.
+    fn advance_by(&mut self, h: f64) {
+        for (pair, bound) in self.bounds.iter_mut().enumerate() {
+            *bound -= self.sweeps.closing(pair, h, self.speeds.as_ref());
+        }
     }
 }
 
