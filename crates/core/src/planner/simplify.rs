@@ -9,8 +9,12 @@
 //! # Behaviour
 //! 1. Repeated configurations are dropped.
 //! 2. Greedy reduction: from each kept configuration, jump to the farthest later one whose
-//!    straight motion is free (found by doubling the jump, then bisecting; the jumps past
-//!    the next row through [`probed_motion`], whose probes refuse most blocked ones cheaply).
+//!    straight motion is free (found by doubling the jump, then bisecting, through
+//!    [`probed_motion`], whose probes refuse most blocked jumps cheaply). The next row alone
+//!    is motion-checked only where no jump past it is free: a planner's path, every row of
+//!    which its checker already approved, is not checked twice where the reduction passes
+//!    over it. So a blocked row is reported (by its index and what it touches) where the
+//!    reduction would have to take it; one a free jump passes over is left out.
 //! 3. Random shortcuts: `attempts` of the planners' own [`shortcut`] routine, drawn from the
 //!    caller's seeded RNG, under the plan's termination value, each taken when the robot
 //!    runs it sooner at the full streaming envelope ([`MotionLimits::streaming`], whatever
@@ -27,7 +31,9 @@
 //!
 //! # Cost
 //! The greedy reduction's motion checks (logarithmic in the path's length per kept
-//! waypoint), then one state check and one motion check per random attempt, then one motion
+//! waypoint; on 30 seeded 5-box problems, `PLANNERS_QUICK=1 cargo bench --bench planners --
+//! pipeline`, checking the next row only where no jump passes it took the planner from
+//! 187.7 M to 181.0 M instructions, callgrind, the same paths), then one state check and one motion check per random attempt, then one motion
 //! check per waypoint merged.
 
 use super::Termination;
@@ -137,23 +143,17 @@ fn reduce_greedily(
     let mut anchor = 0;
     let mut anchor_state = free_state(checker, path, 0)?;
     while anchor < last {
-        // The next row is motion-checked alone, for the contact to report should the path
-        // not be free; longer jumps are probed first, since most of the refused ones are
+        // The jumps past the next row are probed first, since most of the refused ones are
         // blocked in the middle.
-        let next = checker
-            .check_motion(&anchor_state, &path[anchor + 1])
-            .map_err(|hit| PathError::MotionInCollision {
-                index: anchor,
-                contact: hit.contact.describe(checker.obstacles()).to_string(),
-            })?;
         let reaches = |index: usize| probed_motion(checker, &anchor_state, &path[index]);
-        let (mut good, mut good_state) = (anchor + 1, next);
+        let mut found: Option<(usize, CheckedState)> = None;
         let mut refused = None;
-        let mut jump = 2;
-        while good < last {
-            let index = (anchor + jump).min(last);
+        // Jumps of 2, 4, 8, ... rows, the last one to the end.
+        let (mut index, mut jump) = (anchor + 1, 2);
+        while index < last {
+            index = (anchor + jump).min(last);
             match reaches(index) {
-                Some(state) => (good, good_state) = (index, state),
+                Some(state) => found = Some((index, state)),
                 None => {
                     refused = Some(index);
                     break;
@@ -161,15 +161,29 @@ fn reduce_greedily(
             }
             jump *= 2;
         }
-        if let Some(mut bad) = refused {
-            while bad - good > 1 {
-                let middle = good + (bad - good) / 2;
+        if let (Some(mut bad), Some((good, good_state))) = (refused, found.as_mut()) {
+            while bad - *good > 1 {
+                let middle = *good + (bad - *good) / 2;
                 match reaches(middle) {
-                    Some(state) => (good, good_state) = (middle, state),
+                    Some(state) => (*good, *good_state) = (middle, state),
                     None => bad = middle,
                 }
             }
         }
+        // Where no jump past it is free, the next row is motion-checked alone, for the
+        // contact to report should the path not be free.
+        let (good, good_state) = match found {
+            Some(found) => found,
+            None => {
+                let next = checker
+                    .check_motion(&anchor_state, &path[anchor + 1])
+                    .map_err(|hit| PathError::MotionInCollision {
+                        index: anchor,
+                        contact: hit.contact.describe(checker.obstacles()).to_string(),
+                    })?;
+                (anchor + 1, next)
+            }
+        };
         kept.push(path[good]);
         anchor = good;
         anchor_state = good_state;
@@ -195,4 +209,95 @@ fn merge_collinear(path: Vec<JointVector>, checker: &ValidityChecker) -> Vec<Joi
         merged.push(*q);
     }
     merged
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::LinkModel;
+    use crate::robot::{CONTROL_POINT_COUNT, RobotProfile, forward_kinematics};
+    use crate::scene::{BoxObstacle, Scene};
+    use nalgebra::Vector3;
+
+    /// Franka's ready pose turned by `base` about joint 1.
+    fn turned(base: f64) -> JointVector {
+        JointVector::from([base, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+    }
+
+    /// A 6 cm cube around the end effector of the ready pose turned by 0.5 rad.
+    fn checker_with_a_box_in_the_swing() -> ValidityChecker {
+        let hand = forward_kinematics(&turned(0.5)).points[CONTROL_POINT_COUNT - 1];
+        let half = Vector3::repeat(0.03);
+        let scene = Scene::new(vec![BoxObstacle {
+            min: hand - half,
+            max: hand + half,
+        }]);
+        ValidityChecker::new(&scene, LinkModel::CAPSULES)
+    }
+
+    fn simplified(
+        path: &[JointVector],
+        checker: &ValidityChecker,
+    ) -> Result<Simplified, PathError> {
+        let limits = MotionLimits::streaming(&RobotProfile::panda().limits);
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        simplify(
+            path,
+            checker,
+            &limits,
+            &mut rng,
+            10,
+            &Termination::unbounded(),
+        )
+    }
+
+    /// A row through the box that no jump can pass over is reported by its index and what it
+    /// touches, as is a start in the box.
+    #[test]
+    fn a_blocked_row_and_a_waypoint_in_collision_are_reported_by_index() {
+        let checker = checker_with_a_box_in_the_swing();
+        let through = [turned(0.0), turned(0.2), turned(1.0)];
+        match simplified(&through, &checker) {
+            Err(PathError::MotionInCollision { index, contact }) => {
+                assert_eq!(index, 1);
+                assert!(contact.starts_with("box 0"), "{contact}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // The goal in the box: the row into it is the one reported.
+        let inside = [turned(0.0), turned(0.2), turned(0.5)];
+        match simplified(&inside, &checker) {
+            Err(PathError::MotionInCollision { index, .. }) => assert_eq!(index, 1),
+            other => panic!("{other:?}"),
+        }
+        // The start in the box: the state itself.
+        let starting_inside = [turned(0.5), turned(1.0)];
+        match simplified(&starting_inside, &checker) {
+            Err(PathError::StateInCollision { index, .. }) => assert_eq!(index, 0),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// A free path around the box keeps its ends, and every row of the result checks free.
+    #[test]
+    fn a_free_path_is_shortened_into_free_rows_with_its_ends_kept() {
+        let checker = checker_with_a_box_in_the_swing();
+        let mut raised = turned(0.5);
+        raised[1] -= 0.6;
+        let path: Vec<JointVector> = (0..=10)
+            .map(|k| {
+                let s = f64::from(k) / 10.0;
+                let bend = if s < 0.5 { s * 2.0 } else { (1.0 - s) * 2.0 };
+                turned(s) + (raised - turned(0.5)) * bend
+            })
+            .collect();
+        let result = simplified(&path, &checker).expect("the path is free").path;
+        assert_eq!(result[0], path[0]);
+        assert_eq!(result[result.len() - 1], path[path.len() - 1]);
+        assert!(result.len() < path.len());
+        for row in result.windows(2) {
+            let from = checker.check_state(&row[0]);
+            assert!(checker.check_motion(&from, &row[1]).is_ok());
+        }
+    }
 }
