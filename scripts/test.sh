@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Every check CI runs: formatting, lints (with and without the real-robot feature), all
-# tests, the OpenAPI contract test against a live server, and the lab dashboard's page test
-# in headless Chromium, the deployment checks, and the book in docs/ with its links.
+# Every check CI runs: formatting, lints (with and without the real-robot feature), the
+# API docs without a rustdoc warning, all tests, the OpenAPI contract test against a live
+# server, and the lab dashboard's page test in headless Chromium, the deployment checks,
+# and the book in docs/ with its links.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -13,6 +14,8 @@ python3 scripts/module-cycles.py
 cargo clippy --all-targets -- -D warnings
 # The real-robot backend of panda-stream is a feature: keep it building and lint-clean.
 cargo clippy --features franka --all-targets -- -D warnings
+# The API docs build without a rustdoc warning (broken or ambiguous intra-doc links).
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace
 cargo test --all-targets
 # The franka backend's own end-to-end test (a robot address that does not answer), with
 # panda-stream built with the feature.

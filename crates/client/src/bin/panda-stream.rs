@@ -68,6 +68,8 @@ struct Args {
     /// needed with --plan). Plain http:// is refused beyond loopback unless
     /// --allow-plain-http; an https:// server must show a certificate for its host that
     /// chains to the system's roots, or to --ca-file.
+    // The URLs are clap's help text, printed as written; rustdoc would have them be links.
+    #[allow(rustdoc::bare_urls)]
     #[arg(long, env = "PANDA_STREAM_SERVER", required_unless_present = "plan")]
     server: Option<String>,
     /// Trust only the CA certificates of this PEM file (e.g. the lab's own CA) to vouch for
