@@ -100,20 +100,10 @@ impl PairSweeps {
 
     /// The bounds along the motion `delta`.
     pub fn along(&self, delta: &JointVector) -> PairMotionSweeps<'_> {
-        let rates: [f64; DOF] = std::array::from_fn(|j| delta[j].abs());
         PairMotionSweeps {
             sweeps: self,
-            rates,
+            rates: std::array::from_fn(|j| delta[j].abs()),
             whole: self.travel(delta),
-            growth: self.radii.map(|radii| {
-                // B = Σ_j |Δq_j| Σ_{k>j} |Δq_k| R_k; R_k is zero outside a ≤ k < b.
-                let (mut growth, mut later) = (0.0, 0.0);
-                for j in (0..DOF).rev() {
-                    growth += rates[j] * later;
-                    later += rates[j] * radii[j];
-                }
-                growth
-            }),
         }
     }
 }
@@ -125,14 +115,18 @@ pub struct PairMotionSweeps<'a> {
     rates: [f64; DOF],
     /// Per pair, `S`: how far it closes in over the whole motion at most.
     whole: [f64; PAIRS],
-    /// Per pair, `B`.
-    growth: [f64; PAIRS],
 }
 
-/// Per pair, the speed `A` at which it closes in at most where a step starts, for the pairs
-/// it was taken for; infinite for the others, which so keep the static bound alone.
+/// Per pair, the speed `A` at which it closes in at most where a step starts, and its
+/// growth `B`, for the pairs they were taken for; `A` is infinite for the others, which so
+/// keep the static bound alone. (`B` depends on the motion only, but is taken with `A`, so
+/// that a motion whose steps the static bound alone sets, as most of the potential field's
+/// short ones are, does not pay for it.)
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PairSpeeds([f64; PAIRS]);
+pub struct PairSpeeds {
+    speed: [f64; PAIRS],
+    growth: [f64; PAIRS],
+}
 
 impl PairMotionSweeps<'_> {
     /// Per pair, how far it closes in over the whole motion at most.
@@ -150,7 +144,8 @@ impl PairMotionSweeps<'_> {
                 frames.origins[j + 1],
             )
         });
-        let mut speeds = [f64::INFINITY; PAIRS];
+        let mut speed = [f64::INFINITY; PAIRS];
+        let mut growth = [0.0; PAIRS];
         let mut placed_link = usize::MAX;
         // Per endpoint of `placed_link`, per joint, Σ_{k≥j} |Δq_k| D_k.
         let mut from_joint = [[0.0; DOF + 1]; MOST_ENDPOINTS];
@@ -174,12 +169,19 @@ impl PairMotionSweeps<'_> {
                 }
                 placed_link = second;
             }
-            speeds[pair] = from_joint[..count]
+            speed[pair] = from_joint[..count]
                 .iter()
                 .map(|sums| sums[first])
                 .fold(0.0, f64::max);
+            // B = Σ_j |Δq_j| Σ_{k>j} |Δq_k| R_k; R_k is zero outside first ≤ k < second.
+            let radii = &self.sweeps.radii[pair];
+            let mut later = 0.0;
+            for j in (0..DOF).rev() {
+                growth[pair] += self.rates[j] * later;
+                later += self.rates[j] * radii[j];
+            }
         }
-        PairSpeeds(speeds)
+        PairSpeeds { speed, growth }
     }
 
     /// The largest fraction of the whole motion, from where `speeds` were taken, over which
@@ -192,8 +194,8 @@ impl PairMotionSweeps<'_> {
         }
         let static_bound = distance / whole;
         match speeds {
-            Some(PairSpeeds(speeds)) if speeds[pair].is_finite() => {
-                let (a, b) = (speeds[pair], self.growth[pair]);
+            Some(speeds) if speeds.speed[pair].is_finite() => {
+                let (a, b) = (speeds.speed[pair], speeds.growth[pair]);
                 let from_here = 2.0 * distance / (a + (a * a + 4.0 * b * distance).sqrt());
                 static_bound.max(from_here)
             }
@@ -206,8 +208,8 @@ impl PairMotionSweeps<'_> {
     pub fn closing(&self, pair: usize, h: f64, speeds: Option<&PairSpeeds>) -> f64 {
         let static_bound = self.whole[pair] * h;
         match speeds {
-            Some(PairSpeeds(speeds)) if speeds[pair].is_finite() => {
-                static_bound.min(speeds[pair] * h + self.growth[pair] * h * h)
+            Some(speeds) if speeds.speed[pair].is_finite() => {
+                static_bound.min(speeds.speed[pair] * h + speeds.growth[pair] * h * h)
             }
             _ => static_bound,
         }
