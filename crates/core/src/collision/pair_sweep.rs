@@ -28,8 +28,10 @@
 //! Per motion, a few multiply-adds per pair and joint. Per use of the second bound, Franka's
 //! link frames, the 14 capsule endpoints of links 5, 6, 7 and the hand in the base frame,
 //! and their distances from the axes of the joints that move them (88 cross products and
-//! square roots), then a square root per pair; a motion check takes it only where the static
-//! bound is what limits its step.
+//! square roots), then `B` and a square root per pair: about 3,400 instructions a use on
+//! 30 seeded 5-box problems (callgrind, 4,388 uses over their 18,690 motion-check steps). A
+//! motion check takes it only where the static bound is what limits its step, so the
+//! potential field's short motions never do.
 
 use super::arm_arm::pair_sweep_radii;
 use super::self_capsules::{SELF_COLLISION_PAIRS, capsules_of};
