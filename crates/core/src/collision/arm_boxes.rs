@@ -4,21 +4,21 @@
 //! # Behaviour
 //! Link `i` is the segment of [`LINKS`]`[i]` widened by the model's radius for it. The
 //! clearance is the smallest `segment distance − radius` over every link and box
-//! ([`segment_distance`](super::segment_obstacle::segment_distance): exact up to rounding, 0 where the bare segment touches a box), ties
-//! going to the lower link and then the lower box index, so every way of computing it
-//! returns the same value and the same pair.
+//! ([`segment_distance`](super::segment_obstacle::segment_distance): exact up to rounding,
+//! 0 where the bare segment touches a box), ties going to the lower link and then the lower
+//! box index, so every way of computing it returns the same value and the same pair.
 //!
 //! # Cost
-//! Whether a link touches ([`link_touches_scene`]) measures only the obstacles whose bounding
-//! boxes meet the link's. Clearance finds the
-//! smallest closed-form clearance, skipping every pair whose bounding boxes are already
-//! farther apart, and remembers the pairs that came within
-//! [`near_margin`] of it ([`NearPairs`], nearly always one).
-//! Their closed forms are the reported values, but for a box the bare segment touches (one
-//! slab test each), so no other pair can hold the smallest reported clearance and nothing is
+//! Whether a link touches ([`link_touches_scene`]) measures only the obstacles whose
+//! bounding boxes meet the link's. Clearance finds the smallest closed-form clearance,
+//! skipping every pair whose bounding boxes are already farther apart, and remembers the
+//! pairs that came within [`near_margin`] of it ([`NearPairs`], nearly always one). Their
+//! closed forms are the reported values, but for a box the bare segment touches (one slab
+//! test each), so no other pair can hold the smallest reported clearance and nothing is
 //! measured twice. (When more pairs are that close than fit, a second pass visits them
 //! again.) Pairs are visited through the scene's broad phase when it has one
-//! ([`arm_clearance_broad_phase`]), or all of them otherwise ([`arm_clearance_exhaustive`]).
+//! ([`arm_clearance_broad_phase`]), or all of them otherwise
+//! ([`arm_clearance_exhaustive`]).
 //!
 //! The meshes model ([`LinkShape::Meshes`](super::LinkShape::Meshes)) answers both queries
 //! with [`ArmMeshes`]' exact GJK distances instead, less the

@@ -2,18 +2,20 @@
 //! posed primitives: oriented boxes, cylinders, spheres), itself and the floor, built on parry3d.
 //!
 //! Shapes (each obstacle's [`Geometry`] and bounding box, [`ObstacleShape`] in
-//! [`Obstacles`]; Franka's self-collision capsules, [`self_capsules`]) are kept apart from the
-//! queries, which live in pair-named files: [`segment_box`], [`segment_obb`],
-//! [`segment_cylinder`] and [`segment_sphere`] for one link segment against one obstacle of a
-//! kind, dispatched by [`segment_obstacle`] (which also gives a capsule's clearance, so any
-//! capsule arm model can use them); [`point_box`] and [`point_obstacle`] for the repulsive
-//! field; [`arm_boxes`] for the whole arm against every obstacle, [`arm_arm`] for the arm
-//! against itself (through [`segment_segment`], with [`pair_sweep`] bounding how fast its
-//! pairs close in along a motion) and [`link_floor`] for the links against the floor. [`arm_spheres`] covers the capsules with spheres and [`spheres_obstacles`] bounds
+//! [`Obstacles`]; Franka's self-collision capsules, [`self_capsules`]) are kept apart from
+//! the queries, which live in pair-named files: [`segment_box`], [`segment_obb`],
+//! [`segment_cylinder`] and [`segment_sphere`] for one link segment against one obstacle of
+//! a kind, dispatched by [`segment_obstacle`] (which also gives a capsule's clearance, so
+//! any capsule arm model can use them); [`point_box`] and [`point_obstacle`] for the
+//! repulsive field; [`arm_boxes`] for the whole arm against every obstacle, [`arm_arm`] for
+//! the arm against itself (through [`segment_segment`], with [`pair_sweep`] bounding how
+//! fast its pairs close in along a motion) and [`link_floor`] for the links against the
+//! floor. [`arm_spheres`] covers the capsules with spheres and [`spheres_obstacles`] bounds
 //! their clearance from below, eight spheres per SIMD instruction, so that the checks can
-//! skip an exact query wherever the cheap bound already proves enough. Scenes of [`BROAD_PHASE_MIN_BOXES`] obstacles or more also get a [`broad_phase`]
-//! (parry's BVH over the obstacles' bounding boxes), which the arm queries and the repulsive
-//! field use instead of visiting every obstacle, with identical results.
+//! skip an exact query wherever the cheap bound already proves enough. Scenes of
+//! [`BROAD_PHASE_MIN_BOXES`] obstacles or more also get a [`broad_phase`] (parry's BVH over
+//! the obstacles' bounding boxes), which the arm queries and the repulsive field use
+//! instead of visiting every obstacle, with identical results.
 //!
 //! The arm's links are the segments of [`crate::robot::LINKS`], widened into capsules
 //! by the [`LinkModel`]. The course's segment model (radius zero) reproduces the course

@@ -36,6 +36,7 @@
 use super::arm_arm::pair_sweep_radii;
 use super::self_capsules::{SELF_COLLISION_PAIRS, capsules_of};
 use crate::robot::link_frames::FRANKA_LINK_COUNT;
+use crate::robot::link_sweep;
 use crate::robot::{ArmState, DOF, JointVector};
 use nalgebra::Vector3;
 
@@ -175,13 +176,8 @@ impl PairMotionSweeps<'_> {
                 .iter()
                 .map(|sums| sums[first])
                 .fold(0.0, f64::max);
-            // B = Σ_j |Δq_j| Σ_{k>j} |Δq_k| R_k; R_k is zero outside first ≤ k < second.
-            let radii = &self.sweeps.radii[pair];
-            let mut later = 0.0;
-            for j in (0..DOF).rev() {
-                growth[pair] += self.rates[j] * later;
-                later += self.rates[j] * radii[j];
-            }
+            // R_k is zero outside first ≤ k < second.
+            growth[pair] = link_sweep::growth(&self.rates, &self.sweeps.radii[pair]);
         }
         PairSpeeds { speed, growth }
     }
@@ -197,8 +193,8 @@ impl PairMotionSweeps<'_> {
         let static_bound = distance / whole;
         match speeds {
             Some(speeds) if speeds.speed[pair].is_finite() => {
-                let (a, b) = (speeds.speed[pair], speeds.growth[pair]);
-                let from_here = 2.0 * distance / (a + (a * a + 4.0 * b * distance).sqrt());
+                let from_here =
+                    link_sweep::fraction_within(speeds.speed[pair], speeds.growth[pair], distance);
                 static_bound.max(from_here)
             }
             _ => static_bound,

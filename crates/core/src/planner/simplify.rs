@@ -33,8 +33,9 @@
 //! The greedy reduction's motion checks (logarithmic in the path's length per kept
 //! waypoint; on 30 seeded 5-box problems, `PLANNERS_QUICK=1 cargo bench --bench planners --
 //! pipeline`, checking the next row only where no jump passes it took the planner from
-//! 187.7 M to 181.0 M instructions, callgrind, the same paths), then one state check and one motion check per random attempt, then one motion
-//! check per waypoint merged.
+//! 187.7 M to 181.0 M instructions, callgrind, the same paths), then per random attempt
+//! that would save time its probes and, where they pass, one state check and one motion
+//! check (see [`shortcut`]), then one motion check per waypoint merged.
 
 use super::Termination;
 use super::motion::probed_motion;

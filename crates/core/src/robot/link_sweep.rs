@@ -90,15 +90,7 @@ impl LinkSweeps {
             sweeps: self,
             rates,
             whole: self.travel(delta),
-            growth: self.points.map(|radii| {
-                // B = Σ_j |Δq_j| Σ_{k>j} |Δq_k| R_k, summed from the last joint back.
-                let (mut growth, mut later) = (0.0, 0.0);
-                for j in (0..DOF).rev() {
-                    growth += rates[j] * later;
-                    later += rates[j] * radii[j];
-                }
-                growth
-            }),
+            growth: self.points.map(|radii| growth(&rates, &radii)),
         }
     }
 }
@@ -136,16 +128,8 @@ impl MotionSweeps<'_> {
         }
         let from_here: [f64; CONTROL_POINT_COUNT] =
             std::array::from_fn(|point| arm.axis_speed(point, &self.rates));
-        let within = |point: usize, d: f64| {
-            let (a, b) = (from_here[point], self.growth[point]);
-            let denominator = a + (a * a + 4.0 * b * d).sqrt();
-            // A point that does not move at all cannot reach anything.
-            if denominator > 0.0 {
-                2.0 * d / denominator
-            } else {
-                f64::INFINITY
-            }
-        };
+        let within =
+            |point: usize, d: f64| fraction_within(from_here[point], self.growth[point], d);
         (0..LINKS.len())
             .filter(|&link| self.whole[link] > 0.0)
             .map(|link| {
@@ -154,6 +138,31 @@ impl MotionSweeps<'_> {
                 static_bound[link].max(ends)
             })
             .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// `B = Σ_j |Δq_j| Σ_{k>j} |Δq_k| R_k` for joint rates `rates` (`|Δq_j|`) and static radii
+/// `radii` (`R_k`): how fast the speed bound `A` taken where a step starts can grow along
+/// the motion. Summed from the last joint back; [`crate::collision::pair_sweep`]
+/// takes it per self-collision pair too.
+pub fn growth(rates: &[f64; DOF], radii: &[f64; DOF]) -> f64 {
+    let (mut growth, mut later) = (0.0, 0.0);
+    for j in (0..DOF).rev() {
+        growth += rates[j] * later;
+        later += rates[j] * radii[j];
+    }
+    growth
+}
+
+/// The least fraction `h` of a motion over which `h·A + h²·B` reaches `distance`:
+/// `2d / (A + √(A² + 4Bd))`; infinite where nothing moves (a point that does not move at
+/// all cannot reach anything).
+pub fn fraction_within(speed: f64, growth: f64, distance: f64) -> f64 {
+    let denominator = speed + (speed * speed + 4.0 * growth * distance).sqrt();
+    if denominator > 0.0 {
+        2.0 * distance / denominator
+    } else {
+        f64::INFINITY
     }
 }
 
