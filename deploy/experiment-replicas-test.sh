@@ -24,12 +24,14 @@ BASE_PORT="${BASE_PORT:-18200}"
 source deploy/replicas-lib.sh
 prepare_replicas haproxy curl jq
 
-# Small, so that CI stays quick: 2 problems x 2 settings x 6 seeds = 24 cells. map2-demo's
-# cells run apf to its iteration cap (deterministic, unlike a deadline), long enough that a
-# stream is still running when its replica is stopped.
+# 2 problems x 2 settings x 60 seeds = 240 cells, cut into 12 streams of 20. map2-demo's
+# cells run apf until it stops (deterministic, unlike a deadline): about 30 ms each in a debug
+# build on a 2-core VM, so each of its streams runs for about half a second, and the stop
+# lands in one. (With 6 seeds, streams of two cells ended in 60 ms, and a stop that came just
+# after one found no stream to end: the check below failed on an idle machine.)
 cat >"$work/experiment.json" <<'JSON'
 {"problems": [{"course_pair": "map2-demo"}, {"course_pair": "map3-demo"}],
- "grid": {"step_size": [0.02, 0.03]}, "seeds": 6, "timeout_ms": 30000, "planner": "apf",
+ "grid": {"step_size": [0.02, 0.03]}, "seeds": 60, "timeout_ms": 30000, "planner": "apf",
  "params": {"max_iterations": 10000}}
 JSON
 experiment() { "$BIN" experiment "$work/experiment.json" "$@"; }
