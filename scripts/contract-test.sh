@@ -2,14 +2,17 @@
 # Contract test: schemathesis (PyPI) generates requests from the served /openapi.json and
 # fails on any server error or any response that does not match the spec.
 # Usage: scripts/contract-test.sh [max-examples per operation, default 100]
+#   PANDA_PLANNER_BIN=target/debug/panda-planner (default: this checkout's release build,
+#   brought up to date)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 examples="${1:-100}"
-cargo build --release --bin panda-planner
+[[ -n "${PANDA_PLANNER_BIN:-}" ]] || cargo build --release --bin panda-planner
+bin="${PANDA_PLANNER_BIN:-target/release/panda-planner}"
 log="$(mktemp)"
 # Few cells per experiment, so a generated valid experiment streams to its end within the
 # request timeout.
-PANDA_PLANNER_MAX_EXPERIMENT_CELLS=4 PANDA_PLANNER_ADDR=127.0.0.1:0 PANDA_PLANNER_LOG=info ./target/release/panda-planner serve >/dev/null 2>"$log" &
+PANDA_PLANNER_MAX_EXPERIMENT_CELLS=4 PANDA_PLANNER_ADDR=127.0.0.1:0 PANDA_PLANNER_LOG=info "$bin" serve >/dev/null 2>"$log" &
 server=$!
 trap 'kill "$server" 2>/dev/null || true; rm -f "$log"' EXIT
 for _ in $(seq 100); do

@@ -11,7 +11,8 @@ node -e 'process.exit(Number(process.versions.node.split(".")[0]) >= 20 ? 0 : 1)
   echo "dashboard-test: the page test needs Node.js 20 or newer (playwright-core); found $(node --version)" >&2
   exit 1
 }
-cargo build --release --bin panda-planner
+# The binary named, or the release build of this checkout (brought up to date).
+[[ -n "${PANDA_PLANNER_BIN:-}" ]] || cargo build --release --bin panda-planner
 export PANDA_PLANNER_BIN="${PANDA_PLANNER_BIN:-$PWD/target/release/panda-planner}"
 export CHROMIUM="${CHROMIUM:-/usr/bin/chromium}"
 export DASHBOARD_SCREENSHOT="${DASHBOARD_SCREENSHOT:-$PWD/target/dashboard/page.png}"

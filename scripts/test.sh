@@ -18,11 +18,15 @@ cargo clippy --features franka --all-targets -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --workspace
 cargo test --all-targets
 # The franka backend's own end-to-end test (a robot address that does not answer), with
-# panda-stream built with the feature.
-cargo test -p panda-planner-client --features franka --test franka_backend
-bash scripts/contract-test.sh 100
-# The dashboard in a real browser against the release binary the contract test built.
-bash scripts/dashboard-test.sh
+# panda-stream built with the feature. Selected from the whole workspace, not with `-p`, so
+# that the dependencies keep the features the tests above built them with and only the
+# crates the feature touches are built again (50 s here, against 2 min 54 s with `-p`).
+cargo test --features franka --test franka_backend
+# The contract test and the dashboard in a real browser run against the debug binary the
+# tests built, as the replicas tests below do: the same code, without the release profile's
+# whole-program LTO build (4 min 42 s on a fresh 2-core machine).
+PANDA_PLANNER_BIN=target/debug/panda-planner bash scripts/contract-test.sh 100
+PANDA_PLANNER_BIN="$PWD/target/debug/panda-planner" bash scripts/dashboard-test.sh
 # Deployment files parse and name real ports, paths, variables and metrics; the scripts
 # pass shellcheck; three replicas behind haproxy survive losing one under load, and spread
 # one experiment (as streams and as merged shards) with the cells of a local run.
