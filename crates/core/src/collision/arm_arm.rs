@@ -83,9 +83,32 @@ pub fn self_clearances_in(frames: &LinkFrames, margin: f64) -> SelfClearances {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx") {
         // SAFETY: the CPU has AVX.
-        return unsafe { clearances_with_avx(frames, margin) };
+        return nearest_of(unsafe { clearances_with_avx::<true>(frames, margin, EVERY_PAIR) });
     }
-    clearances_on_lanes(frames, margin)
+    nearest_of(clearances_on_lanes::<true>(frames, margin, EVERY_PAIR))
+}
+
+/// The pairs a [`PairSet`] holds: bit `p` for pair `p` of [`SELF_COLLISION_PAIRS`].
+pub type PairSet = u16;
+
+/// Every checked pair.
+pub const EVERY_PAIR: PairSet = (1 << SELF_COLLISION_PAIRS.len()) - 1;
+
+/// Per pair of [`SELF_COLLISION_PAIRS`], its clearance as [`self_clearances_in`] measures it
+/// (the same bits) where `pairs` holds it, infinite elsewhere. Only the lane groups that hold
+/// a combination of one of `pairs` are measured, so a query for one or two pairs costs about
+/// a third of one for all.
+pub fn pair_clearances_in(
+    frames: &LinkFrames,
+    margin: f64,
+    pairs: PairSet,
+) -> [f64; SELF_COLLISION_PAIRS.len()] {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX.
+        return unsafe { clearances_with_avx::<false>(frames, margin, pairs) };
+    }
+    clearances_on_lanes::<false>(frames, margin, pairs)
 }
 
 /// [`clearances_on_lanes`] compiled for AVX.
@@ -94,18 +117,30 @@ pub fn self_clearances_in(frames: &LinkFrames, margin: f64) -> SelfClearances {
 /// The CPU must have AVX.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-unsafe fn clearances_with_avx(frames: &LinkFrames, margin: f64) -> SelfClearances {
-    clearances_on_lanes(frames, margin)
+unsafe fn clearances_with_avx<const EVERY: bool>(
+    frames: &LinkFrames,
+    margin: f64,
+    pairs: PairSet,
+) -> [f64; SELF_COLLISION_PAIRS.len()] {
+    clearances_on_lanes::<EVERY>(frames, margin, pairs)
 }
 
-/// [`self_clearances_in`] for the target its caller is compiled for: loops and inlined
+/// [`pair_clearances_in`] for the target its caller is compiled for: loops and inlined
 /// functions only, since a closure passed to a library function (`array::map`) would be
-/// compiled apart from the caller and its target features.
+/// compiled apart from the caller and its target features. With `EVERY`, every pair, and
+/// no test of `wanted` is compiled in (the motion checks' queries measure every pair).
 #[inline(always)]
-fn clearances_on_lanes(frames: &LinkFrames, margin: f64) -> SelfClearances {
+fn clearances_on_lanes<const EVERY: bool>(
+    frames: &LinkFrames,
+    margin: f64,
+    wanted: PairSet,
+) -> [f64; SELF_COLLISION_PAIRS.len()] {
     let axes = PlacedAxes::new(frames, margin);
-    let mut groups = [[0.0; 4]; LANE_GROUPS];
-    for (group, &(capsule, quad)) in groups.iter_mut().zip(&GROUPS) {
+    let mut groups = [[f64::INFINITY; 4]; LANE_GROUPS];
+    for ((group, &(capsule, quad)), &holds) in groups.iter_mut().zip(&GROUPS).zip(&GROUP_PAIRS) {
+        if !EVERY && holds & wanted == 0 {
+            continue;
+        }
         let (start, end) = axes.axis(capsule);
         let (starts, ends, radii) = axes.quad(quad);
         let distances = segment_to_four_distances(start, end, &starts, &ends);
@@ -115,10 +150,15 @@ fn clearances_on_lanes(frames: &LinkFrames, margin: f64) -> SelfClearances {
     }
     let mut pairs = [f64::INFINITY; SELF_COLLISION_PAIRS.len()];
     for (&(pair, _, _), &(group, lane)) in CAPSULE_COMBINATIONS.iter().zip(&COMBINATION_LANES) {
-        if groups[group][lane] < pairs[pair] {
+        if (EVERY || wanted & (1 << pair) != 0) && groups[group][lane] < pairs[pair] {
             pairs[pair] = groups[group][lane];
         }
     }
+    pairs
+}
+
+/// The nearest of the pairs' clearances `pairs`, ties going to the earlier pair.
+pub fn nearest_of(pairs: [f64; SELF_COLLISION_PAIRS.len()]) -> SelfClearances {
     let mut nearest = SelfClearance {
         distance: f64::INFINITY,
         first: 0,
@@ -290,6 +330,17 @@ const fn lane_groups() -> ([(usize, usize); CAPSULE_COMBINATIONS.len()], usize) 
     (groups, count)
 }
 
+/// Per lane group, the pairs it holds a combination of.
+const GROUP_PAIRS: [PairSet; LANE_GROUPS] = {
+    let mut holds = [0; LANE_GROUPS];
+    let mut c = 0;
+    while c < CAPSULE_COMBINATIONS.len() {
+        holds[COMBINATION_LANES[c].0] |= 1 << CAPSULE_COMBINATIONS[c].0;
+        c += 1;
+    }
+    holds
+};
+
 /// Where each combination of [`CAPSULE_COMBINATIONS`] is measured: its group and lane.
 const COMBINATION_LANES: [(usize, usize); CAPSULE_COMBINATIONS.len()] = {
     let mut lanes = [(0, 0); CAPSULE_COMBINATIONS.len()];
@@ -405,7 +456,10 @@ mod tests {
             let q = random_panda_configuration(&mut rng);
             let frames = link_frames(&q);
             let clearances = self_clearances_in(&frames, 0.03);
-            assert_eq!(clearances, clearances_on_lanes(&frames, 0.03));
+            assert_eq!(
+                clearances,
+                nearest_of(clearances_on_lanes::<true>(&frames, 0.03, EVERY_PAIR))
+            );
             for (p, pair) in SELF_COLLISION_PAIRS.into_iter().enumerate() {
                 let scalar = link_pair_clearance_in(&frames, 0.03, pair);
                 assert_eq!(
@@ -415,6 +469,37 @@ mod tests {
                 );
                 assert!(clearances.pairs[p] >= clearances.nearest.distance);
             }
+        }
+    }
+
+    /// A query for some pairs gives those pairs the bits of the query for all, on both
+    /// backends, and the others no value; each pair's combinations lie in one to three of the
+    /// groups it measures.
+    #[test]
+    fn a_query_for_some_pairs_gives_them_the_bits_of_the_whole_query() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for _ in 0..2000 {
+            let q = random_panda_configuration(&mut rng);
+            let frames = link_frames(&q);
+            let every = self_clearances_in(&frames, 0.03).pairs;
+            let wanted: PairSet = rng.random_range(0..=EVERY_PAIR);
+            let some = pair_clearances_in(&frames, 0.03, wanted);
+            assert_eq!(some, clearances_on_lanes::<false>(&frames, 0.03, wanted));
+            for p in 0..SELF_COLLISION_PAIRS.len() {
+                if wanted & (1 << p) != 0 {
+                    assert_eq!(some[p].to_bits(), every[p].to_bits(), "pair {p} at {q:?}");
+                } else {
+                    assert_eq!(some[p], f64::INFINITY, "pair {p} at {q:?}");
+                }
+            }
+        }
+        assert_eq!(
+            pair_clearances_in(&link_frames(&JointVector::zeros()), 0.03, 0),
+            [f64::INFINITY; SELF_COLLISION_PAIRS.len()]
+        );
+        for p in 0..SELF_COLLISION_PAIRS.len() {
+            let groups = GROUP_PAIRS.iter().filter(|&&holds| holds & (1 << p) != 0);
+            assert!((1..=3).contains(&groups.count()), "pair {p}");
         }
     }
 

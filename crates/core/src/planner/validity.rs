@@ -92,6 +92,7 @@ use crate::collision::link_model::{LINK_COUNT, least_of_links};
 use crate::collision::pair_sweep::{PairMotionSweeps, PairSpeeds, PairSweeps};
 use crate::collision::self_capsules::{SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS};
 use crate::collision::spheres_obstacles::ObstacleLanes;
+use crate::collision::arm_arm::{PairSet, nearest_of, pair_clearances_in};
 use crate::collision::{
     Clearance, FloorClearance, LinkModel, Obstacles, SelfClearance, SelfClearances, arm_clearance,
     floor_clearance, self_clearance_in, self_clearances_in,
@@ -458,6 +459,33 @@ impl ValidityChecker {
     /// The nearest checked pair at `arm` and every checked pair's clearance, measured.
     pub fn self_clearances_at(&self, arm: &ArmState) -> SelfClearances {
         self_clearances_in(&arm.franka_frames(), SELF_COLLISION_MARGIN)
+    }
+
+    /// The checked pairs' clearances at `arm` as far as they can be at or below `least`:
+    /// each pair whose lower bound in `bounds` is at or below it measured (the bits of
+    /// [`ValidityChecker::self_clearances_at`]), each other one keeping its bound, and the
+    /// least of those. Where that least is at or below `least` it is the nearest pair's
+    /// clearance, measured: every pair not measured is farther.
+    pub fn self_clearances_below(
+        &self,
+        arm: &ArmState,
+        bounds: &[f64; PAIRS],
+        least: f64,
+    ) -> SelfClearances {
+        let wanted = (0..PAIRS)
+            .filter(|&pair| bounds[pair] <= least)
+            .fold(0, |set: PairSet, pair| set | 1 << pair);
+        let mut pairs = if wanted == 0 {
+            [f64::INFINITY; PAIRS]
+        } else {
+            pair_clearances_in(&arm.franka_frames(), SELF_COLLISION_MARGIN, wanted)
+        };
+        for (pair, value) in pairs.iter_mut().enumerate() {
+            if wanted & 1 << pair == 0 {
+                *value = bounds[pair];
+            }
+        }
+        nearest_of(pairs)
     }
 
     /// The lowest link above the floor at `arm`; `None` without a floor.

@@ -229,7 +229,7 @@ pub fn final_check(
         min_clearance: bounds.least(
             ClearanceKind::Boxes,
             |e| e.clearance,
-            |checker, arm| {
+            |checker, arm, _, _| {
                 arm_clearance(arm, checker.obstacles(), checker.link_model()).map(|c| (c, None))
             },
             |c| c.distance,
@@ -237,8 +237,8 @@ pub fn final_check(
         min_self_clearance: bounds.least(
             ClearanceKind::SelfCollision,
             |e| Some(e.self_clearance),
-            |checker, arm| {
-                let clearances = checker.self_clearances_at(arm);
+            |checker, arm, bounds, least| {
+                let clearances = checker.self_clearances_below(arm, bounds, least);
                 Some((clearances.nearest, Some(clearances)))
             },
             |c| c.distance,
@@ -246,7 +246,7 @@ pub fn final_check(
         min_floor_clearance: bounds.least(
             ClearanceKind::Floor,
             |e| e.floor,
-            |checker, arm| checker.floor_clearance(arm).map(|c| (c, None)),
+            |checker, arm, _, _| checker.floor_clearance(arm).map(|c| (c, None)),
             |c| c.distance,
         ),
         failure,
@@ -375,8 +375,11 @@ impl EnvironmentAnchor {
 struct SelfAnchor {
     sample: usize,
     value: f64,
-    pairs: [f64; SELF_COLLISION_PAIRS.len()],
+    pairs: [f64; PAIRS],
 }
+
+/// How many pairs the self-collision check measures.
+const PAIRS: usize = SELF_COLLISION_PAIRS.len();
 
 impl SelfAnchor {
     fn new(sample: usize, clearances: &SelfClearances) -> Self {
@@ -392,7 +395,7 @@ impl SelfAnchor {
         SelfAnchor {
             sample,
             value,
-            pairs: [value; SELF_COLLISION_PAIRS.len()],
+            pairs: [value; PAIRS],
         }
     }
 
@@ -412,6 +415,15 @@ impl SelfAnchor {
             .map(|(approach, bound)| bound - approach)
             .fold(f64::INFINITY, f64::min);
         whole.max(per_pair)
+    }
+
+    /// Per checked pair, a lower bound on its clearance at `sample`: the larger of the nearest
+    /// pair's value here less the most any pair can have closed in since, and the pair's own
+    /// bound less its own approach.
+    fn pair_bounds(&self, travel: &SampleTravel, sample: usize) -> [f64; PAIRS] {
+        let whole = self.value - travel.itself(self.sample, sample);
+        let approach = travel.pairs(self.sample, sample);
+        std::array::from_fn(|pair| whole.max(self.pairs[pair] - approach[pair]))
     }
 
     /// The samples the bounds carry to without running down to half the nearest pair's
@@ -643,7 +655,12 @@ impl<'a> SampleBounds<'a> {
         &self,
         quantity: ClearanceKind,
         of_exact: impl Fn(&Exact) -> Option<T>,
-        measure: impl Fn(&ValidityChecker, &ArmState) -> Option<(T, Option<SelfClearances>)>,
+        measure: impl Fn(
+            &ValidityChecker,
+            &ArmState,
+            &[f64; PAIRS],
+            f64,
+        ) -> Option<(T, Option<SelfClearances>)>,
         distance: impl Fn(&T) -> f64,
     ) -> Option<AtSample<T>> {
         let column = quantity as usize;
@@ -665,6 +682,8 @@ impl<'a> SampleBounds<'a> {
             let value = measure(
                 self.checker,
                 &forward_kinematics(&self.positions[lowest_bound]),
+                &[f64::NEG_INFINITY; PAIRS],
+                f64::INFINITY,
             );
             measured.extend(value.map(|(v, _)| (lowest_bound, v)));
         }
@@ -680,7 +699,7 @@ impl<'a> SampleBounds<'a> {
             ClearanceKind::SelfCollision => self.travel.self_reach(
                 sample,
                 bound,
-                &[bound; SELF_COLLISION_PAIRS.len()],
+                &[bound; PAIRS],
                 least.next_up(),
             ),
             ClearanceKind::Boxes | ClearanceKind::Floor => {
@@ -719,11 +738,19 @@ impl<'a> SampleBounds<'a> {
                 fresh = match cheap {
                     Some(bound) => carry(sample, bound, least),
                     None => {
-                        let Some((value, pairs)) = measure(self.checker, &arm) else {
+                        let pair_bounds = self.selves[stretch.itself]
+                            .anchor
+                            .pair_bounds(self.travel, sample);
+                        let Some((value, pairs)) = measure(self.checker, &arm, &pair_bounds, least)
+                        else {
                             continue;
                         };
-                        measured.insert(sample, value);
-                        least = least.min(distance(&value));
+                        // A value above the least found cannot be the least (and, for the
+                        // self-clearance, need not be measured: it may be a bound).
+                        if distance(&value) <= least {
+                            measured.insert(sample, value);
+                            least = distance(&value);
+                        }
                         match pairs {
                             Some(clearances) => self.travel.self_reach(
                                 sample,
