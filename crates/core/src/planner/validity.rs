@@ -82,6 +82,7 @@
 //! shrink with the nearest link's clearance: a head-on approach takes a few dozen down to
 //! the contact margin, a graze at clearance `c` about one per `c` of the link's travel.
 
+use crate::collision::arm_arm::{PairSet, nearest_of, pair_clearances_in};
 use crate::collision::arm_boxes::{
     arm_clearance_lower_bound, link_clearance_lower_bound, link_clearance_lower_bounds,
     link_touches_scene,
@@ -92,13 +93,12 @@ use crate::collision::link_model::{LINK_COUNT, least_of_links};
 use crate::collision::pair_sweep::{PairMotionSweeps, PairSpeeds, PairSweeps};
 use crate::collision::self_capsules::{SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS};
 use crate::collision::spheres_obstacles::ObstacleLanes;
-use crate::collision::arm_arm::{PairSet, nearest_of, pair_clearances_in};
 use crate::collision::{
     Clearance, FloorClearance, LinkModel, Obstacles, SelfClearance, SelfClearances, arm_clearance,
     floor_clearance, self_clearance_in, self_clearances_in,
 };
 use crate::robot::kinematics::sweep_radii;
-use crate::robot::link_sweep::LinkSweeps;
+use crate::robot::link_sweep::{LinkSweeps, MotionSweeps};
 use crate::robot::{ArmState, DOF, JointVector, forward_kinematics};
 use crate::scene::{Floor, Scene};
 
@@ -545,6 +545,12 @@ impl ValidityChecker {
     /// the per-link [`ValidityChecker::sweep`].
     pub fn link_travel(&self, delta: &JointVector) -> [f64; LINK_COUNT] {
         self.link_sweeps.travel(delta)
+    }
+
+    /// The links' bounds along the joint-space motion `delta`, from the configuration where
+    /// a part of it starts as well as static ([`MotionSweeps`]).
+    pub fn link_sweeps_along(&self, delta: &JointVector) -> MotionSweeps<'_> {
+        self.link_sweeps.along(delta)
     }
 
     /// Per link, its floor clearance at `arm`, infinite without a floor.

@@ -141,6 +141,24 @@ impl MotionSweeps<'_> {
     }
 }
 
+impl MotionSweeps<'_> {
+    /// Per link, the larger of its ends' speed bound `A` at `arm` and the larger of their
+    /// growths `B`: over a fraction `h` of the motion from `arm`, no point of the link moves
+    /// farther than `h·A + h²·B`. `None` where the bound from the configuration does not
+    /// apply ([`LinkSweeps::uniform`]).
+    pub fn link_speeds(&self, arm: &ArmState) -> Option<[(f64, f64); LINKS.len()]> {
+        if !self.sweeps.from_configuration {
+            return None;
+        }
+        let speeds: [f64; CONTROL_POINT_COUNT] =
+            std::array::from_fn(|point| arm.axis_speed(point, &self.rates));
+        Some(std::array::from_fn(|link| {
+            let (a, b) = (LINKS[link].from, LINKS[link].to);
+            (speeds[a].max(speeds[b]), self.growth[a].max(self.growth[b]))
+        }))
+    }
+}
+
 /// `B = Σ_j |Δq_j| Σ_{k>j} |Δq_k| R_k` for joint rates `rates` (`|Δq_j|`) and static radii
 /// `radii` (`R_k`): how fast the speed bound `A` taken where a step starts can grow along
 /// the motion. Summed from the last joint back; [`crate::collision::pair_sweep`]

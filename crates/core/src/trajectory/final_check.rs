@@ -18,17 +18,21 @@
 //!
 //! Every sample is checked, but not every sample needs a query. A clearance measured at one
 //! sample, less how far any arm point can have moved since ([`ValidityChecker::link_travel`]
-//! per link, [`ValidityChecker::self_sweep`] and, where that runs down,
-//! [`ValidityChecker::pair_sweeps`] per checked pair; along one segment `|Δs|` times the
-//! segment's, [`SampleTravel`]), bounds it at every later sample; the
+//! per link, or along one segment the lesser of `|Δs|` times the segment's and the bound
+//! from the links' speeds where the clearance was measured, [`SampleTravel::link_speeds`];
+//! for itself [`ValidityChecker::self_sweep`] and, where that runs down,
+//! [`ValidityChecker::pair_sweeps`] per checked pair, `|Δs|` times the segment's), bounds it
+//! at every later sample; the
 //! box, floor and self-clearances are measured again only where their bound falls to half
 //! its last value or to zero, the boxes through the sphere cover's SIMD bound
 //! ([`ValidityChecker::box_bound`]). A sample whose bounds stay above zero is free; every
 //! other sample is measured exactly ([`ValidityChecker::check_state`]), so each sample in
 //! contact is found and reported as an exhaustive check would. The closest pairs are exact
 //! too: each sample whose bound does not exceed the least value found so far gets a fresh
-//! bound and, where that does not prove it larger, the exact query; no sample passed over can
-//! hold the least. A test compares the whole answer with measuring every sample, bit for bit.
+//! bound and, where that does not prove it larger, the exact query (for the self-clearance,
+//! only of the pairs whose own bound does not exceed it: [`ValidityChecker::self_clearances_below`]);
+//! no sample passed over can hold the least. A test compares the whole answer with measuring
+//! every sample, bit for bit.
 //!
 //! Along one segment every bound falls in proportion to `|Δs|`, so how far a bound carries
 //! before it runs down is worked out once, where it is taken: a reach in `s`
@@ -50,7 +54,7 @@
 
 pub use super::command_stream::Quantity;
 use super::command_stream::{CommandStream, HOLD_CYCLES, LimitBreach};
-use super::sample_travel::{Reach, SampleTravel};
+use super::sample_travel::{LinkSpeeds, Reach, SampleTravel};
 use super::timing::Trajectory;
 use crate::collision::arm_clearance;
 use crate::collision::link_model::{LINK_COUNT, least_of_links};
@@ -322,6 +326,8 @@ struct EnvironmentAnchor {
     sample: usize,
     boxes: [f64; LINK_COUNT],
     floor: [f64; LINK_COUNT],
+    /// How fast each link moves here, where the link model allows the bound.
+    speeds: Option<LinkSpeeds>,
     reach: Option<Reach>,
     /// Lower bounds on the box and floor clearance at every sample within `reach`.
     within: [f64; 2],
@@ -331,13 +337,15 @@ impl EnvironmentAnchor {
     fn new(
         travel: &SampleTravel,
         sample: usize,
+        arm: &ArmState,
         boxes: [f64; LINK_COUNT],
         floor: [f64; LINK_COUNT],
     ) -> Self {
         let least = least_of_links(&boxes).min(least_of_links(&floor));
-        let reach = travel.links_reach(sample, &[&boxes, &floor], 0.5 * least);
+        let speeds = travel.link_speeds(sample, arm);
+        let reach = travel.links_reach(sample, &[&boxes, &floor], speeds.as_ref(), 0.5 * least);
         let within = reach.map_or([f64::NEG_INFINITY; 2], |reach| {
-            let moved = travel.links_within(&reach);
+            let moved = travel.links_within(&reach, speeds.as_ref());
             [
                 least_less_moved(&boxes, &moved),
                 least_less_moved(&floor, &moved),
@@ -347,6 +355,7 @@ impl EnvironmentAnchor {
             sample,
             boxes,
             floor,
+            speeds,
             reach,
             within,
         }
@@ -361,7 +370,7 @@ impl EnvironmentAnchor {
     /// Lower bounds on the box and floor clearance at `sample`: per link, its value here less
     /// how far it can have moved since, the least over the links.
     fn moved(&self, travel: &SampleTravel, sample: usize) -> [f64; 2] {
-        let moved = travel.links(self.sample, sample);
+        let moved = travel.links(self.sample, sample, self.speeds.as_ref());
         [
             least_less_moved(&self.boxes, &moved),
             least_less_moved(&self.floor, &moved),
@@ -561,7 +570,7 @@ impl<'a> SampleBounds<'a> {
                     if let Some(Some((boxes, floor))) = fresh {
                         bounds
                             .environments
-                            .push(EnvironmentAnchor::new(travel, sample, boxes, floor));
+                            .push(EnvironmentAnchor::new(travel, sample, &arm, boxes, floor));
                     }
                     if let Some(clearances) = measured_self {
                         bounds
@@ -575,6 +584,7 @@ impl<'a> SampleBounds<'a> {
                     bounds.environments.push(EnvironmentAnchor::new(
                         travel,
                         sample,
+                        &arm,
                         [boxes; LINK_COUNT],
                         [floor; LINK_COUNT],
                     ));
@@ -610,7 +620,8 @@ impl<'a> SampleBounds<'a> {
         } else {
             let anchor = &self.environments[stretch.environment];
             let values = [&anchor.boxes, &anchor.floor][column];
-            self.travel.links_reach(anchor.sample, &[values], floor)
+            self.travel
+                .links_reach(anchor.sample, &[values], anchor.speeds.as_ref(), floor)
         }
     }
 
@@ -648,9 +659,11 @@ impl<'a> SampleBounds<'a> {
     /// self-clearance's per checked pair). Any other sample gets a fresh bound (the sphere
     /// cover's for the boxes) and, where that does not exceed the least either, that
     /// clearance is measured exactly (`measure`, the query [`ValidityChecker::check_state`]
-    /// makes, with every checked pair's bound for the self-clearance). The least found only
-    /// falls, so no sample passed over can hold it; then the least of the measured samples is
-    /// taken, ties going to the first.
+    /// makes; for the self-clearance, given each pair's bound from the stretch's anchor, only
+    /// of the pairs whose bound does not exceed the least, the others keeping their bounds).
+    /// A measured value above the least is not kept: it cannot be the least (and, for the
+    /// self-clearance, may be a bound). The least found only falls, so no sample passed over
+    /// can hold it; then the least of the measured samples is taken, ties going to the first.
     fn least<T: Copy>(
         &self,
         quantity: ClearanceKind,
@@ -696,12 +709,10 @@ impl<'a> SampleBounds<'a> {
         // arm point can have moved, or the self-clearance's as in `measure`.
         let mut fresh: Option<Reach> = None;
         let carry = |sample: usize, bound: f64, least: f64| match quantity {
-            ClearanceKind::SelfCollision => self.travel.self_reach(
-                sample,
-                bound,
-                &[bound; PAIRS],
-                least.next_up(),
-            ),
+            ClearanceKind::SelfCollision => {
+                self.travel
+                    .self_reach(sample, bound, &[bound; PAIRS], least.next_up())
+            }
             ClearanceKind::Boxes | ClearanceKind::Floor => {
                 self.travel.arm_reach(sample, bound, least.next_up())
             }
