@@ -30,6 +30,54 @@ pub struct ArmState {
     rotations: [Matrix3<f64>; DOF + 1],
 }
 
+/// [`axis_speeds_on_lanes`] compiled for AVX.
+///
+/// # Safety
+/// The CPU must have AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn axis_speeds_with_avx(arm: &ArmState, rates: &[f64; DOF]) -> [f64; CONTROL_POINT_COUNT] {
+    axis_speeds_on_lanes(arm, rates)
+}
+
+/// [`ArmState::axis_speeds`] for the target its caller is compiled for: plain loops over
+/// lane arrays, which the compiler turns into vector instructions, and the arithmetic of
+/// nalgebra's `cross` and `norm` in their order.
+#[inline(always)]
+fn axis_speeds_on_lanes(arm: &ArmState, rates: &[f64; DOF]) -> [f64; CONTROL_POINT_COUNT] {
+    const LANES: usize = 8;
+    let (mut axes, mut origins, mut lane_rates) =
+        ([[0.0; LANES]; 3], [[0.0; LANES]; 3], [0.0; LANES]);
+    for j in 0..DOF {
+        for k in 0..3 {
+            axes[k][j] = arm.rotations[j][(k, 2)];
+            origins[k][j] = arm.origins[j][k];
+        }
+        lane_rates[j] = rates[j];
+    }
+    let mut speeds = [0.0; CONTROL_POINT_COUNT];
+    for (speed, (point, mount)) in speeds.iter_mut().zip(arm.points.iter().zip(&MOUNTS)) {
+        let mut terms = [0.0; LANES];
+        for (lane, term) in terms.iter_mut().enumerate() {
+            let d = [
+                point[0] - origins[0][lane],
+                point[1] - origins[1][lane],
+                point[2] - origins[2][lane],
+            ];
+            let (x, y, z) = (axes[0][lane], axes[1][lane], axes[2][lane]);
+            let cross = [
+                y * d[2] - z * d[1],
+                z * d[0] - x * d[2],
+                x * d[1] - y * d[0],
+            ];
+            let squared = cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2];
+            *term = lane_rates[lane] * squared.sqrt();
+        }
+        *speed = terms[..mount.frame].iter().sum();
+    }
+    speeds
+}
+
 /// Computes every frame and control point of the arm at `q`.
 pub fn forward_kinematics(q: &JointVector) -> ArmState {
     let mut origins = [Vector3::zeros(); DOF + 1];
@@ -145,18 +193,20 @@ impl ArmState {
         jac
     }
 
-    /// How fast one control point can move here when each joint `j` turns at `rates[j]`
+    /// How fast each control point can move here when each joint `j` turns at `rates[j]`
     /// (non-negative): `Σ_j rates[j] · D_j` over the joints that move it, `D_j` its distance
     /// from joint `j`'s axis (the norm of its Jacobian's column), without building the
-    /// Jacobian.
-    pub fn axis_speed(&self, point: ControlPoint, rates: &[f64; DOF]) -> f64 {
-        let p = self.points[point];
-        (0..MOUNTS[point].frame)
-            .map(|j| {
-                let axis = self.rotations[j].column(2);
-                rates[j] * axis.cross(&(p - self.origins[j])).norm()
-            })
-            .sum()
+    /// Jacobian. Each point's joint terms are taken on lanes (eight: the seven joints and a
+    /// padding lane), then summed in joint order. On x86-64 CPUs with AVX the lanes run
+    /// compiled for AVX, elsewhere for the build's target; a test checks that both give the
+    /// bits of nalgebra's `cross` and `norm` one joint at a time.
+    pub fn axis_speeds(&self, rates: &[f64; DOF]) -> [f64; CONTROL_POINT_COUNT] {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX.
+            return unsafe { axis_speeds_with_avx(self, rates) };
+        }
+        axis_speeds_on_lanes(self, rates)
     }
 
     /// The 6×7 geometric Jacobian of the end effector (linear rows on top), as the course's
@@ -229,6 +279,38 @@ fn sweep_radii_of(counted: impl Fn(usize) -> bool) -> [f64; DOF] {
 mod tests {
     use super::*;
     use rand::{RngExt, SeedableRng};
+
+    /// One control point's axis speed one joint at a time with nalgebra, as
+    /// [`ArmState::axis_speeds`] computed it before it took lanes.
+    fn axis_speed(arm: &ArmState, point: ControlPoint, rates: &[f64; DOF]) -> f64 {
+        let p = arm.points[point];
+        (0..MOUNTS[point].frame)
+            .map(|j| {
+                let axis = arm.rotations[j].column(2);
+                rates[j] * axis.cross(&(p - arm.origins[j])).norm()
+            })
+            .sum()
+    }
+
+    #[test]
+    fn the_axis_speeds_on_lanes_have_the_bits_of_one_joint_at_a_time_on_both_backends() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+        for _ in 0..5_000 {
+            let q = JointVector::from_fn(|_, _| rng.random_range(-2.9..=2.9));
+            let rates: [f64; DOF] = std::array::from_fn(|_| rng.random_range(0.0..=3.0));
+            let arm = forward_kinematics(&q);
+            let speeds = arm.axis_speeds(&rates);
+            assert_eq!(speeds, axis_speeds_on_lanes(&arm, &rates));
+            for (point, speed) in speeds.iter().enumerate() {
+                let one_at_a_time = axis_speed(&arm, point, &rates);
+                assert_eq!(
+                    speed.to_bits(),
+                    one_at_a_time.to_bits(),
+                    "point {point} at {q:?}"
+                );
+            }
+        }
+    }
 
     /// The lanes' sines and cosines are the scalar ones to within two units in the last place
     /// of 1, over angles well beyond every joint's range.

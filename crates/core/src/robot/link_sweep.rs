@@ -4,7 +4,7 @@
 //! # Behaviour
 //! Along the motion `q(t) = q₀ + t·Δq`, a control point `p` moves at a speed of at most
 //! `Σ_j |Δq_j| · D_j`, where `D_j` is its distance from joint `j`'s axis
-//! ([`ArmState::axis_speed`]). Two bounds on `D_j` give two bounds on how far it moves
+//! ([`ArmState::axis_speeds`]). Two bounds on `D_j` give two bounds on how far it moves
 //! over a fraction `h` of the motion:
 //! - anywhere, `D_j ≤ R_j` ([`point_sweep_radii`], along the chain of DH origins), so `p`
 //!   moves at most `h · S` with `S = Σ_j |Δq_j| R_j`;
@@ -126,8 +126,7 @@ impl MotionSweeps<'_> {
         if static_only >= remaining || !self.sweeps.from_configuration {
             return static_only;
         }
-        let from_here: [f64; CONTROL_POINT_COUNT] =
-            std::array::from_fn(|point| arm.axis_speed(point, &self.rates));
+        let from_here: [f64; CONTROL_POINT_COUNT] = arm.axis_speeds(&self.rates);
         let within =
             |point: usize, d: f64| fraction_within(from_here[point], self.growth[point], d);
         (0..LINKS.len())
@@ -150,8 +149,7 @@ impl MotionSweeps<'_> {
         if !self.sweeps.from_configuration {
             return None;
         }
-        let speeds: [f64; CONTROL_POINT_COUNT] =
-            std::array::from_fn(|point| arm.axis_speed(point, &self.rates));
+        let speeds: [f64; CONTROL_POINT_COUNT] = arm.axis_speeds(&self.rates);
         Some(std::array::from_fn(|link| {
             let (a, b) = (LINKS[link].from, LINKS[link].to);
             (speeds[a].max(speeds[b]), self.growth[a].max(self.growth[b]))
