@@ -80,12 +80,7 @@ pub fn self_clearance_in(frames: &LinkFrames, margin: f64) -> SelfClearance {
 /// Every checked pair's clearance of the arm whose link frames are `frames`, and the nearest
 /// pair, as [`self_clearance_in`].
 pub fn self_clearances_in(frames: &LinkFrames, margin: f64) -> SelfClearances {
-    #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU has AVX.
-        return nearest_of(unsafe { clearances_with_avx::<true>(frames, margin, EVERY_PAIR) });
-    }
-    nearest_of(clearances_on_lanes::<true>(frames, margin, EVERY_PAIR))
+    nearest_of(clearances::<true>(frames, margin, EVERY_PAIR))
 }
 
 /// The pairs a [`PairSet`] holds: bit `p` for pair `p` of [`SELF_COLLISION_PAIRS`].
@@ -103,12 +98,21 @@ pub fn pair_clearances_in(
     margin: f64,
     pairs: PairSet,
 ) -> [f64; SELF_COLLISION_PAIRS.len()] {
+    clearances::<false>(frames, margin, pairs)
+}
+
+/// [`clearances_on_lanes`] on AVX where the CPU has it, else for the build's target.
+fn clearances<const EVERY: bool>(
+    frames: &LinkFrames,
+    margin: f64,
+    pairs: PairSet,
+) -> [f64; SELF_COLLISION_PAIRS.len()] {
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx") {
         // SAFETY: the CPU has AVX.
-        return unsafe { clearances_with_avx::<false>(frames, margin, pairs) };
+        return unsafe { clearances_with_avx::<EVERY>(frames, margin, pairs) };
     }
-    clearances_on_lanes::<false>(frames, margin, pairs)
+    clearances_on_lanes::<EVERY>(frames, margin, pairs)
 }
 
 /// [`clearances_on_lanes`] compiled for AVX.

@@ -138,9 +138,7 @@ impl MotionSweeps<'_> {
             })
             .fold(f64::INFINITY, f64::min)
     }
-}
 
-impl MotionSweeps<'_> {
     /// Per link, the larger of its ends' speed bound `A` at `arm` and the larger of their
     /// growths `B`: over a fraction `h` of the motion from `arm`, no point of the link moves
     /// farther than `h·A + h²·B`. `None` where the bound from the configuration does not

@@ -417,13 +417,9 @@ impl SelfAnchor {
         if whole > wanted {
             return whole;
         }
-        let per_pair = travel
-            .pairs(self.sample, sample)
-            .iter()
-            .zip(&self.pairs)
-            .map(|(approach, bound)| bound - approach)
-            .fold(f64::INFINITY, f64::min);
-        whole.max(per_pair)
+        self.pair_bounds(travel, sample)
+            .into_iter()
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Per checked pair, a lower bound on its clearance at `sample`: the larger of the nearest
@@ -749,9 +745,15 @@ impl<'a> SampleBounds<'a> {
                 fresh = match cheap {
                     Some(bound) => carry(sample, bound, least),
                     None => {
-                        let pair_bounds = self.selves[stretch.itself]
-                            .anchor
-                            .pair_bounds(self.travel, sample);
+                        // Only the self-clearance's query takes the pairs' bounds.
+                        let pair_bounds = match quantity {
+                            ClearanceKind::SelfCollision => self.selves[stretch.itself]
+                                .anchor
+                                .pair_bounds(self.travel, sample),
+                            ClearanceKind::Boxes | ClearanceKind::Floor => {
+                                [f64::NEG_INFINITY; PAIRS]
+                            }
+                        };
                         let Some((value, pairs)) = measure(self.checker, &arm, &pair_bounds, least)
                         else {
                             continue;

@@ -145,7 +145,7 @@ const PAIRS: usize = SELF_COLLISION_PAIRS.len();
 /// The bounds over one segment's whole motion.
 #[derive(Debug, Clone, Copy)]
 struct SegmentSweeps<'a> {
-    links: [f64; LINK_COUNT],
+    /// The links' bounds, static (`motion.whole()`) and from a configuration.
     motion: MotionSweeps<'a>,
     arm: f64,
     itself: f64,
@@ -173,7 +173,6 @@ impl<'a> SampleTravel<'a> {
             .map(|pair| {
                 let delta = pair[1] - pair[0];
                 SegmentSweeps {
-                    links: checker.link_travel(&delta),
                     motion: checker.link_sweeps_along(&delta),
                     arm: checker.sweep(&delta),
                     itself: checker.self_sweep(&delta),
@@ -229,7 +228,11 @@ impl<'a> SampleTravel<'a> {
     pub fn links(&self, from: usize, to: usize, speeds: Option<&LinkSpeeds>) -> [f64; LINK_COUNT] {
         match self.along(from, to) {
             Some((index, segment, h)) => std::array::from_fn(|link| {
-                part(segment.links[link], LinkSpeeds::on(speeds, index, link), h)
+                part(
+                    segment.motion.whole()[link],
+                    LinkSpeeds::on(speeds, index, link),
+                    h,
+                )
             }),
             None => self.checker.link_travel(&self.delta(from, to)),
         }
@@ -272,7 +275,7 @@ impl<'a> SampleTravel<'a> {
             (0..LINK_COUNT).map(move |link| {
                 (
                     values[link],
-                    sweeps.links[link],
+                    sweeps.motion.whole()[link],
                     LinkSpeeds::on(speeds, segment, link),
                 )
             })
@@ -325,7 +328,7 @@ impl<'a> SampleTravel<'a> {
     /// Per link, the most it can move between a reach's sample and any sample within it, with
     /// `speeds` taken at that sample.
     pub fn links_within(&self, reach: &Reach, speeds: Option<&LinkSpeeds>) -> [f64; LINK_COUNT] {
-        let whole = &self.segments[reach.segment].links;
+        let whole = self.segments[reach.segment].motion.whole();
         std::array::from_fn(|link| {
             part(
                 whole[link],
