@@ -40,42 +40,66 @@ unsafe fn axis_speeds_with_avx(arm: &ArmState, rates: &[f64; DOF]) -> [f64; CONT
     axis_speeds_on_lanes(arm, rates)
 }
 
+/// Lanes of [`axis_speeds_on_lanes`]: the control points and two padding lanes, three AVX
+/// registers of four.
+const POINT_LANES: usize = 12;
+const _: () = assert!(CONTROL_POINT_COUNT <= POINT_LANES);
+
+/// Per joint, the bits of each point lane's term kept (all ones) where the joint moves the
+/// point, and none elsewhere.
+const MOVED: [[u64; POINT_LANES]; DOF] = {
+    let mut table = [[0; POINT_LANES]; DOF];
+    let mut joint = 0;
+    while joint < DOF {
+        let mut point = 0;
+        while point < CONTROL_POINT_COUNT {
+            if joint < MOUNTS[point].frame {
+                table[joint][point] = u64::MAX;
+            }
+            point += 1;
+        }
+        joint += 1;
+    }
+    table
+};
+
 /// [`ArmState::axis_speeds`] for the target its caller is compiled for: plain loops over
 /// lane arrays, which the compiler turns into vector instructions, and the arithmetic of
-/// nalgebra's `cross` and `norm` in their order.
+/// nalgebra's `cross` and `norm` in their order. The lanes hold the control points, so the
+/// loop runs over the joints: each joint's axis and origin are one broadcast, and each
+/// point's sum gains the joints' terms in joint order, `-0.0` where the joint does not move
+/// the point (adding it leaves every sum's bits as they are).
 #[inline(always)]
 fn axis_speeds_on_lanes(arm: &ArmState, rates: &[f64; DOF]) -> [f64; CONTROL_POINT_COUNT] {
-    const LANES: usize = 8;
-    let (mut axes, mut origins, mut lane_rates) =
-        ([[0.0; LANES]; 3], [[0.0; LANES]; 3], [0.0; LANES]);
-    for j in 0..DOF {
+    let mut points = [[0.0; POINT_LANES]; 3];
+    for (lane, point) in arm.points.iter().enumerate() {
         for k in 0..3 {
-            axes[k][j] = arm.rotations[j][(k, 2)];
-            origins[k][j] = arm.origins[j][k];
+            points[k][lane] = point[k];
         }
-        lane_rates[j] = rates[j];
     }
-    let mut speeds = [0.0; CONTROL_POINT_COUNT];
-    for (speed, (point, mount)) in speeds.iter_mut().zip(arm.points.iter().zip(&MOUNTS)) {
-        let mut terms = [0.0; LANES];
-        for (lane, term) in terms.iter_mut().enumerate() {
+    let mut sums = [-0.0; POINT_LANES];
+    for (joint, &rate) in rates.iter().enumerate() {
+        let (axis, origin) = (arm.rotations[joint].column(2), arm.origins[joint]);
+        let (x, y, z) = (axis[0], axis[1], axis[2]);
+        let moved = &MOVED[joint];
+        for lane in 0..POINT_LANES {
             let d = [
-                point[0] - origins[0][lane],
-                point[1] - origins[1][lane],
-                point[2] - origins[2][lane],
+                points[0][lane] - origin[0],
+                points[1][lane] - origin[1],
+                points[2][lane] - origin[2],
             ];
-            let (x, y, z) = (axes[0][lane], axes[1][lane], axes[2][lane]);
             let cross = [
                 y * d[2] - z * d[1],
                 z * d[0] - x * d[2],
                 x * d[1] - y * d[0],
             ];
             let squared = cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2];
-            *term = lane_rates[lane] * squared.sqrt();
+            let term = (rate * squared.sqrt()).to_bits();
+            let sign = (-0.0f64).to_bits();
+            sums[lane] += f64::from_bits((term & moved[lane]) | (sign & !moved[lane]));
         }
-        *speed = terms[..mount.frame].iter().sum();
     }
-    speeds
+    std::array::from_fn(|point| sums[point])
 }
 
 /// Computes every frame and control point of the arm at `q`.
@@ -196,8 +220,8 @@ impl ArmState {
     /// How fast each control point can move here when each joint `j` turns at `rates[j]`
     /// (non-negative): `Σ_j rates[j] · D_j` over the joints that move it, `D_j` its distance
     /// from joint `j`'s axis (the norm of its Jacobian's column), without building the
-    /// Jacobian. Each point's joint terms are taken on lanes (eight: the seven joints and a
-    /// padding lane), then summed in joint order. On x86-64 CPUs with AVX the lanes run
+    /// Jacobian. The points lie on lanes (twelve: the ten points and two padding lanes) and
+    /// gain one joint's terms at a time, in joint order. On x86-64 CPUs with AVX the lanes run
     /// compiled for AVX, elsewhere for the build's target; a test checks that both give the
     /// bits of nalgebra's `cross` and `norm` one joint at a time.
     pub fn axis_speeds(&self, rates: &[f64; DOF]) -> [f64; CONTROL_POINT_COUNT] {
