@@ -85,8 +85,9 @@ impl SphereCover {
     }
 
     /// The spheres at the arm's pose `arm`, one lane group at a time, in single precision
-    /// (centres within a few `f32` roundings, radii rounded up).
-    pub fn place<'a>(&'a self, arm: &ArmState) -> impl Iterator<Item = SphereGroup> + 'a {
+    /// (centres within a few `f32` roundings, radii rounded up). Every group carries the same
+    /// radii, one a link, which [`super::spheres_obstacles`] relies on.
+    pub fn place<'a>(&'a self, arm: &ArmState) -> impl Iterator<Item = SphereGroup> + Clone + 'a {
         let ends: [(Vector3<f64>, Vector3<f64>); LINK_COUNT] = std::array::from_fn(|link| {
             let (a, b) = link_ends(arm, link);
             (a, b - a)

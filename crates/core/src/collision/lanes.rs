@@ -29,6 +29,8 @@ pub trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = S
     /// The greater lane of each pair, `other` where either is NaN (SSE's `maxps`).
     fn max(self, other: Self) -> Self;
     fn abs(self) -> Self;
+    /// Whether any lane is below `other`'s (false where either is NaN).
+    fn any_below(self, other: Self) -> bool;
     fn to_array(self) -> [f32; 8];
 }
 
@@ -64,6 +66,10 @@ impl Lanes for f32x8 {
     }
 
     #[inline(always)]
+    fn any_below(self, other: Self) -> bool {
+        self.simd_lt(other).any()
+    }
+    #[inline(always)]
     fn to_array(self) -> [f32; 8] {
         f32x8::to_array(self)
     }
@@ -79,8 +85,9 @@ mod avx {
     //! safety comments rely on.
     use super::Lanes;
     use std::arch::x86_64::{
-        __m256, _mm256_add_ps, _mm256_and_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_min_ps,
-        _mm256_mul_ps, _mm256_set1_ps, _mm256_sqrt_ps, _mm256_storeu_ps, _mm256_sub_ps,
+        __m256, _CMP_LT_OQ, _mm256_add_ps, _mm256_and_ps, _mm256_cmp_ps, _mm256_loadu_ps,
+        _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_set1_ps,
+        _mm256_sqrt_ps, _mm256_storeu_ps, _mm256_sub_ps,
     };
     use std::ops::{Add, Mul, Sub};
     use wide::f32x8;
@@ -148,6 +155,10 @@ mod avx {
             Avx(unsafe { _mm256_and_ps(self.0, _mm256_set1_ps(magnitude)) })
         }
 
+        #[inline(always)]
+        fn any_below(self, other: Self) -> bool {
+            unsafe { _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(self.0, other.0)) != 0 }
+        }
         #[inline(always)]
         fn to_array(self) -> [f32; 8] {
             let mut lanes = [0.0; 8];

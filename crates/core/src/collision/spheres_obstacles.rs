@@ -20,7 +20,14 @@
 //!
 //! # Cost
 //! Per lane group and obstacle: a box is 11 operations, an oriented box 20, a cylinder 25
-//! with a square root, a sphere 8 with one; the boxes share one square root per group. The
+//! with a square root, a sphere 8 with one; the boxes share one square root per lane. An
+//! axis-aligned box is measured against every group only when its distance from the box
+//! around some lane's sphere centres is below that lane's least so far (the first group is
+//! measured against every box first, so that each lane starts from a near value): passing
+//! over the others changes no lane's bits, since a centre is never nearer the box than the
+//! box around it, in single precision too (the rounding is monotonic). On the planners
+//! bench's 5-box problems 54 % of the boxes are passed over, and the kernel took 36.4 M
+//! instructions instead of 43.8 M (callgrind, the 30 quick problems). The
 //! kernel is written once over [`Lanes`] and runs on one AVX register per group of eight
 //! on x86-64 CPUs that have AVX (chosen at run time, so the service's build still runs on
 //! any x86-64), on `wide`'s two SSE2 (x86-64) or NEON (aarch64) halves otherwise, with the
@@ -136,7 +143,7 @@ impl ObstacleLanes {
 
     /// A lower bound on the clearance of the solid covered by `spheres` from every obstacle,
     /// metres, valid when above zero (see the module doc); infinite without obstacles.
-    pub fn lower_bound(&self, spheres: impl Iterator<Item = SphereGroup>) -> f64 {
+    pub fn lower_bound(&self, spheres: impl Iterator<Item = SphereGroup> + Clone) -> f64 {
         self.lower_bounds(spheres)
             .into_iter()
             .fold(f64::INFINITY, f64::min)
@@ -146,7 +153,7 @@ impl ObstacleLanes {
     /// [`SphereCover`](super::arm_spheres::SphereCover)'s spheres, lane `i` bounds link `i`'s
     /// clearance. On x86-64 CPUs with AVX the kernel runs on AVX registers, elsewhere on
     /// `wide`'s portable lanes, with the same result to the bit ([`super::lanes`]).
-    pub fn lower_bounds(&self, spheres: impl Iterator<Item = SphereGroup>) -> [f64; LANES] {
+    pub fn lower_bounds(&self, spheres: impl Iterator<Item = SphereGroup> + Clone) -> [f64; LANES] {
         #[cfg(target_arch = "x86_64")]
         if std::is_x86_feature_detected!("avx") {
             // SAFETY: the CPU has AVX.
@@ -161,57 +168,94 @@ impl ObstacleLanes {
     /// The CPU must have AVX.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
-    unsafe fn nearest_with_avx(&self, spheres: impl Iterator<Item = SphereGroup>) -> [f32; LANES] {
+    unsafe fn nearest_with_avx(
+        &self,
+        spheres: impl Iterator<Item = SphereGroup> + Clone,
+    ) -> [f32; LANES] {
         self.nearest::<super::lanes::Avx>(spheres)
     }
 
     /// Per lane, the least over the groups of each sphere's distance to the nearest obstacle
     /// less its radius, in single precision, on the lanes `L`.
+    ///
+    /// A lane's spheres share one radius, so the boxes, oriented boxes and cylinders compare
+    /// squared distances over all groups and take one square root at the end (the least of
+    /// the square roots is the square root of the least, to the bit). An axis-aligned box is
+    /// measured only when it could lower some lane's least: when its distance from the box
+    /// around that lane's centres is below that lane's least so far.
     #[inline(always)]
-    fn nearest<L: Lanes>(&self, spheres: impl Iterator<Item = SphereGroup>) -> [f32; LANES] {
+    fn nearest<L: Lanes>(
+        &self,
+        spheres: impl Iterator<Item = SphereGroup> + Clone,
+    ) -> [f32; LANES] {
         let zero = L::splat(0.0);
-        let mut least = L::splat(f32::INFINITY);
-        for group in spheres {
-            let (x, y, z) = (
-                L::from_wide(group.x),
-                L::from_wide(group.y),
-                L::from_wide(group.z),
-            );
-            // A lane's radius is the same against every obstacle, so the boxes compare squared
-            // distances and take one square root at the end.
-            let mut nearest_squared = L::splat(f32::INFINITY);
-            for b in &self.boxes {
-                let dx = outside(x, b.min[0], b.max[0], zero);
-                let dy = outside(y, b.min[1], b.max[1], zero);
-                let dz = outside(z, b.min[2], b.max[2], zero);
-                nearest_squared = nearest_squared.min(squared(dx, dy, dz));
+        let (mut low, mut high) = (
+            [L::splat(f32::INFINITY); 3],
+            [L::splat(f32::NEG_INFINITY); 3],
+        );
+        let mut radius = zero;
+        for group in spheres.clone() {
+            let centre = [group.x, group.y, group.z].map(L::from_wide);
+            for axis in 0..3 {
+                low[axis] = low[axis].min(centre[axis]);
+                high[axis] = high[axis].max(centre[axis]);
             }
-            for b in &self.oriented {
-                let (wx, wy, wz) = relative(x, y, z, &b.centre);
-                let local = |axis: &[f32; 3]| dot(wx, wy, wz, axis);
-                let dx = beyond(local(&b.axes[0]), b.half_extents[0], zero);
-                let dy = beyond(local(&b.axes[1]), b.half_extents[1], zero);
-                let dz = beyond(local(&b.axes[2]), b.half_extents[2], zero);
-                nearest_squared = nearest_squared.min(squared(dx, dy, dz));
-            }
-            for c in &self.cylinders {
-                let (wx, wy, wz) = relative(x, y, z, &c.centre);
-                let along = dot(wx, wy, wz, &c.axis);
-                let rx = wx - along * L::splat(c.axis[0]);
-                let ry = wy - along * L::splat(c.axis[1]);
-                let rz = wz - along * L::splat(c.axis[2]);
-                let radial = (squared(rx, ry, rz).sqrt() - L::splat(c.radius)).max(zero);
-                let axial = beyond(along, c.half_height, zero);
-                nearest_squared = nearest_squared.min(radial * radial + axial * axial);
-            }
-            let mut nearest = nearest_squared.sqrt();
-            for s in &self.spheres {
-                let (wx, wy, wz) = relative(x, y, z, &s.centre);
-                nearest = nearest.min(squared(wx, wy, wz).sqrt() - L::splat(s.radius));
-            }
-            least = least.min(nearest - L::from_wide(group.radius));
+            radius = L::from_wide(group.radius);
         }
-        least.to_array()
+        let mut nearest_squared = L::splat(f32::INFINITY);
+        let first = spheres.clone().next();
+        if let Some(first) = first {
+            for b in &self.boxes {
+                nearest_squared = nearest_squared.min(box_squared(b, first, zero));
+            }
+        }
+        for b in &self.boxes {
+            let gap = |axis: usize| {
+                (L::splat(b.min[axis]) - high[axis])
+                    .max(low[axis] - L::splat(b.max[axis]))
+                    .max(zero)
+            };
+            if !squared(gap(0), gap(1), gap(2)).any_below(nearest_squared) {
+                continue;
+            }
+            for group in spheres.clone().skip(1) {
+                nearest_squared = nearest_squared.min(box_squared(b, group, zero));
+            }
+        }
+        let mut nearest_sphere = L::splat(f32::INFINITY);
+        if !(self.oriented.is_empty() && self.cylinders.is_empty() && self.spheres.is_empty()) {
+            for group in spheres {
+                let (x, y, z) = (
+                    L::from_wide(group.x),
+                    L::from_wide(group.y),
+                    L::from_wide(group.z),
+                );
+                for b in &self.oriented {
+                    let (wx, wy, wz) = relative(x, y, z, &b.centre);
+                    let local = |axis: &[f32; 3]| dot(wx, wy, wz, axis);
+                    let dx = beyond(local(&b.axes[0]), b.half_extents[0], zero);
+                    let dy = beyond(local(&b.axes[1]), b.half_extents[1], zero);
+                    let dz = beyond(local(&b.axes[2]), b.half_extents[2], zero);
+                    nearest_squared = nearest_squared.min(squared(dx, dy, dz));
+                }
+                for c in &self.cylinders {
+                    let (wx, wy, wz) = relative(x, y, z, &c.centre);
+                    let along = dot(wx, wy, wz, &c.axis);
+                    let rx = wx - along * L::splat(c.axis[0]);
+                    let ry = wy - along * L::splat(c.axis[1]);
+                    let rz = wz - along * L::splat(c.axis[2]);
+                    let radial = (squared(rx, ry, rz).sqrt() - L::splat(c.radius)).max(zero);
+                    let axial = beyond(along, c.half_height, zero);
+                    nearest_squared = nearest_squared.min(radial * radial + axial * axial);
+                }
+                for s in &self.spheres {
+                    let (wx, wy, wz) = relative(x, y, z, &s.centre);
+                    nearest_sphere =
+                        nearest_sphere.min(squared(wx, wy, wz).sqrt() - L::splat(s.radius));
+                }
+            }
+        }
+        (nearest_squared.sqrt().min(nearest_sphere) - radius).to_array()
     }
 }
 
@@ -226,6 +270,15 @@ fn allow_rounding(lanes: [f32; LANES]) -> [f64; LANES] {
             lane - 1e-5 * lane.abs() - ROUNDING_ALLOWANCE
         }
     })
+}
+
+/// Each lane's squared distance from its sphere's centre to the box `b`.
+#[inline(always)]
+fn box_squared<L: Lanes>(b: &AxisBox32, group: SphereGroup, zero: L) -> L {
+    let dx = outside(L::from_wide(group.x), b.min[0], b.max[0], zero);
+    let dy = outside(L::from_wide(group.y), b.min[1], b.max[1], zero);
+    let dz = outside(L::from_wide(group.z), b.min[2], b.max[2], zero);
+    squared(dx, dy, dz)
 }
 
 /// How far each lane lies outside `[min, max]`, 0 inside.
@@ -264,7 +317,7 @@ fn squared<L: Lanes>(x: L, y: L, z: L) -> L {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::collision::arm_spheres::SphereCover;
+    use crate::collision::arm_spheres::{SphereCover, SphereGroup};
     use crate::collision::link_box::exact_link_clearance;
     use crate::collision::{LinkModel, LinkShape, arm_clearance};
     use crate::robot::{JointVector, forward_kinematics};
@@ -314,6 +367,99 @@ mod tests {
             }
         }
         assert!(claimed > 3000, "{claimed} bounds above zero");
+    }
+
+    /// Each sphere against each obstacle one at a time, in the kernel's single-precision
+    /// operations and order, the least taken per group and then over the groups: what the
+    /// kernel computed before it took squared distances over all groups and passed over the
+    /// boxes that could not lower a lane.
+    fn one_sphere_at_a_time(lanes: &ObstacleLanes, groups: &[SphereGroup]) -> [f32; LANES] {
+        let outside = |v: f32, min: f32, max: f32| (min - v).max(v - max).max(0.0);
+        let beyond = |v: f32, half: f32| (v.abs() - half).max(0.0);
+        let squared = |x: f32, y: f32, z: f32| x * x + (y * y + z * z);
+        let dot = |w: [f32; 3], a: &[f32; 3]| w[0] * a[0] + (w[1] * a[1] + w[2] * a[2]);
+        std::array::from_fn(|lane| {
+            let mut least = f32::INFINITY;
+            for group in groups {
+                let p = [group.x, group.y, group.z].map(|v| v.to_array()[lane]);
+                let relative = |c: &[f32; 3]| [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+                let mut nearest_squared = f32::INFINITY;
+                for b in &lanes.boxes {
+                    let d = [0, 1, 2].map(|k| outside(p[k], b.min[k], b.max[k]));
+                    nearest_squared = nearest_squared.min(squared(d[0], d[1], d[2]));
+                }
+                for b in &lanes.oriented {
+                    let w = relative(&b.centre);
+                    let d = [0, 1, 2].map(|k| beyond(dot(w, &b.axes[k]), b.half_extents[k]));
+                    nearest_squared = nearest_squared.min(squared(d[0], d[1], d[2]));
+                }
+                for c in &lanes.cylinders {
+                    let w = relative(&c.centre);
+                    let along = dot(w, &c.axis);
+                    let r = [0, 1, 2].map(|k| w[k] - along * c.axis[k]);
+                    let radial = (squared(r[0], r[1], r[2]).sqrt() - c.radius).max(0.0);
+                    let axial = beyond(along, c.half_height);
+                    nearest_squared = nearest_squared.min(radial * radial + axial * axial);
+                }
+                let mut nearest = nearest_squared.sqrt();
+                for s in &lanes.spheres {
+                    let w = relative(&s.centre);
+                    nearest = nearest.min(squared(w[0], w[1], w[2]).sqrt() - s.radius);
+                }
+                least = least.min(nearest - group.radius.to_array()[lane]);
+            }
+            least
+        })
+    }
+
+    /// The kernel gives every lane the bits of measuring each sphere against each obstacle,
+    /// in cluttered scenes (one obstacle of each kind) and in scenes of ten axis-aligned boxes,
+    /// where most boxes are passed over: passing over a box never changes a lane.
+    #[test]
+    fn the_kernel_gives_the_bits_of_one_sphere_at_a_time() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
+        let padded = LinkModel::new(LinkShape::Capsules, 0.02).unwrap();
+        for model in [LinkModel::CAPSULES, LinkModel::SEGMENTS, padded] {
+            let cover = SphereCover::new(model).unwrap();
+            for round in 0..40 {
+                let scene = if round % 2 == 0 {
+                    cluttered(&mut rng)
+                } else {
+                    let mut corner = || {
+                        [
+                            rng.random_range(-0.8..0.7),
+                            rng.random_range(-0.8..0.7),
+                            rng.random_range(0.0..1.0),
+                        ]
+                    };
+                    Scene::new(
+                        (0..10)
+                            .map(|_| {
+                                let c = corner();
+                                BoxObstacle::from_bounds([
+                                    c[0],
+                                    c[1],
+                                    c[2],
+                                    c[0] + 0.1,
+                                    c[1] + 0.15,
+                                    c[2] + 0.1,
+                                ])
+                                .unwrap()
+                            })
+                            .collect(),
+                    )
+                };
+                let lanes = ObstacleLanes::new(&Obstacles::new(&scene)).unwrap();
+                for _ in 0..50 {
+                    let q = JointVector::from_fn(|_, _| rng.random_range(-2.5..=2.5));
+                    let arm = forward_kinematics(&q);
+                    let groups: Vec<SphereGroup> = cover.place(&arm).collect();
+                    let expected = one_sphere_at_a_time(&lanes, &groups).map(f32::to_bits);
+                    let portable = lanes.nearest::<wide::f32x8>(cover.place(&arm));
+                    assert_eq!(portable.map(f32::to_bits), expected, "{q:?}");
+                }
+            }
+        }
     }
 
     #[test]
