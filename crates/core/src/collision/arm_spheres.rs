@@ -16,7 +16,10 @@
 //! # Cost
 //! Placing the spheres is three multiply-adds per lane group, after eight link ends and
 //! radii: 35 spheres in 7 groups for Franka's capsules, 151 in 27 groups for the course's
-//! zero-thickness segments (a radius of zero needs a spacing of twice the slack).
+//! zero-thickness segments (a radius of zero needs a spacing of twice the slack). The link
+//! ends and radii are taken on lanes (AVX where the CPU has it): 162 instructions a
+//! placement instead of 481 one link at a time (callgrind, the planners bench's 30 quick
+//! 5-box problems).
 
 use super::link_model::{LINK_COUNT, LinkModel, LinkShape};
 use crate::robot::{ArmState, JointVector, LINKS, forward_kinematics};
@@ -44,6 +47,8 @@ pub struct SphereCover {
     per_link: [usize; LINK_COUNT],
     /// Each link's capsule radius, metres.
     radii: [f64; LINK_COUNT],
+    /// Each link's count of spacings between its spheres (one less than its spheres).
+    gaps: [f64; LINK_COUNT],
     /// Per group, each lane's position along its link (0 at `from`, 1 at `to`).
     fractions: Vec<f32x8>,
 }
@@ -75,6 +80,7 @@ impl SphereCover {
         Some(SphereCover {
             per_link,
             radii,
+            gaps: per_link.map(|spheres| (spheres - 1) as f64),
             fractions,
         })
     }
@@ -88,45 +94,86 @@ impl SphereCover {
     /// (centres within a few `f32` roundings, radii rounded up). Every group carries the same
     /// radii, one a link, which [`super::spheres_obstacles`] relies on.
     pub fn place<'a>(&'a self, arm: &ArmState) -> impl Iterator<Item = SphereGroup> + Clone + 'a {
-        let ends: [(Vector3<f64>, Vector3<f64>); LINK_COUNT] = std::array::from_fn(|link| {
-            let (a, b) = link_ends(arm, link);
-            (a, b - a)
-        });
-        let start = [0, 1, 2].map(|axis| link_lanes(|link| ends[link].0[axis]));
-        let along = [0, 1, 2].map(|axis| link_lanes(|link| ends[link].1[axis]));
-        let radius = f32x8::new(std::array::from_fn(|link| {
-            let spacing = ends[link].1.norm() / (self.per_link[link] - 1) as f64;
-            round_up((self.radii[link].powi(2) + (spacing / 2.0).powi(2)).sqrt())
-        }));
+        let links = self.links_at(arm);
         self.fractions.iter().map(move |&t| SphereGroup {
-            x: t.mul_add(along[0], start[0]),
-            y: t.mul_add(along[1], start[1]),
-            z: t.mul_add(along[2], start[2]),
-            radius,
+            x: t.mul_add(links.along[0], links.start[0]),
+            y: t.mul_add(links.along[1], links.start[1]),
+            z: t.mul_add(links.along[2], links.start[2]),
+            radius: links.radius,
         })
+    }
+
+    /// Every link's start, its extent to its end and its spheres' radius, a lane each. On
+    /// x86-64 CPUs with AVX the lanes run compiled for AVX, elsewhere for the build's target,
+    /// with the same bits.
+    fn links_at(&self, arm: &ArmState) -> LinkLanes {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU has AVX.
+            return unsafe { self.links_with_avx(arm) };
+        }
+        self.links_on_lanes(arm)
+    }
+
+    /// [`SphereCover::links_on_lanes`] compiled for AVX.
+    ///
+    /// # Safety
+    /// The CPU must have AVX.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    unsafe fn links_with_avx(&self, arm: &ArmState) -> LinkLanes {
+        self.links_on_lanes(arm)
+    }
+
+    /// [`SphereCover::links_at`] as plain loops over lane arrays, which the compiler turns
+    /// into vector instructions: each link's length with the arithmetic of nalgebra's `norm`
+    /// in its order, the spacing of its spheres, their radius `√(r² + (s/2)²)` rounded up to
+    /// single precision.
+    #[inline(always)]
+    fn links_on_lanes(&self, arm: &ArmState) -> LinkLanes {
+        let (mut start, mut along) = ([[0.0; LINK_COUNT]; 3], [[0.0; LINK_COUNT]; 3]);
+        for (link, ends) in LINKS.iter().enumerate() {
+            let (a, b) = (arm.points[ends.from], arm.points[ends.to]);
+            for k in 0..3 {
+                start[k][link] = a[k];
+                along[k][link] = b[k] - a[k];
+            }
+        }
+        let mut radius = [0.0; LINK_COUNT];
+        for link in 0..LINK_COUNT {
+            let (x, y, z) = (along[0][link], along[1][link], along[2][link]);
+            let spacing = (x * x + y * y + z * z).sqrt() / self.gaps[link];
+            radius[link] = round_up((self.radii[link].powi(2) + (spacing / 2.0).powi(2)).sqrt());
+        }
+        let single = |lanes: [f64; LINK_COUNT]| f32x8::new(lanes.map(|value| value as f32));
+        LinkLanes {
+            start: start.map(single),
+            along: along.map(single),
+            radius: f32x8::new(radius),
+        }
     }
 }
 
-/// One value per link, in single precision, a lane each. Generic over `value`, so that the
-/// per-link values are read directly wherever `place` is compiled: taken as a `&dyn Fn`,
-/// they could cost a call each (1.7 M more instructions on the planners bench's quick
-/// pipeline, callgrind, in a build where `place` was not inlined).
-fn link_lanes(value: impl Fn(usize) -> f64) -> f32x8 {
-    f32x8::new(std::array::from_fn(|link| value(link) as f32))
+/// Each link's start and extent to its end, per coordinate, and its spheres' radius, a lane
+/// a link, in single precision.
+#[derive(Debug, Clone, Copy)]
+struct LinkLanes {
+    start: [f32x8; 3],
+    along: [f32x8; 3],
+    radius: f32x8,
 }
 
 fn link_ends(arm: &ArmState, link: usize) -> (Vector3<f64>, Vector3<f64>) {
     (arm.points[LINKS[link].from], arm.points[LINKS[link].to])
 }
 
-/// The nearest `f32` at or above `value`.
+/// The nearest `f32` at or above `value`, which is at least zero or NaN (one unit in the
+/// last place up where the nearest `f32` lies below: for a non-negative `f32` that is its
+/// bits plus one, a form that takes vector instructions).
+#[inline(always)]
 fn round_up(value: f64) -> f32 {
     let rounded = value as f32;
-    if (rounded as f64) < value {
-        rounded.next_up()
-    } else {
-        rounded
-    }
+    f32::from_bits(rounded.to_bits() + u32::from(f64::from(rounded) < value))
 }
 
 /// Eight of a cover's spheres at one pose.
@@ -156,6 +203,41 @@ mod tests {
         assert!(segments.spheres() > capsules.spheres());
         let padded = LinkModel::new(LinkShape::Capsules, 0.05).unwrap();
         assert!(SphereCover::new(padded).unwrap().spheres() <= capsules.spheres());
+    }
+
+    /// The links' lanes on both backends have the bits of nalgebra's `norm` link by link and
+    /// of `f32::next_up` for the rounding up.
+    #[test]
+    fn the_links_lanes_have_the_bits_of_one_link_at_a_time_on_both_backends() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let padded = LinkModel::new(LinkShape::Capsules, 0.02).unwrap();
+        for model in [LinkModel::CAPSULES, LinkModel::SEGMENTS, padded] {
+            let cover = SphereCover::new(model).unwrap();
+            for _ in 0..2_000 {
+                let q = JointVector::from_fn(|_, _| rng.random_range(-2.9..=2.9));
+                let arm = forward_kinematics(&q);
+                let lanes = cover.links_at(&arm);
+                let portable = cover.links_on_lanes(&arm);
+                for link in 0..LINK_COUNT {
+                    let (a, b) = link_ends(&arm, link);
+                    let spacing = (b - a).norm() / (cover.per_link[link] - 1) as f64;
+                    let radius = (model.radius(link).powi(2) + (spacing / 2.0).powi(2)).sqrt();
+                    let rounded = radius as f32;
+                    let up = if (rounded as f64) < radius {
+                        rounded.next_up()
+                    } else {
+                        rounded
+                    };
+                    for found in [lanes, portable] {
+                        assert_eq!(found.radius.to_array()[link].to_bits(), up.to_bits());
+                        for k in 0..3 {
+                            assert_eq!(found.start[k].to_array()[link], a[k] as f32);
+                            assert_eq!(found.along[k].to_array()[link], (b[k] - a[k]) as f32);
+                        }
+                    }
+                }
+            }
+        }
     }
 
     /// Every point of every capsule, sampled on its surface, lies in some sphere of the cover.
