@@ -157,22 +157,22 @@ impl ObstacleLanes {
         #[cfg(target_arch = "x86_64")]
         if std::is_x86_feature_detected!("avx") {
             // SAFETY: the CPU has AVX.
-            return allow_rounding(unsafe { self.nearest_with_avx(spheres) });
+            return unsafe { self.bounds_with_avx(spheres) };
         }
         allow_rounding(self.nearest::<f32x8>(spheres))
     }
 
-    /// [`ObstacleLanes::nearest`] compiled for AVX.
+    /// [`ObstacleLanes::nearest`] and [`allow_rounding`] compiled for AVX.
     ///
     /// # Safety
     /// The CPU must have AVX.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
-    unsafe fn nearest_with_avx(
+    unsafe fn bounds_with_avx(
         &self,
         spheres: impl Iterator<Item = SphereGroup> + Clone,
-    ) -> [f32; LANES] {
-        self.nearest::<super::lanes::Avx>(spheres)
+    ) -> [f64; LANES] {
+        allow_rounding(self.nearest::<super::lanes::Avx>(spheres))
     }
 
     /// Per lane, the least over the groups of each sphere's distance to the nearest obstacle
@@ -261,15 +261,15 @@ impl ObstacleLanes {
 
 /// The lanes in double precision less the worst rounding of the single-precision arithmetic
 /// (see the module doc); infinite lanes stay infinite.
+#[inline(always)]
 fn allow_rounding(lanes: [f32; LANES]) -> [f64; LANES] {
-    lanes.map(|lane| {
+    let mut bounds = [0.0; LANES];
+    for (bound, &lane) in bounds.iter_mut().zip(&lanes) {
         let lane = f64::from(lane);
-        if lane.is_infinite() {
-            lane
-        } else {
-            lane - 1e-5 * lane.abs() - ROUNDING_ALLOWANCE
-        }
-    })
+        let allowed = lane - 1e-5 * lane.abs() - ROUNDING_ALLOWANCE;
+        *bound = if lane.is_infinite() { lane } else { allowed };
+    }
+    bounds
 }
 
 /// Each lane's squared distance from its sphere's centre to the box `b`.
@@ -500,10 +500,11 @@ mod tests {
                     for _ in 0..50 {
                         let q = JointVector::from_fn(|_, _| rng.random_range(-2.5..=2.5));
                         let arm = forward_kinematics(&q);
-                        let portable = lanes.nearest::<wide::f32x8>(cover.place(&arm));
+                        let portable =
+                            allow_rounding(lanes.nearest::<wide::f32x8>(cover.place(&arm)));
                         // SAFETY: the CPU has AVX (checked above).
-                        let avx = unsafe { lanes.nearest_with_avx(cover.place(&arm)) };
-                        assert_eq!(avx.map(f32::to_bits), portable.map(f32::to_bits), "{q:?}");
+                        let avx = unsafe { lanes.bounds_with_avx(cover.place(&arm)) };
+                        assert_eq!(avx.map(f64::to_bits), portable.map(f64::to_bits), "{q:?}");
                         compared += usize::from(portable.iter().all(|lane| lane.is_finite()));
                     }
                 }
