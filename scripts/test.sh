@@ -22,11 +22,12 @@ cargo test --all-targets
 # that the dependencies keep the features the tests above built them with and only the
 # crates the feature touches are built again (50 s here, against 2 min 54 s with `-p`).
 cargo test --features franka --test franka_backend
-# The contract test and the dashboard in a real browser run against the debug binary the
-# tests built, as the replicas tests below do: the same code, without the release profile's
-# whole-program LTO build (4 min 42 s on a fresh 2-core machine).
-PANDA_PLANNER_BIN=target/debug/panda-planner bash scripts/contract-test.sh 100
-PANDA_PLANNER_BIN="$PWD/target/debug/panda-planner" bash scripts/dashboard-test.sh
+# The contract test and the dashboard in a real browser run against the release binary, the
+# one the README's first command builds and runs: a failure that only the release profile's
+# whole-program LTO shows is caught here (the build takes about 4 min 42 s on a fresh 2-core
+# machine; each script builds it, the second finds it built).
+bash scripts/contract-test.sh 100
+bash scripts/dashboard-test.sh
 # Deployment files parse and name real ports, paths, variables and metrics; the scripts
 # pass shellcheck; three replicas behind haproxy survive losing one under load, and spread
 # one experiment (as streams and as merged shards) with the cells of a local run.
