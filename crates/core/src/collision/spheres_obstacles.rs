@@ -414,7 +414,7 @@ mod tests {
 
     /// The kernel gives every lane the bits of measuring each sphere against each obstacle,
     /// in cluttered scenes (one obstacle of each kind) and in scenes of ten axis-aligned boxes,
-    /// where most boxes are passed over: passing over a box never changes a lane.
+    /// where the pass-over has the most boxes to skip: passing over a box never changes a lane.
     #[test]
     fn the_kernel_gives_the_bits_of_one_sphere_at_a_time() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
