@@ -21,9 +21,10 @@
 //! # Cost
 //! Per lane group and obstacle: a box is 11 operations, an oriented box 20, a cylinder 25
 //! with a square root, a sphere 8 with one; the boxes share one square root per lane. An
-//! axis-aligned box is measured against every group only when its distance from the box
-//! around some lane's sphere centres is below that lane's least so far (the first group is
-//! measured against every box first, so that each lane starts from a near value): passing
+//! axis-aligned box among two or more is measured against every group only when its
+//! distance from the box around some lane's sphere centres is below that lane's least so
+//! far (the first group is measured against every box first, so that each lane starts from a
+//! near value; a single box could never be passed over, and is measured directly): passing
 //! over the others changes no lane's bits, since a centre is never nearer the box than the
 //! box around it, in single precision too (the rounding is monotonic). On the planners
 //! bench's 5-box problems 54 % of the boxes are passed over, and the kernel took 36.4 M
@@ -189,37 +190,48 @@ impl ObstacleLanes {
         spheres: impl Iterator<Item = SphereGroup> + Clone,
     ) -> [f32; LANES] {
         let zero = L::splat(0.0);
-        let (mut low, mut high) = (
-            [L::splat(f32::INFINITY); 3],
-            [L::splat(f32::NEG_INFINITY); 3],
-        );
-        let mut radius = zero;
-        for group in spheres.clone() {
-            let centre = [group.x, group.y, group.z].map(L::from_wide);
-            for axis in 0..3 {
-                low[axis] = low[axis].min(centre[axis]);
-                high[axis] = high[axis].max(centre[axis]);
-            }
-            radius = L::from_wide(group.radius);
-        }
+        let Some(first) = spheres.clone().next() else {
+            return [f32::INFINITY; LANES];
+        };
+        let radius = L::from_wide(first.radius);
         let mut nearest_squared = L::splat(f32::INFINITY);
-        let first = spheres.clone().next();
-        if let Some(first) = first {
-            for b in &self.boxes {
-                nearest_squared = nearest_squared.min(box_squared(b, first, zero));
+        match self.boxes.as_slice() {
+            [] => {}
+            // One box can never be passed over: the first group's distances from it are
+            // already the lanes' least, and the box around each lane is nearer still.
+            [only] => {
+                for group in spheres.clone() {
+                    nearest_squared = nearest_squared.min(box_squared(only, group, zero));
+                }
             }
-        }
-        for b in &self.boxes {
-            let gap = |axis: usize| {
-                (L::splat(b.min[axis]) - high[axis])
-                    .max(low[axis] - L::splat(b.max[axis]))
-                    .max(zero)
-            };
-            if !squared(gap(0), gap(1), gap(2)).any_below(nearest_squared) {
-                continue;
-            }
-            for group in spheres.clone().skip(1) {
-                nearest_squared = nearest_squared.min(box_squared(b, group, zero));
+            boxes => {
+                let (mut low, mut high) = (
+                    [L::splat(f32::INFINITY); 3],
+                    [L::splat(f32::NEG_INFINITY); 3],
+                );
+                for group in spheres.clone() {
+                    let centre = [group.x, group.y, group.z].map(L::from_wide);
+                    for axis in 0..3 {
+                        low[axis] = low[axis].min(centre[axis]);
+                        high[axis] = high[axis].max(centre[axis]);
+                    }
+                }
+                for b in boxes {
+                    nearest_squared = nearest_squared.min(box_squared(b, first, zero));
+                }
+                for b in boxes {
+                    let gap = |axis: usize| {
+                        (L::splat(b.min[axis]) - high[axis])
+                            .max(low[axis] - L::splat(b.max[axis]))
+                            .max(zero)
+                    };
+                    if !squared(gap(0), gap(1), gap(2)).any_below(nearest_squared) {
+                        continue;
+                    }
+                    for group in spheres.clone().skip(1) {
+                        nearest_squared = nearest_squared.min(box_squared(b, group, zero));
+                    }
+                }
             }
         }
         let mut nearest_sphere = L::splat(f32::INFINITY);
