@@ -181,9 +181,9 @@ impl ObstacleLanes {
     ///
     /// A lane's spheres share one radius, so the boxes, oriented boxes and cylinders compare
     /// squared distances over all groups and take one square root at the end (the least of
-    /// the square roots is the square root of the least, to the bit). An axis-aligned box is
-    /// measured only when it could lower some lane's least: when its distance from the box
-    /// around that lane's centres is below that lane's least so far.
+    /// the square roots is the square root of the least, to the bit). An axis-aligned box
+    /// among two or more is measured only when it could lower some lane's least: when its
+    /// distance from the box around that lane's centres is below that lane's least so far.
     #[inline(always)]
     fn nearest<L: Lanes>(
         &self,
@@ -197,8 +197,9 @@ impl ObstacleLanes {
         let mut nearest_squared = L::splat(f32::INFINITY);
         match self.boxes.as_slice() {
             [] => {}
-            // One box can never be passed over: the first group's distances from it are
-            // already the lanes' least, and the box around each lane is nearer still.
+            // One box can never be passed over: the lanes' least so far would be the first
+            // group's distances from that same box, which the box around each lane's
+            // centres never exceeds.
             [only] => {
                 for group in spheres.clone() {
                     nearest_squared = nearest_squared.min(box_squared(only, group, zero));
