@@ -47,9 +47,8 @@ pub struct SphereCover {
     per_link: [usize; LINK_COUNT],
     /// Each link's capsule radius, metres.
     radii: [f64; LINK_COUNT],
-    /// Per link, `1/(2g)²` for its `g` spacings between spheres (one less than its spheres):
-    /// a squared length times it is the squared half spacing.
-    half_spacing_scale: [f64; LINK_COUNT],
+    /// Each link's count of spacings between its spheres (one less than its spheres).
+    gaps: [f64; LINK_COUNT],
     /// Per group, each lane's position along its link (0 at `from`, 1 at `to`).
     fractions: Vec<f32x8>,
 }
@@ -81,7 +80,7 @@ impl SphereCover {
         Some(SphereCover {
             per_link,
             radii,
-            half_spacing_scale: per_link.map(|spheres| (2.0 * (spheres - 1) as f64).powi(-2)),
+            gaps: per_link.map(|spheres| (spheres - 1) as f64),
             fractions,
         })
     }
@@ -127,10 +126,9 @@ impl SphereCover {
     }
 
     /// [`SphereCover::links_at`] as plain loops over lane arrays, which the compiler turns
-    /// into vector instructions: each link's spheres' radius `√(r² + (s/2)²)` from its
-    /// squared length `L²` as `√(r² + L²/(2g)²)`, one square root and no division (the
-    /// chain of two square roots and a division was a third of the placement's time), rounded
-    /// up to single precision.
+    /// into vector instructions: each link's length with the arithmetic of nalgebra's `norm`
+    /// in its order, the spacing of its spheres, their radius `√(r² + (s/2)²)` rounded up to
+    /// single precision.
     #[inline(always)]
     fn links_on_lanes(&self, arm: &ArmState) -> LinkLanes {
         let (mut start, mut along) = ([[0.0; LINK_COUNT]; 3], [[0.0; LINK_COUNT]; 3]);
@@ -144,8 +142,8 @@ impl SphereCover {
         let mut radius = [0.0; LINK_COUNT];
         for link in 0..LINK_COUNT {
             let (x, y, z) = (along[0][link], along[1][link], along[2][link]);
-            let half_spacing_squared = (x * x + y * y + z * z) * self.half_spacing_scale[link];
-            radius[link] = round_up((self.radii[link].powi(2) + half_spacing_squared).sqrt());
+            let spacing = (x * x + y * y + z * z).sqrt() / self.gaps[link];
+            radius[link] = round_up((self.radii[link].powi(2) + (spacing / 2.0).powi(2)).sqrt());
         }
         let single = |lanes: [f64; LINK_COUNT]| f32x8::new(lanes.map(|value| value as f32));
         LinkLanes {
@@ -207,11 +205,10 @@ mod tests {
         assert!(SphereCover::new(padded).unwrap().spheres() <= capsules.spheres());
     }
 
-    /// The links' lanes have the same bits on both backends; their ends are the links' ends
-    /// in single precision, and their radius is never below `√(r² + (s/2)²)` with the
-    /// spacing `s` from nalgebra's `norm`, and within two units in the last place above it.
+    /// The links' lanes on both backends have the bits of nalgebra's `norm` link by link and
+    /// of `f32::next_up` for the rounding up.
     #[test]
-    fn the_links_lanes_hold_the_links_ends_and_a_radius_rounded_up_on_both_backends() {
+    fn the_links_lanes_have_the_bits_of_one_link_at_a_time_on_both_backends() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         let padded = LinkModel::new(LinkShape::Capsules, 0.02).unwrap();
         for model in [LinkModel::CAPSULES, LinkModel::SEGMENTS, padded] {
@@ -221,21 +218,18 @@ mod tests {
                 let arm = forward_kinematics(&q);
                 let lanes = cover.links_at(&arm);
                 let portable = cover.links_on_lanes(&arm);
-                assert_eq!(lanes.radius.to_bits(), portable.radius.to_bits(), "{q:?}");
                 for link in 0..LINK_COUNT {
                     let (a, b) = link_ends(&arm, link);
                     let spacing = (b - a).norm() / (cover.per_link[link] - 1) as f64;
                     let radius = (model.radius(link).powi(2) + (spacing / 2.0).powi(2)).sqrt();
-                    let found = lanes.radius.to_array()[link];
-                    assert!(
-                        f64::from(found) >= radius * (1.0 - 1e-15),
-                        "{found} < {radius}"
-                    );
-                    assert!(
-                        found <= (radius as f32).next_up().next_up(),
-                        "{found} > {radius}"
-                    );
+                    let rounded = radius as f32;
+                    let up = if (rounded as f64) < radius {
+                        rounded.next_up()
+                    } else {
+                        rounded
+                    };
                     for found in [lanes, portable] {
+                        assert_eq!(found.radius.to_array()[link].to_bits(), up.to_bits());
                         for k in 0..3 {
                             assert_eq!(found.start[k].to_array()[link], a[k] as f32);
                             assert_eq!(found.along[k].to_array()[link], (b[k] - a[k]) as f32);
