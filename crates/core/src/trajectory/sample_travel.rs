@@ -227,15 +227,16 @@ impl<'a> SampleTravel<'a> {
     /// speeds `speeds` taken at `from` where they are its segment's.
     pub fn links(&self, from: usize, to: usize, speeds: Option<&LinkSpeeds>) -> [f64; LINK_COUNT] {
         match self.along(from, to) {
-            Some((index, segment, h)) => std::array::from_fn(|link| {
-                part(
-                    segment.motion.whole()[link],
-                    LinkSpeeds::on(speeds, index, link),
-                    h,
-                )
-            }),
+            Some((segment, _, h)) => self.link_parts(segment, speeds, h),
             None => self.checker.link_travel(&self.delta(from, to)),
         }
+    }
+
+    /// Per link, how far it can move over the part `h` of segment `segment`, with `speeds`
+    /// where they are that segment's.
+    fn link_parts(&self, segment: usize, speeds: Option<&LinkSpeeds>, h: f64) -> [f64; LINK_COUNT] {
+        let whole = self.segments[segment].motion.whole();
+        std::array::from_fn(|link| part(whole[link], LinkSpeeds::on(speeds, segment, link), h))
     }
 
     /// How far any checked pair can have closed in from sample `from` to sample `to`.
@@ -328,14 +329,7 @@ impl<'a> SampleTravel<'a> {
     /// Per link, the most it can move between a reach's sample and any sample within it, with
     /// `speeds` taken at that sample.
     pub fn links_within(&self, reach: &Reach, speeds: Option<&LinkSpeeds>) -> [f64; LINK_COUNT] {
-        let whole = self.segments[reach.segment].motion.whole();
-        std::array::from_fn(|link| {
-            part(
-                whole[link],
-                LinkSpeeds::on(speeds, reach.segment, link),
-                reach.h,
-            )
-        })
+        self.link_parts(reach.segment, speeds, reach.h)
     }
 
     /// The most any checked pair can close in between a reach's sample and any sample
