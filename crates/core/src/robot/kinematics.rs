@@ -7,7 +7,12 @@
 //!
 //! # Cost
 //! One call is the seven joints' sines and cosines on two four-lane SIMD vectors, seven
-//! rotation/translation updates and ten point placements, all on the stack.
+//! rotation/translation updates and ten point placements, all on the stack, compiled for AVX
+//! where the CPU has it: 584 → 474 instructions a call (and 53 for the sines' dispatch, no
+//! longer inlined), 52 → 47.5 ns (`cargo bench --bench planners -- query`, medians of six
+//! rounds side by side, record `2026-12-24-planners-side-by-side-fk`). Lanes of their own
+//! (each axis and origin one four-lane vector) cost more, 650 instructions: moving the
+//! columns between lanes and nalgebra's vectors outweighed the arithmetic saved.
 //! [`ArmState::jacobian_transpose_times`] maps ten forces to joint torques with at most 70
 //! cross products and never builds the 3×7 matrices.
 
@@ -102,8 +107,33 @@ fn axis_speeds_on_lanes(arm: &ArmState, rates: &[f64; DOF]) -> [f64; CONTROL_POI
     std::array::from_fn(|point| sums[point])
 }
 
-/// Computes every frame and control point of the arm at `q`.
+/// Computes every frame and control point of the arm at `q`. On x86-64 CPUs with AVX the
+/// arithmetic runs compiled for AVX (three-operand instructions: the same operations in the
+/// same order without the register copies two-operand SSE needs), elsewhere for the build's
+/// target; a test checks that both give the same bits.
 pub fn forward_kinematics(q: &JointVector) -> ArmState {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX.
+        return unsafe { forward_kinematics_with_avx(q) };
+    }
+    chain_frames(q)
+}
+
+/// [`chain_frames`] compiled for AVX.
+///
+/// # Safety
+/// The CPU must have AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn forward_kinematics_with_avx(q: &JointVector) -> ArmState {
+    chain_frames(q)
+}
+
+/// [`forward_kinematics`] for the target its caller is compiled for: the DH frames chained
+/// joint by joint, then the control points placed on them.
+#[inline(always)]
+fn chain_frames(q: &JointVector) -> ArmState {
     let mut origins = [Vector3::zeros(); DOF + 1];
     let mut rotations = [Matrix3::identity(); DOF + 1];
     let (sines, cosines) = joint_sin_cos(q);
@@ -131,10 +161,11 @@ pub fn forward_kinematics(q: &JointVector) -> ArmState {
         };
         rotations[i + 1] = Matrix3::from_columns(&[x, turned_y, turned_z]);
     }
-    let points = std::array::from_fn(|p| {
-        let m = &MOUNTS[p];
-        origins[m.frame] + rotations[m.frame] * m.offset
-    });
+    // A plain loop: `array::from_fn` was left as a call inside the AVX function.
+    let mut points = [Vector3::zeros(); CONTROL_POINT_COUNT];
+    for (point, mount) in points.iter_mut().zip(&MOUNTS) {
+        *point = origins[mount.frame] + rotations[mount.frame] * mount.offset;
+    }
     ArmState {
         points,
         origins,
@@ -333,6 +364,26 @@ mod tests {
                     "point {point} at {q:?}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn the_forward_kinematics_have_the_same_bits_on_both_backends() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let bits = |vectors: &[f64]| vectors.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let flat = |arm: &ArmState| {
+            let mut all: Vec<f64> = arm.points.iter().flat_map(|p| p.iter().copied()).collect();
+            all.extend(arm.origins.iter().flat_map(|o| o.iter().copied()));
+            all.extend(arm.rotations.iter().flat_map(|r| r.iter().copied()));
+            bits(&all)
+        };
+        for _ in 0..5_000 {
+            let q = JointVector::from_fn(|_, _| rng.random_range(-2.9..=2.9));
+            assert_eq!(
+                flat(&forward_kinematics(&q)),
+                flat(&chain_frames(&q)),
+                "at {q:?}"
+            );
         }
     }
 
