@@ -9,8 +9,9 @@
 //! One call is the seven joints' sines and cosines on two four-lane SIMD vectors, seven
 //! rotation/translation updates and ten point placements, all on the stack, compiled for AVX
 //! where the CPU has it: 584 → 474 instructions a call (and 53 for the sines' dispatch, no
-//! longer inlined), 52 → 47.5 ns (`cargo bench --bench planners -- query`, medians of six
-//! rounds side by side, record `2026-12-24-planners-side-by-side-fk`). Lanes of their own
+//! longer inlined), 51 → 48 ns (`cargo bench --bench planners -- query`, medians of six
+//! rounds side by side, record `2026-12-24-planners-side-by-side-fk`; the whole pipeline's
+//! time moved within the rounds' noise). Lanes of their own
 //! (each axis and origin one four-lane vector) cost more, 650 instructions: moving the
 //! columns between lanes and nalgebra's vectors outweighed the arithmetic saved.
 //! [`ArmState::jacobian_transpose_times`] maps ten forces to joint torques with at most 70
