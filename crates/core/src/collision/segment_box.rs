@@ -48,9 +48,17 @@ pub fn segment_box_distance_closed_form(
     let mut breaks = [0.0; 8];
     let mut count = 1;
     for axis in 0..3 {
-        if direction[axis] != 0.0 {
+        let along = direction[axis];
+        if along != 0.0 {
             for plane in [lo[axis], hi[axis]] {
-                let t = (plane - a[axis]) / direction[axis];
+                let ahead = plane - a[axis];
+                // The quotient lies in (0, 1) only where `ahead` has `along`'s sign and less
+                // magnitude (rounding keeps a quotient of smaller by larger below 1), so the
+                // planes the segment does not cross take no division.
+                if !crosses(ahead, along) {
+                    continue;
+                }
+                let t = ahead / along;
                 if t > 0.0 && t < 1.0 {
                     breaks[count] = t;
                     count += 1;
@@ -104,6 +112,19 @@ pub fn segment_box_distance_closed_form(
     best.sqrt()
 }
 
+/// Whether `ahead / along` can lie strictly between 0 and 1: both of one sign, `ahead` the
+/// smaller in magnitude. For floats `0 < x < y` the rounded `x / y` is at most the float
+/// just below 1, and a quotient of `x ≥ y` is at least 1, so this passes every pair whose
+/// quotient lies in (0, 1) and only those (but for a quotient small enough to round to 0).
+#[inline]
+fn crosses(ahead: f64, along: f64) -> bool {
+    if along > 0.0 {
+        ahead > 0.0 && ahead < along
+    } else {
+        ahead < 0.0 && ahead > along
+    }
+}
+
 /// The squared distance from the point `p` to the box `[lo, hi]`: the sum over the axes of
 /// how far `p` lies outside the box's slab.
 #[inline]
@@ -123,6 +144,7 @@ mod tests {
     use parry3d_f64::math::Pose;
     use parry3d_f64::query::details::distance_support_map_support_map;
     use parry3d_f64::shape::Segment;
+    use rand::{RngExt, SeedableRng};
 
     /// parry's GJK distance between the segment and the box, the reference the closed form
     /// is held to.
@@ -138,6 +160,46 @@ mod tests {
 
     fn v(x: f64, y: f64, z: f64) -> Vector3<f64> {
         Vector3::new(x, y, z)
+    }
+
+    /// The pre-test before a face plane's division passes every pair whose quotient lies in
+    /// (0, 1), the breakpoints the closed form keeps, including a numerator one float below
+    /// the denominator at either end of a binade and either sign.
+    #[test]
+    fn the_crossing_test_passes_every_quotient_between_zero_and_one() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
+        let in_open_unit = |t: f64| t > 0.0 && t < 1.0;
+        let mut pairs = Vec::new();
+        for along in [1.0, 2.0f64.next_down(), 0.75, 1e-300, 3.0e5] {
+            for ahead in [along.next_down(), along.next_up(), along, along * 0.5, 0.0] {
+                pairs.push((ahead, along));
+                pairs.push((-ahead, -along));
+                pairs.push((ahead, -along));
+            }
+        }
+        for _ in 0..100_000 {
+            let along: f64 = rng.random_range(-2.0..=2.0);
+            let ahead = match rng.random_range(0..3) {
+                0 => rng.random_range(-2.0..=2.0),
+                1 => along.next_down(),
+                _ => along.next_up(),
+            };
+            pairs.push((ahead, along));
+        }
+        let mut crossed = 0;
+        for (ahead, along) in pairs {
+            let t = ahead / along;
+            if in_open_unit(t) {
+                assert!(crosses(ahead, along), "{ahead} / {along} = {t}");
+                crossed += 1;
+            } else {
+                assert!(
+                    !crosses(ahead, along) || t == 0.0,
+                    "{ahead} / {along} = {t}"
+                );
+            }
+        }
+        assert!(crossed > 10_000);
     }
 
     #[test]
