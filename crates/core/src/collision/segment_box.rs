@@ -12,9 +12,14 @@
 //! of the segment.
 //!
 //! # Cost
-//! The slab test is a handful of comparisons per axis; the closed form a sort of at most
-//! eight numbers and at most seven quadratic minimisations, 40–63 ns (`cargo bench --bench
-//! core`, `primitive` table), where parry's GJK took 370–390 ns.
+//! The slab test is a handful of comparisons per axis; the closed form a division for each
+//! face plane the segment crosses (a sign and magnitude test passes over the others, whose
+//! quotient would fall outside (0, 1)), a sort of at most eight numbers and at most seven
+//! quadratic minimisations: 33 ns a call on the `primitive` table's segments (`cargo bench
+//! --bench core`; parry's GJK took 370–390 ns). Dividing only where a plane is crossed took
+//! one exact clearance query among 5 boxes from 716 to 610 ns (`cargo bench --bench planners
+//! -- query`, medians of six rounds side by side, record
+//! `2026-12-24-planners-side-by-side-crossings`).
 
 use super::{AxisBox, from_parry, to_parry};
 use nalgebra::Vector3;

@@ -17,10 +17,10 @@
 //! test bit for bit.
 //!
 //! # Cost
-//! Per pair (`cargo bench --bench core`, `primitive` table, one run on a loaded 2-core
-//! machine): a course box, 40–63 ns for the closed form (parry's GJK, which the reported pair
-//! got before, 370–390 ns); an oriented box, 50–84 ns; a cylinder, its search, 0.5 µs (see
-//! [`super::segment_cylinder`]); a sphere, 10 ns. The slab test a reported box pair adds is
+//! Per pair (`cargo bench --bench core`, `primitive` table, medians of six runs, record
+//! `2026-12-24-planners-side-by-side-crossings`): a course box, 33 ns for the closed form
+//! (parry's GJK, which the reported pair got before, 370–390 ns); an oriented box, 42 ns; a
+//! cylinder, its search, 0.25 µs (see [`super::segment_cylinder`]); a sphere, 4 ns. The slab test a reported box pair adds is
 //! a handful of comparisons per axis.
 
 use super::segment_box::{segment_box_distance_closed_form, segment_touches_box};
