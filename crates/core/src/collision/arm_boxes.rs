@@ -83,20 +83,28 @@ pub fn arm_clearance(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) ->
     }
 }
 
+/// Every link–box pair's closed form offered as far as the reach allows: the first link
+/// (the hand) its nearest obstacle by bounding boxes first, so that a reach is set before
+/// any other pair is measured.
+fn offer_every_pair(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) -> NearPairs {
+    let mut near = NearPairs::new();
+    for (order, link) in links(arm, model).enumerate() {
+        if order == 0 {
+            link.offer_pairs_nearest_first(&obstacles.shapes, &mut near);
+        } else {
+            link.offer_pairs(&obstacles.shapes, &mut near);
+        }
+    }
+    near
+}
+
 /// The arm's clearance, visiting every link–box pair.
 pub fn arm_clearance_exhaustive(
     arm: &ArmState,
     obstacles: &Obstacles,
     model: LinkModel,
 ) -> Option<Clearance> {
-    let mut near = NearPairs::new();
-    for link in links(arm, model) {
-        for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
-            if link.may_reach(shape, near.reach()) {
-                near.offer(link.index, obstacle, link.closed_form(shape));
-            }
-        }
-    }
+    let near = offer_every_pair(arm, obstacles, model);
     if let Some(best) = near.best(arm, obstacles, model) {
         return Some(best);
     }
@@ -169,15 +177,7 @@ pub fn arm_clearance_lower_bound(
                 broad_phase.offer_near_pairs(&obstacles.shapes, &link, &mut near);
             }
         }
-        None => {
-            for link in links(arm, model) {
-                for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
-                    if link.may_reach(shape, near.reach()) {
-                        near.offer(link.index, obstacle, link.closed_form(shape));
-                    }
-                }
-            }
-        }
+        None => near = offer_every_pair(arm, obstacles, model),
     }
     Some(less_near_margin(near.bound()))
 }
@@ -213,13 +213,7 @@ pub fn link_clearance_lower_bound(
     let mut near = NearPairs::new();
     match obstacles.broad_phase() {
         Some(broad_phase) => broad_phase.offer_near_pairs(&obstacles.shapes, &link, &mut near),
-        None => {
-            for (obstacle, shape) in obstacles.shapes.iter().enumerate() {
-                if link.may_reach(shape, near.reach()) {
-                    near.offer(index, obstacle, link.closed_form(shape));
-                }
-            }
-        }
+        None => link.offer_pairs_nearest_first(&obstacles.shapes, &mut near),
     }
     less_near_margin(near.bound())
 }

@@ -64,9 +64,12 @@ impl<'a> LinkVolume<'a> {
     #[inline]
     pub fn may_reach(&self, shape: &ObstacleShape, reach: f64) -> bool {
         let limit = reach + self.radius;
-        if limit < 0.0 {
-            return false;
-        }
+        limit >= 0.0 && self.squared_gap(shape) <= limit * limit
+    }
+
+    /// The squared gap between the link's and the obstacle's bounding boxes.
+    #[inline]
+    fn squared_gap(&self, shape: &ObstacleShape) -> f64 {
         // Plain comparisons: every value is finite, so no NaN handling is needed.
         let gap = |box_min: f64, box_max: f64, min: f64, max: f64| {
             let below = box_min - max;
@@ -77,7 +80,43 @@ impl<'a> LinkVolume<'a> {
         let x = gap(shape.min.x, shape.max.x, self.min.x, self.max.x);
         let y = gap(shape.min.y, shape.max.y, self.min.y, self.max.y);
         let z = gap(shape.min.z, shape.max.z, self.min.z, self.max.z);
-        x * x + y * y + z * z <= limit * limit
+        x * x + y * y + z * z
+    }
+
+    /// Offers `near` the link's closed-form clearance from each obstacle it
+    /// [may reach](LinkVolume::may_reach) within `near`'s reach, in index order.
+    #[inline]
+    pub fn offer_pairs(&self, shapes: &[ObstacleShape], near: &mut NearPairs) {
+        for (obstacle, shape) in shapes.iter().enumerate() {
+            if self.may_reach(shape, near.reach()) {
+                near.offer(self.index, obstacle, self.closed_form(shape));
+            }
+        }
+    }
+
+    /// [`LinkVolume::offer_pairs`], the obstacle whose bounding box is nearest first: its
+    /// clearance is nearly always the link's least, so where `near` has no reach yet the one
+    /// it sets passes over the other obstacles' closed forms, which index order measured.
+    #[inline]
+    pub fn offer_pairs_nearest_first(&self, shapes: &[ObstacleShape], near: &mut NearPairs) {
+        let (mut first, mut least) = (0, f64::INFINITY);
+        for (obstacle, shape) in shapes.iter().enumerate() {
+            let gap = self.squared_gap(shape);
+            if gap < least {
+                (first, least) = (obstacle, gap);
+            }
+        }
+        let Some(nearest) = shapes.get(first) else {
+            return;
+        };
+        if self.may_reach(nearest, near.reach()) {
+            near.offer(self.index, first, self.closed_form(nearest));
+        }
+        for (obstacle, shape) in shapes.iter().enumerate() {
+            if obstacle != first && self.may_reach(shape, near.reach()) {
+                near.offer(self.index, obstacle, self.closed_form(shape));
+            }
+        }
     }
 
     /// The clearance from `shape` the arm queries rank pairs by (the closed form of a box; see
