@@ -11,7 +11,11 @@
 //! # Cost
 //! Whether a link touches ([`link_touches_scene`]) measures only the obstacles whose
 //! bounding boxes meet the link's. Clearance finds the smallest closed-form clearance,
-//! skipping every pair whose bounding boxes are already farther apart, and remembers the
+//! skipping every pair whose bounding boxes are already farther apart (the hand, searched
+//! first, measures its nearest obstacle by bounding boxes before the others, so that a
+//! reach is set before any other pair is measured: on the 30 quick 5-box problems of
+//! `cargo bench --bench planners`, 42,098 → 30,276 closed forms, and one exact query among
+//! 30 boxes 1329 → 1124 ns, record `2026-12-24-planners-side-by-side-nearest-first`), and remembers the
 //! pairs that came within [`near_margin`] of it ([`NearPairs`], nearly always one). Their
 //! closed forms are the reported values, but for a box the bare segment touches (one slab
 //! test each), so no other pair can hold the smallest reported clearance and nothing is

@@ -97,8 +97,12 @@ impl<'a> LinkVolume<'a> {
     /// [`LinkVolume::offer_pairs`], the obstacle whose bounding box is nearest first: its
     /// clearance is nearly always the link's least, so where `near` has no reach yet the one
     /// it sets passes over the other obstacles' closed forms, which index order measured.
+    /// With one obstacle there is nothing to pass over, and the search for it is left out.
     #[inline]
     pub fn offer_pairs_nearest_first(&self, shapes: &[ObstacleShape], near: &mut NearPairs) {
+        if shapes.len() < 2 {
+            return self.offer_pairs(shapes, near);
+        }
         let (mut first, mut least) = (0, f64::INFINITY);
         for (obstacle, shape) in shapes.iter().enumerate() {
             let gap = self.squared_gap(shape);
