@@ -90,14 +90,15 @@ pub fn arm_clearance(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) ->
 /// Every link–box pair's closed form offered as far as the reach allows: the first link
 /// (the hand) its nearest obstacle by bounding boxes first, so that a reach is set before
 /// any other pair is measured.
+#[inline(always)]
 fn offer_every_pair(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) -> NearPairs {
     let mut near = NearPairs::new();
-    for (order, link) in links(arm, model).enumerate() {
-        if order == 0 {
-            link.offer_pairs_nearest_first(&obstacles.shapes, &mut near);
-        } else {
-            link.offer_pairs(&obstacles.shapes, &mut near);
-        }
+    let mut links = links(arm, model);
+    if let Some(hand) = links.next() {
+        hand.offer_pairs_nearest_first(&obstacles.shapes, &mut near);
+    }
+    for link in links {
+        link.offer_pairs(&obstacles.shapes, &mut near);
     }
     near
 }

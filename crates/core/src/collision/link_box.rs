@@ -85,7 +85,7 @@ impl<'a> LinkVolume<'a> {
 
     /// Offers `near` the link's closed-form clearance from each obstacle it
     /// [may reach](LinkVolume::may_reach) within `near`'s reach, in index order.
-    #[inline]
+    #[inline(always)]
     pub fn offer_pairs(&self, shapes: &[ObstacleShape], near: &mut NearPairs) {
         for (obstacle, shape) in shapes.iter().enumerate() {
             if self.may_reach(shape, near.reach()) {
