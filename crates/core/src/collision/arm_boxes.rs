@@ -88,20 +88,19 @@ pub fn arm_clearance(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) ->
     }
 }
 
-/// Every link–box pair's closed form offered as far as the reach allows: the first link
+/// Every link–box pair's closed form offered to `near` as far as the reach allows (filled in
+/// place: returned, it was copied out on every call): the first link
 /// (the hand) its nearest obstacle by bounding boxes first, so that a reach is set before
 /// any other pair is measured.
 #[inline(always)]
-fn offer_every_pair(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) -> NearPairs {
-    let mut near = NearPairs::new();
+fn offer_every_pair(arm: &ArmState, obstacles: &Obstacles, model: LinkModel, near: &mut NearPairs) {
     let mut links = links(arm, model);
     if let Some(hand) = links.next() {
-        hand.offer_pairs_nearest_first(&obstacles.shapes, &mut near);
+        hand.offer_pairs_nearest_first(&obstacles.shapes, near);
     }
     for link in links {
-        link.offer_pairs(&obstacles.shapes, &mut near);
+        link.offer_pairs(&obstacles.shapes, near);
     }
-    near
 }
 
 /// The arm's clearance, visiting every link–box pair.
@@ -110,7 +109,8 @@ pub fn arm_clearance_exhaustive(
     obstacles: &Obstacles,
     model: LinkModel,
 ) -> Option<Clearance> {
-    let near = offer_every_pair(arm, obstacles, model);
+    let mut near = NearPairs::new();
+    offer_every_pair(arm, obstacles, model, &mut near);
     if let Some(best) = near.best(arm, obstacles, model) {
         return Some(best);
     }
@@ -183,7 +183,7 @@ pub fn arm_clearance_lower_bound(
                 broad_phase.offer_near_pairs(&obstacles.shapes, &link, &mut near);
             }
         }
-        None => near = offer_every_pair(arm, obstacles, model),
+        None => offer_every_pair(arm, obstacles, model, &mut near),
     }
     Some(less_near_margin(near.bound()))
 }

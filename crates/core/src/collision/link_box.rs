@@ -98,7 +98,7 @@ impl<'a> LinkVolume<'a> {
     /// clearance is nearly always the link's least, so where `near` has no reach yet the one
     /// it sets passes over the other obstacles' closed forms, which index order measured.
     /// With one obstacle there is nothing to pass over, and the search for it is left out.
-    #[inline]
+    #[inline(always)]
     pub fn offer_pairs_nearest_first(&self, shapes: &[ObstacleShape], near: &mut NearPairs) {
         if shapes.len() < 2 {
             return self.offer_pairs(shapes, near);
