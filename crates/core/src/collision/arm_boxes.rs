@@ -15,7 +15,7 @@
 //! first, measures its nearest obstacle by bounding boxes before the others, so that a
 //! reach is set before any other pair is measured: on the 30 quick 5-box problems of
 //! `cargo bench --bench planners`, 42,098 → 30,276 closed forms; one exact query among 30
-//! boxes 1353 → 1146 ns, record `2026-12-24-planners-side-by-side-nearest-first`), and
+//! boxes 1337 → 1096 ns, record `2026-12-24-planners-side-by-side-nearest-first`), and
 //! remembers the
 //! pairs that came within [`near_margin`] of it ([`NearPairs`], nearly always one). Their
 //! closed forms are the reported values, but for a box the bare segment touches (one slab
