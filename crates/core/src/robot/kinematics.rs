@@ -7,19 +7,23 @@
 //!
 //! # Cost
 //! One call is the seven joints' sines and cosines on two four-lane SIMD vectors, seven
-//! rotation/translation updates and ten point placements, all on the stack, compiled for AVX
-//! where the CPU has it: 584 → 474 instructions a call (and 53 for the sines' dispatch, no
-//! longer inlined), 51 → 48 ns (`cargo bench --bench planners -- query`, medians of six
-//! rounds side by side, record `2026-12-24-planners-side-by-side-fk`; the whole pipeline's
-//! time moved within the rounds' noise). Lanes of their own
-//! (each axis and origin one four-lane vector) cost more, 650 instructions: moving the
-//! columns between lanes and nalgebra's vectors outweighed the arithmetic saved.
+//! rotation/translation updates and ten point placements, all on the stack, compiled for
+//! AVX2 where the CPU has it, with the sines' AVX2 kernel inlined and no second CPU test:
+//! 732 → 643 instructions a call with the sines (callgrind, 50,275 calls), 51 → 48 ns one
+//! call compiled for AVX (`cargo bench --bench planners -- query`, medians of six rounds
+//! side by side, record `2026-12-24-planners-side-by-side-fk`), 52.5 → 49 ns with the
+//! kernel inlined (record `2026-12-24-planners-side-by-side-sines`). Lanes of their own
+//! (each axis and origin one four-lane vector) cost more, 650 instructions without the
+//! sines: moving the columns between lanes and nalgebra's vectors outweighed the arithmetic
+//! saved.
 //! [`ArmState::jacobian_transpose_times`] maps ten forces to joint torques with at most 70
 //! cross products and never builds the 3×7 matrices.
 
 use super::link_frames::{FLANGE_OFFSET, FRANKA_LINK_COUNT, HAND, LinkFrames};
 use super::panda::{CONTROL_POINT_COUNT, ControlPoint, DH, DOF, JointVector, MOUNTS};
 use super::sin_cos::sin_cos8;
+#[cfg(target_arch = "x86_64")]
+use super::sin_cos::sin_cos8_with_avx2;
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 /// A point's linear-velocity Jacobian: world-frame velocity per joint rate.
@@ -108,36 +112,39 @@ fn axis_speeds_on_lanes(arm: &ArmState, rates: &[f64; DOF]) -> [f64; CONTROL_POI
     std::array::from_fn(|point| sums[point])
 }
 
-/// Computes every frame and control point of the arm at `q`. On x86-64 CPUs with AVX the
-/// arithmetic runs compiled for AVX (three-operand instructions: the same operations in the
-/// same order without the register copies two-operand SSE needs), elsewhere for the build's
-/// target; a test checks that both give the same bits.
+/// Computes every frame and control point of the arm at `q`. On x86-64 CPUs with AVX2 the
+/// arithmetic runs compiled for AVX2 (three-operand instructions: the same operations in the
+/// same order without the register copies two-operand SSE needs) with the sines' AVX2
+/// kernel inlined, elsewhere for the build's target; a test checks that both give the same
+/// bits.
 pub fn forward_kinematics(q: &JointVector) -> ArmState {
     #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU has AVX.
-        return unsafe { forward_kinematics_with_avx(q) };
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2.
+        return unsafe { forward_kinematics_with_avx2(q) };
     }
-    chain_frames(q)
+    chain_frames(q, sin_cos8)
 }
 
-/// [`chain_frames`] compiled for AVX.
+/// [`chain_frames`] compiled for AVX2, with [`sin_cos8_with_avx2`].
 ///
 /// # Safety
-/// The CPU must have AVX.
+/// The CPU must have AVX2.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-unsafe fn forward_kinematics_with_avx(q: &JointVector) -> ArmState {
-    chain_frames(q)
+#[target_feature(enable = "avx2")]
+unsafe fn forward_kinematics_with_avx2(q: &JointVector) -> ArmState {
+    // SAFETY: the CPU has AVX2, as this function's caller guarantees.
+    chain_frames(q, |angles| unsafe { sin_cos8_with_avx2(angles) })
 }
 
-/// [`forward_kinematics`] for the target its caller is compiled for: the DH frames chained
-/// joint by joint, then the control points placed on them.
+/// [`forward_kinematics`] for the target its caller is compiled for, with the joints' sines
+/// and cosines from `sin_cos` (eight angles at a time, as [`sin_cos8`] takes them): the DH
+/// frames chained joint by joint, then the control points placed on them.
 #[inline(always)]
-fn chain_frames(q: &JointVector) -> ArmState {
+fn chain_frames(q: &JointVector, sin_cos: impl Fn([f64; 8]) -> ([f64; 8], [f64; 8])) -> ArmState {
     let mut origins = [Vector3::zeros(); DOF + 1];
     let mut rotations = [Matrix3::identity(); DOF + 1];
-    let (sines, cosines) = joint_sin_cos(q);
+    let (sines, cosines) = joint_sin_cos(q, sin_cos);
     for (i, row) in DH.iter().enumerate() {
         let (sin_theta, cos_theta) = (sines[i], cosines[i]);
         let r = &rotations[i];
@@ -178,7 +185,11 @@ fn chain_frames(q: &JointVector) -> ArmState {
 /// instruction ([`sin_cos8`]: `wide`'s algorithm, in AVX2 where the CPU has it, within
 /// 2 × `f64::EPSILON` of the scalar ones, which a test holds it to): one call of the scalar
 /// `sin_cos` per joint was two fifths of the forward kinematics' instructions (callgrind).
-fn joint_sin_cos(q: &JointVector) -> ([f64; DOF], [f64; DOF]) {
+#[inline(always)]
+fn joint_sin_cos(
+    q: &JointVector,
+    sin_cos: impl Fn([f64; 8]) -> ([f64; 8], [f64; 8]),
+) -> ([f64; DOF], [f64; DOF]) {
     let angles = std::array::from_fn(|i| {
         if i < DOF {
             q[i] + DH[i].theta_offset
@@ -186,7 +197,7 @@ fn joint_sin_cos(q: &JointVector) -> ([f64; DOF], [f64; DOF]) {
             0.0
         }
     });
-    let (sines, cosines) = sin_cos8(angles);
+    let (sines, cosines) = sin_cos(angles);
     let joints = |values: [f64; 8]| std::array::from_fn(|i| values[i]);
     (joints(sines), joints(cosines))
 }
@@ -382,7 +393,7 @@ mod tests {
             let q = JointVector::from_fn(|_, _| rng.random_range(-2.9..=2.9));
             assert_eq!(
                 flat(&forward_kinematics(&q)),
-                flat(&chain_frames(&q)),
+                flat(&chain_frames(&q, sin_cos8)),
                 "at {q:?}"
             );
         }
@@ -396,7 +407,7 @@ mod tests {
         let tolerance = 2.0 * f64::EPSILON;
         for _ in 0..10_000 {
             let q = JointVector::from_fn(|_, _| rng.random_range(-7.0..=7.0));
-            let (sines, cosines) = joint_sin_cos(&q);
+            let (sines, cosines) = joint_sin_cos(&q, sin_cos8);
             for i in 0..DOF {
                 let (sine, cosine) = (q[i] + DH[i].theta_offset).sin_cos();
                 assert!(

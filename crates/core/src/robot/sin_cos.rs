@@ -38,6 +38,22 @@ pub fn sin_cos8(angles: [f64; 8]) -> ([f64; 8], [f64; 8]) {
     with_wide(angles)
 }
 
+/// [`sin_cos8`] for a caller compiled for AVX2, which the CPU has: the AVX2 kernel for
+/// angles in its range without the CPU test, inlined into such a caller.
+///
+/// # Safety
+/// The CPU must have AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[inline]
+pub unsafe fn sin_cos8_with_avx2(angles: [f64; 8]) -> ([f64; 8], [f64; 8]) {
+    if angles.iter().all(|a| a.abs() < AVX2_RANGE) {
+        // SAFETY: the caller guarantees AVX2.
+        return unsafe { avx2::sin_cos8(angles) };
+    }
+    with_wide(angles)
+}
+
 /// [`sin_cos8`] by `wide`'s [`f64x4::sin_cos`], on every target.
 fn with_wide(angles: [f64; 8]) -> ([f64; 8], [f64; 8]) {
     let half = |lanes: [f64; 4]| {
