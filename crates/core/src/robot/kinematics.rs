@@ -11,7 +11,7 @@
 //! AVX2 where the CPU has it, with the sines' AVX2 kernel inlined and no second CPU test:
 //! 732 → 643 instructions a call with the sines (callgrind, 50,275 calls), 51 → 48 ns one
 //! call compiled for AVX (`cargo bench --bench planners -- query`, medians of six rounds
-//! side by side, record `2026-12-24-planners-side-by-side-fk`), 52.5 → 49 ns with the
+//! side by side, record `2026-12-24-planners-side-by-side-fk`), 49.5 → 48 ns with the
 //! kernel inlined (record `2026-12-24-planners-side-by-side-sines`). Lanes of their own
 //! (each axis and origin one four-lane vector) cost more, 650 instructions without the
 //! sines: moving the columns between lanes and nalgebra's vectors outweighed the arithmetic
