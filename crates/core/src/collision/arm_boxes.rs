@@ -16,11 +16,10 @@
 //! reach is set before any other pair is measured: on the 30 quick 5-box problems of
 //! `cargo bench --bench planners`, 42,098 → 30,276 closed forms; one exact query among 30
 //! boxes 1337 → 1096 ns, record `2026-12-24-planners-side-by-side-nearest-first`), and
-//! remembers the
-//! pairs that came within [`near_margin`] of it ([`NearPairs`], nearly always one). Their
-//! closed forms are the reported values, but for a box the bare segment touches (one slab
-//! test each), so no other pair can hold the smallest reported clearance and nothing is
-//! measured twice. (When more pairs are that close than fit, a second pass visits them
+//! remembers the pairs that came within [`near_margin`] of it ([`NearPairs`], nearly always
+//! one). Their closed forms are the reported values, but for a box the bare segment touches
+//! (one slab test each), so no other pair can hold the smallest reported clearance and
+//! nothing is measured twice. (When more pairs are that close than fit, a second pass visits them
 //! again.) Pairs are visited through the scene's broad phase when it has one
 //! ([`arm_clearance_broad_phase`]), or all of them otherwise
 //! ([`arm_clearance_exhaustive`]).
@@ -88,10 +87,10 @@ pub fn arm_clearance(arm: &ArmState, obstacles: &Obstacles, model: LinkModel) ->
     }
 }
 
-/// Every link–box pair's closed form offered to `near` as far as the reach allows (filled in
-/// place: returned, it was copied out on every call): the first link
-/// (the hand) its nearest obstacle by bounding boxes first, so that a reach is set before
-/// any other pair is measured.
+/// Every link–box pair's closed form offered to `near` as far as the reach allows, the first
+/// link (the hand) its nearest obstacle by bounding boxes first, so that a reach is set
+/// before any other pair is measured. `near` is filled in place: returned, it was copied out
+/// on every call.
 #[inline(always)]
 fn offer_every_pair(arm: &ArmState, obstacles: &Obstacles, model: LinkModel, near: &mut NearPairs) {
     let mut links = links(arm, model);

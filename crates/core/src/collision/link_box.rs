@@ -110,9 +110,7 @@ impl<'a> LinkVolume<'a> {
                 (first, least) = (obstacle, gap);
             }
         }
-        let Some(nearest) = shapes.get(first) else {
-            return;
-        };
+        let nearest = &shapes[first];
         if self.may_reach(nearest, near.reach()) {
             near.offer(self.index, first, self.closed_form(nearest));
         }

@@ -20,8 +20,8 @@
 //! Per pair (`cargo bench --bench core`, `primitive` table, medians of six runs, record
 //! `2026-12-24-planners-side-by-side-crossings`): a course box, 33 ns for the closed form
 //! (parry's GJK, which the reported pair got before, 370–390 ns); an oriented box, 42 ns; a
-//! cylinder, its search, 0.25 µs (see [`super::segment_cylinder`]); a sphere, 4 ns. The slab test a reported box pair adds is
-//! a handful of comparisons per axis.
+//! cylinder, its search, 0.25 µs (see [`super::segment_cylinder`]); a sphere, 4 ns. The
+//! slab test a reported box pair adds is a handful of comparisons per axis.
 
 use super::segment_box::{segment_box_distance_closed_form, segment_touches_box};
 use super::segment_cylinder::segment_cylinder_distance;
