@@ -54,20 +54,19 @@ pub fn segment_box_distance_closed_form(
     let mut count = 1;
     for axis in 0..3 {
         let along = direction[axis];
-        if along != 0.0 {
-            for plane in [lo[axis], hi[axis]] {
-                let ahead = plane - a[axis];
-                // The quotient lies in (0, 1) only where `ahead` has `along`'s sign and less
-                // magnitude (rounding keeps a quotient of smaller by larger below 1), so the
-                // planes the segment does not cross take no division.
-                if !crosses(ahead, along) {
-                    continue;
-                }
-                let t = ahead / along;
-                if t > 0.0 && t < 1.0 {
-                    breaks[count] = t;
-                    count += 1;
-                }
+        for plane in [lo[axis], hi[axis]] {
+            let ahead = plane - a[axis];
+            // The quotient lies in (0, 1) only where `ahead` has `along`'s sign and less
+            // magnitude (rounding keeps a quotient of smaller by larger below 1), so the
+            // planes the segment does not cross, and every plane of an axis it does not
+            // move along, take no division.
+            if !crosses(ahead, along) {
+                continue;
+            }
+            let t = ahead / along;
+            if t > 0.0 && t < 1.0 {
+                breaks[count] = t;
+                count += 1;
             }
         }
     }
@@ -120,7 +119,8 @@ pub fn segment_box_distance_closed_form(
 /// Whether `ahead / along` can lie strictly between 0 and 1: both of one sign, `ahead` the
 /// smaller in magnitude. For floats `0 < x < y` the rounded `x / y` is at most the float
 /// just below 1, and a quotient of `x ≥ y` is at least 1, so this passes every pair whose
-/// quotient lies in (0, 1) and only those (but for a quotient small enough to round to 0).
+/// quotient lies in (0, 1) and only those (but for a quotient small enough to round to 0);
+/// an `along` of zero passes nothing.
 #[inline]
 fn crosses(ahead: f64, along: f64) -> bool {
     if along > 0.0 {
@@ -169,13 +169,14 @@ mod tests {
 
     /// The pre-test before a face plane's division passes every pair whose quotient lies in
     /// (0, 1), the breakpoints the closed form keeps, including a numerator one float below
-    /// the denominator at either end of a binade and either sign.
+    /// the denominator at either end of a binade and either sign; a denominator of zero (an
+    /// axis the segment does not move along) passes nothing.
     #[test]
     fn the_crossing_test_passes_every_quotient_between_zero_and_one() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
         let in_open_unit = |t: f64| t > 0.0 && t < 1.0;
         let mut pairs = Vec::new();
-        for along in [1.0, 2.0f64.next_down(), 0.75, 1e-300, 3.0e5] {
+        for along in [1.0, 2.0f64.next_down(), 0.75, 1e-300, 3.0e5, 0.0, -0.0] {
             for ahead in [along.next_down(), along.next_up(), along, along * 0.5, 0.0] {
                 pairs.push((ahead, along));
                 pairs.push((-ahead, -along));
