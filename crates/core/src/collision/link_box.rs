@@ -88,9 +88,16 @@ impl<'a> LinkVolume<'a> {
     #[inline(always)]
     pub fn offer_pairs(&self, shapes: &[ObstacleShape], near: &mut NearPairs) {
         for (obstacle, shape) in shapes.iter().enumerate() {
-            if self.may_reach(shape, near.reach()) {
-                near.offer(self.index, obstacle, self.closed_form(shape));
-            }
+            self.offer_pair(obstacle, shape, near);
+        }
+    }
+
+    /// Offers `near` the link's closed-form clearance from `shape` (obstacle `obstacle`) when
+    /// the link [may reach](LinkVolume::may_reach) it within `near`'s reach.
+    #[inline(always)]
+    fn offer_pair(&self, obstacle: usize, shape: &ObstacleShape, near: &mut NearPairs) {
+        if self.may_reach(shape, near.reach()) {
+            near.offer(self.index, obstacle, self.closed_form(shape));
         }
     }
 
@@ -110,13 +117,10 @@ impl<'a> LinkVolume<'a> {
                 (first, least) = (obstacle, gap);
             }
         }
-        let nearest = &shapes[first];
-        if self.may_reach(nearest, near.reach()) {
-            near.offer(self.index, first, self.closed_form(nearest));
-        }
+        self.offer_pair(first, &shapes[first], near);
         for (obstacle, shape) in shapes.iter().enumerate() {
-            if obstacle != first && self.may_reach(shape, near.reach()) {
-                near.offer(self.index, obstacle, self.closed_form(shape));
+            if obstacle != first {
+                self.offer_pair(obstacle, shape, near);
             }
         }
     }
