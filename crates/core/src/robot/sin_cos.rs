@@ -39,7 +39,9 @@ pub fn sin_cos8(angles: [f64; 8]) -> ([f64; 8], [f64; 8]) {
 }
 
 /// [`sin_cos8`] for a caller compiled for AVX2, which the CPU has: the AVX2 kernel for
-/// angles in its range without the CPU test, inlined into such a caller.
+/// angles in its range without the CPU test, inlined into such a caller. (`sin_cos8` keeps
+/// its own range test: calling this from it left this a call in the forward kinematics too,
+/// 9.9 M instructions on the 30 quick 5-box problems.)
 ///
 /// # Safety
 /// The CPU must have AVX2.
