@@ -9,8 +9,9 @@
 //! # Behaviour
 //! 1. Repeated configurations are dropped.
 //! 2. Greedy reduction: from each kept configuration, jump to the farthest later one whose
-//!    straight motion is free (found by doubling the jump, then bisecting, through
-//!    [`probed_motion`], whose probes refuse most blocked jumps cheaply). The next row alone
+//!    straight motion is free, trying the rows from the last one back through
+//!    [`probed_motion`], whose probes refuse most blocked jumps cheaply, so the free jump
+//!    found is usually the only motion from there checked whole. The next row alone
 //!    is motion-checked only where no jump past it is free: a planner's path, every row of
 //!    which its checker already approved, is not checked twice where the reduction passes
 //!    over it. So a blocked row is reported (by its index and what it touches) where the
@@ -30,12 +31,16 @@
 //! each path gets one pass, RRT-Connect's or, for the field's paths, the pipeline's.
 //!
 //! # Cost
-//! The greedy reduction's motion checks (logarithmic in the path's length per kept
-//! waypoint; on 30 seeded 5-box problems, `PLANNERS_QUICK=1 cargo bench --bench planners --
-//! pipeline`, checking the next row only where no jump passes it took the planner from
-//! 187.7 M to 181.0 M instructions, callgrind, the same paths), then per random attempt
-//! that would save time its probes and, where they pass, one state check and one motion
-//! check (see [`shortcut`]), then one motion check per waypoint merged.
+//! The greedy reduction's probes, at most one set of eight state checks per row past each
+//! kept waypoint, and about one motion check per kept waypoint. It used to double the jump
+//! and then bisect, which checked whole every free jump on the way (on 30 seeded 5-box
+//! problems, `PLANNERS_QUICK=1 cargo bench --bench planners -- pipeline`: 5.5 free jumps a
+//! path for 2.7 segments kept), and stopped at a blocked jump even where a farther one was
+//! free; from the last row back, the median plan of those problems takes 3.85 M instead of
+//! 4.30 M instructions (callgrind, one count per plan), and the median path before the
+//! random shortcuts is 6.78 instead of 6.98 rad with three waypoints instead of four. Then
+//! per random attempt that would save time its probes and, where they pass, one state check
+//! and one motion check (see [`shortcut`]), then one motion check per waypoint merged.
 
 use super::Termination;
 use super::motion::probed_motion;
@@ -144,37 +149,13 @@ fn reduce_greedily(
     let mut anchor = 0;
     let mut anchor_state = free_state(checker, path, 0)?;
     while anchor < last {
-        // The jumps past the next row are probed first, since most of the refused ones are
-        // blocked in the middle.
-        let reaches = |index: usize| probed_motion(checker, &anchor_state, &path[index]);
-        let mut found: Option<(usize, CheckedState)> = None;
-        let mut refused = None;
-        // Jumps of 2, 4, 8, ... rows, the last one to the end.
-        let (mut index, mut jump) = (anchor + 1, 2);
-        while index < last {
-            index = (anchor + jump).min(last);
-            match reaches(index) {
-                Some(state) => found = Some((index, state)),
-                None => {
-                    refused = Some(index);
-                    break;
-                }
-            }
-            jump *= 2;
-        }
-        if let (Some(mut bad), Some((good, good_state))) = (refused, found.as_mut()) {
-            while bad - *good > 1 {
-                let middle = *good + (bad - *good) / 2;
-                match reaches(middle) {
-                    Some(state) => (*good, *good_state) = (middle, state),
-                    None => bad = middle,
-                }
-            }
-        }
-        // Where no jump past it is free, the next row is motion-checked alone, for the
-        // contact to report should the path not be free.
-        let (good, good_state) = match found {
-            Some(found) => found,
+        // The farthest rows first: their probes refuse most blocked jumps before any motion
+        // is checked whole, so a free jump is usually the only motion checked from here.
+        let reached = (anchor + 2..=last)
+            .rev()
+            .find_map(|index| Some((index, probed_motion(checker, &anchor_state, &path[index])?)));
+        let (good, good_state) = match reached {
+            Some(reached) => reached,
             None => {
                 let next = checker
                     .check_motion(&anchor_state, &path[anchor + 1])
@@ -277,6 +258,33 @@ mod tests {
             Err(PathError::StateInCollision { index, .. }) => assert_eq!(index, 0),
             other => panic!("{other:?}"),
         }
+    }
+
+    /// The reduction keeps the farthest row a free jump reaches even where a nearer jump is
+    /// blocked: the straight swing to the third row passes through the box, the one to the
+    /// fourth (with the shoulder raised on the way) passes over it.
+    #[test]
+    fn the_greedy_reduction_reaches_past_a_blocked_jump_to_a_farther_free_one() {
+        let checker = checker_with_a_box_in_the_swing();
+        let raise = |mut q: JointVector| {
+            q[1] -= 0.9;
+            q
+        };
+        let path = [
+            turned(0.0),
+            raise(turned(0.0)),
+            turned(1.0),
+            raise(turned(1.0)),
+        ];
+        let start = checker.check_state(&path[0]);
+        for row in path.windows(2) {
+            let from = checker.check_state(&row[0]);
+            assert!(checker.check_motion(&from, &row[1]).is_ok());
+        }
+        assert!(checker.check_motion(&start, &path[2]).is_err());
+        assert!(checker.check_motion(&start, &path[3]).is_ok());
+        let reduced = reduce_greedily(&path, &checker).expect("the path is free");
+        assert_eq!(reduced, vec![path[0], path[3]]);
     }
 
     /// A free path around the box keeps its ends, and every row of the result checks free.
