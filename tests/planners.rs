@@ -284,29 +284,40 @@ fn rrt_connect_stops_at_the_deadline_and_on_cancellation_with_a_free_partial_pat
     }
 }
 
+/// The random shortcuts never lengthen a path and keep it free; over a few seeds (the greedy
+/// reduction before them already leaves some paths as short as they get) they shorten the
+/// paths in all.
 #[test]
 fn shortcutting_shortens_the_path_and_keeps_it_free() {
     let (map, start, goal) = pair(0);
     let problem = problem(map, start, goal, LinkModel::SEGMENTS);
-    let _apf = ApfParams::default();
-    let solve = |shortcut_attempts| {
+    let solve = |shortcut_attempts, seed| {
         let params = RrtParams {
             shortcut_attempts,
             ..RrtParams::default()
         };
         RrtConnect::new(params)
             .unwrap()
-            .solve(&problem, 4, &Termination::unbounded())
+            .solve(&problem, seed, &Termination::unbounded())
     };
-    let (raw, short) = (solve(0), solve(RrtParams::default().shortcut_attempts));
-    assert_reaches(&problem, &short, "shortcut path");
-    assert_eq!(raw.status, Status::Reached);
-    assert!(
-        short.diagnostics.path_length < raw.diagnostics.path_length,
-        "{} vs {}",
-        short.diagnostics.path_length,
-        raw.diagnostics.path_length
-    );
+    let (mut raw_total, mut short_total) = (0.0, 0.0);
+    for seed in 0..8 {
+        let (raw, short) = (
+            solve(0, seed),
+            solve(RrtParams::default().shortcut_attempts, seed),
+        );
+        assert_eq!(raw.status, Status::Reached);
+        assert_reaches(&problem, &short, "shortcut path");
+        let (raw_length, short_length) =
+            (raw.diagnostics.path_length, short.diagnostics.path_length);
+        assert!(
+            short_length <= raw_length,
+            "seed {seed}: {short_length} vs {raw_length}"
+        );
+        raw_total += raw_length;
+        short_total += short_length;
+    }
+    assert!(short_total < raw_total, "{short_total} vs {raw_total}");
 }
 
 /// 1000 boxes of 1 to 4 cm in a shell around the arm, and a start and goal that are free.
