@@ -45,14 +45,34 @@ pub fn probed_motion(
     checker.check_motion(from, to).ok()
 }
 
+/// [`probed_motion`] to a `to` known free, such as a row or a point of a checked path: only
+/// the probes inside the motion. The motion check measures `to` exactly whichever way, so
+/// this decides as [`probed_motion`] does; it only skips a probe that would pass.
+pub fn probed_motion_to_free(
+    checker: &ValidityChecker,
+    from: &CheckedState,
+    to: &JointVector,
+) -> Option<CheckedState> {
+    if checker.sweep(&(to - from.q)) > from.distance() && !inner_probes_clear(checker, &from.q, to)
+    {
+        return None;
+    }
+    checker.check_motion(from, to).ok()
+}
+
 /// Whether the probes of the straight motion from `from` to `to` find no contact: `to`
 /// whole, then the points inside against the boxes and the floor. A motion they refuse
 /// touches something, so the motion check refuses it too; one they pass may still be
 /// refused by it.
 pub fn probes_clear(checker: &ValidityChecker, from: &JointVector, to: &JointVector) -> bool {
+    checker.is_free(to) && inner_probes_clear(checker, from, to)
+}
+
+/// Whether the probes inside the straight motion from `from` to `to` find the boxes and the
+/// floor clear: [`probes_clear`] without `to`, for a `to` known free.
+pub fn inner_probes_clear(checker: &ValidityChecker, from: &JointVector, to: &JointVector) -> bool {
     let delta = to - from;
-    checker.is_free(to)
-        && INNER_PROBES
-            .iter()
-            .all(|&t| checker.is_clear_of_scene(&(from + delta * t)))
+    INNER_PROBES
+        .iter()
+        .all(|&t| checker.is_clear_of_scene(&(from + delta * t)))
 }

@@ -37,7 +37,7 @@
 //! (`PLANNERS_QUICK=1 cargo bench --bench planners -- pipeline`, callgrind; the same paths):
 //! the probes refuse about nine in ten of the attempts that would save time.
 
-use super::motion::probes_clear;
+use super::motion::inner_probes_clear;
 use super::outcome::Status;
 use super::termination::Termination;
 use super::validity::ValidityChecker;
@@ -144,7 +144,7 @@ pub fn shortcut(
             continue;
         }
         // The probes first: they refuse most shortcuts before `a` is measured.
-        if !probes_clear(checker, &a, &b) {
+        if !inner_probes_clear(checker, &a, &b) {
             continue;
         }
         let a_state = checker.check_state(&a);

@@ -43,7 +43,7 @@
 //! and one motion check (see [`shortcut`]), then one motion check per waypoint merged.
 
 use super::Termination;
-use super::motion::probed_motion;
+use super::motion::probed_motion_to_free;
 use super::shortcut::{ShortcutRun, shortcut};
 use super::validity::{CheckedState, ValidityChecker};
 use crate::robot::JointVector;
@@ -151,9 +151,12 @@ fn reduce_greedily(
     while anchor < last {
         // The farthest rows first: their probes refuse most blocked jumps before any motion
         // is checked whole, so a free jump is usually the only motion checked from here.
-        let reached = (anchor + 2..=last)
-            .rev()
-            .find_map(|index| Some((index, probed_motion(checker, &anchor_state, &path[index])?)));
+        let reached = (anchor + 2..=last).rev().find_map(|index| {
+            Some((
+                index,
+                probed_motion_to_free(checker, &anchor_state, &path[index])?,
+            ))
+        });
         let (good, good_state) = match reached {
             Some(reached) => reached,
             None => {
