@@ -13,7 +13,10 @@
 //! accepts, at its resolution. A motion short enough to be
 //! cleared by the first advancement step skips the probes. The probes alone
 //! ([`probes_clear`]) need no state at the motion's start, so a caller that would have to
-//! measure it first (the random shortcuts) can probe before it does.
+//! measure it first (the random shortcuts) can probe before it does. Where the end is known
+//! free, a row or a point of a checked path as in the greedy reduction and the shortcuts,
+//! only the probes inside are taken ([`probed_motion_to_free`], [`inner_probes_clear`]): the
+//! motion check measures the end exactly in any case.
 //!
 //! # Cost
 //! At most eight state checks before the motion check (which measure the box clearance

@@ -6,8 +6,9 @@
 //! # Behaviour
 //! Each attempt draws two arc-length positions from the seeded RNG; if they fall on different
 //! segments, the stretch between them is replaced by the straight motion when that saves
-//! time and the motion is free: its probes ([`probes_clear`]) first, then, only where they
-//! pass, the state at its start and [`ValidityChecker::check_motion`].
+//! time and the motion is free: its probes inside ([`inner_probes_clear`]: its ends lie on
+//! the checked path) first, then, only where they pass, the state at its start and
+//! [`ValidityChecker::check_motion`].
 //! The time is the time law's ([`crate::time_law::segment`]): the robot comes to rest at every
 //! waypoint, so the stretch costs the rest-to-rest durations of the segments it touches, and
 //! the shortcut those of the segment to its first point, itself, and the segment from its last

@@ -10,7 +10,7 @@
 //! 1. Repeated configurations are dropped.
 //! 2. Greedy reduction: from each kept configuration, jump to the farthest later one whose
 //!    straight motion is free, trying the rows from the last one back through
-//!    [`probed_motion`], whose probes refuse most blocked jumps cheaply, so the free jump
+//!    [`probed_motion_to_free`], whose probes refuse most blocked jumps cheaply, so the free jump
 //!    found is usually the only motion from there checked whole. The next row alone
 //!    is motion-checked only where no jump past it is free: a planner's path, every row of
 //!    which its checker already approved, is not checked twice where the reduction passes
