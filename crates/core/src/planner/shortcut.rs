@@ -38,7 +38,7 @@
 //! (`PLANNERS_QUICK=1 cargo bench --bench planners -- pipeline`, callgrind; the same paths):
 //! the probes refuse about nine in ten of the attempts that would save time.
 
-use super::motion::inner_probes_clear;
+use super::motion::{Probes, inner_probes_clear};
 use super::outcome::Status;
 use super::termination::Termination;
 use super::validity::ValidityChecker;
@@ -145,7 +145,7 @@ pub fn shortcut(
             continue;
         }
         // The probes first: they refuse most shortcuts before `a` is measured.
-        if !inner_probes_clear(checker, &a, &b) {
+        if !inner_probes_clear(checker, &a, &b, Probes::Sixteenths) {
             continue;
         }
         let a_state = checker.check_state(&a);
