@@ -78,10 +78,7 @@ pub fn probed_motion(
     from: &CheckedState,
     to: &JointVector,
 ) -> Option<CheckedState> {
-    if checker.sweep(&(to - from.q)) > from.distance() && !probes_clear(checker, &from.q, to) {
-        return None;
-    }
-    checker.check_motion(from, to).ok()
+    motion_after_probes(checker, from, to, || probes_clear(checker, &from.q, to))
 }
 
 /// [`probed_motion`] to a `to` known free, such as a row or a point of a checked path: only
@@ -93,9 +90,20 @@ pub fn probed_motion_to_free(
     from: &CheckedState,
     to: &JointVector,
 ) -> Option<CheckedState> {
-    if checker.sweep(&(to - from.q)) > from.distance()
-        && !inner_probes_clear(checker, &from.q, to, Probes::Sixteenths)
-    {
+    motion_after_probes(checker, from, to, || {
+        inner_probes_clear(checker, &from.q, to, Probes::Sixteenths)
+    })
+}
+
+/// The motion check from `from` to `to` after `probes`, which are skipped for a motion
+/// short enough that its first advancement step clears it.
+fn motion_after_probes(
+    checker: &ValidityChecker,
+    from: &CheckedState,
+    to: &JointVector,
+    probes: impl FnOnce() -> bool,
+) -> Option<CheckedState> {
+    if checker.sweep(&(to - from.q)) > from.distance() && !probes() {
         return None;
     }
     checker.check_motion(from, to).ok()

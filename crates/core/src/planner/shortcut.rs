@@ -29,7 +29,7 @@
 //! `shortcut-by-time`).
 //!
 //! # Cost
-//! Per attempt that saves time, the probes (at most eight state checks), and one state check
+//! Per attempt that saves time, the probes (at most fifteen state checks), and one state check
 //! and one motion check where they pass; per attempt, a pass over the path's segment lengths
 //! and the rest-to-rest profiles of the three segments a shortcut would make. Each segment's
 //! own duration is taken once, and again only when a shortcut changes the path. Probing

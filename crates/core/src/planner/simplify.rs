@@ -31,7 +31,7 @@
 //! each path gets one pass, RRT-Connect's or, for the field's paths, the pipeline's.
 //!
 //! # Cost
-//! The greedy reduction's probes, at most one set of eight state checks per row past each
+//! The greedy reduction's probes, at most one set of fifteen state checks per row past each
 //! kept waypoint, and about one motion check per kept waypoint. It used to double the jump
 //! and then bisect, which checked whole every free jump on the way (on 30 seeded 5-box
 //! problems, `PLANNERS_QUICK=1 cargo bench --bench planners -- pipeline`: 5.5 free jumps a
