@@ -22,6 +22,10 @@
 //! with the `meshes` link model (the robot's collision meshes as exact solids), which
 //! accepts every pick pose; skipped like the lab rows without the meshes.
 //!
+//! Below a table, the plans of its `rrt_connect` and `auto` rows (and of the pipeline's) that
+//! did not reach are named by row, problem index, seed, status and time: the problems are
+//! seeded, so a miss (say a deadline missed on a slow host) can be drawn and planned again.
+//!
 //! `PLANNERS_QUICK=1` runs a tenth of the problems. Arguments after `--` pick sections by
 //! key (`course`, `generated`, `pipeline`, `checks`, `shortcuts`, `lab`, `meshes`, `query`): `cargo bench --bench planners -- lab`. Run without `--bench` (as
 //! `cargo test --all-targets` does), it only smoke-tests itself on a handful of problems.
@@ -79,15 +83,33 @@ struct Tally {
     shortcut_ms: Vec<f64>,
     /// Plans the potential field's stage brought to the goal (for `auto`: without RRT-Connect).
     field_reached: usize,
+    /// The plans that did not reach, named so that each can be drawn and planned again.
+    misses: Vec<Miss>,
+}
+
+/// One plan that did not reach: which problem of the row, its seed, how it ended and when.
+struct Miss {
+    problem: usize,
+    seed: u64,
+    status: Status,
+    ms: f64,
 }
 
 impl Tally {
-    fn add(&mut self, outcome: &Outcome, elapsed: Duration) {
+    fn add(&mut self, problem: usize, seed: u64, outcome: &Outcome, elapsed: Duration) {
         self.runs += 1;
-        self.times_ms.push(elapsed.as_secs_f64() * 1e3);
+        let ms = elapsed.as_secs_f64() * 1e3;
+        self.times_ms.push(ms);
         if outcome.status == Status::Reached {
             self.solved += 1;
             self.lengths.push(outcome.diagnostics.path_length);
+        } else {
+            self.misses.push(Miss {
+                problem,
+                seed,
+                status: outcome.status,
+                ms,
+            });
         }
         let field_stage = outcome.diagnostics.stages.first();
         if field_stage.is_some_and(|s| s.kind == StageKind::Apf && s.status == Status::Reached) {
@@ -119,6 +141,45 @@ impl Tally {
             median_or_dash(&mut self.shortcut_ms, 3),
         )
     }
+
+    /// The row's unsolved plans, for the planners that sample (the field alone is expected
+    /// to stall, and its row's count says how often): `None` when they solved every one.
+    fn misses_line(&self, label: &str, choice: PlannerChoice) -> Option<String> {
+        if choice == PlannerChoice::Apf || self.misses.is_empty() {
+            return None;
+        }
+        let misses: Vec<String> = self
+            .misses
+            .iter()
+            .map(|m| {
+                format!(
+                    "problem {} seed {}: {} after {:.1} ms",
+                    m.problem,
+                    m.seed,
+                    m.status.as_str(),
+                    m.ms
+                )
+            })
+            .collect();
+        Some(format!(
+            "- {label}, {}: {}",
+            choice.as_str(),
+            misses.join("; ")
+        ))
+    }
+}
+
+/// After a table: the plans of its sampling planners' rows that did not reach, each named by
+/// its row, problem index and seed, or nothing when every one reached.
+fn print_misses(lines: &[String]) {
+    if !lines.is_empty() {
+        println!(
+            "\nNot reached (index of the problem in its row, its seed, the status, the time):\n"
+        );
+        for line in lines {
+            println!("{line}");
+        }
+    }
 }
 
 /// The median with `digits` decimals, or a dash when there are no values.
@@ -145,14 +206,22 @@ fn header() {
     println!("|---|---|---|---|---|---|---|---|");
 }
 
-fn run(choice: PlannerChoice, problem: &PlanningProblem, seed: u64, tally: &mut Tally) {
+/// Plans problem `index` of a row, `problem`, with `seed` and adds the plan to `tally`.
+fn run(
+    choice: PlannerChoice,
+    (index, problem): (usize, &PlanningProblem),
+    seed: u64,
+    tally: &mut Tally,
+) {
     let started = Instant::now();
     let planner = Planner::new(choice, ApfParams::default(), RrtParams::default()).unwrap();
     let outcome = planner.solve(problem, seed, &Termination::with_timeout(DEADLINE));
-    tally.add(&outcome, started.elapsed());
+    tally.add(index, seed, &outcome, started.elapsed());
 }
 
-fn course_pairs(model: LinkModel, seeds: u64) {
+/// One row per planner and course map; returns the misses' lines.
+fn course_pairs(model: LinkModel, seeds: u64) -> Vec<String> {
+    let mut misses = Vec::new();
     for map in BUILTIN_MAPS.iter().map(|m| m.name) {
         let problems: Vec<PlanningProblem> = COURSE_PAIRS
             .iter()
@@ -168,31 +237,28 @@ fn course_pairs(model: LinkModel, seeds: u64) {
         }
         for choice in CHOICES {
             let mut tally = Tally::default();
-            for problem in &problems {
+            for problem in problems.iter().enumerate() {
                 for seed in 0..seeds {
                     run(choice, problem, seed, &mut tally);
                 }
             }
             let label = format!("{map}: {} pairs × {seeds} seeds", problems.len());
             println!("{}", tally.row(&label, choice));
+            misses.extend(tally.misses_line(&label, choice));
         }
     }
+    misses
 }
 
-fn generated(model: LinkModel, sizes: &[(usize, usize)]) {
+/// One row per planner and scene size, one seed a problem; returns the misses' lines.
+fn generated(model: LinkModel, sizes: &[(usize, usize)]) -> Vec<String> {
+    let mut misses = Vec::new();
     for &(count, problems) in sizes {
         let set = generated_problems(count, problems, model, count as u64);
-        for choice in CHOICES {
-            let mut tally = Tally::default();
-            for (seed, problem) in set.iter().enumerate() {
-                run(choice, problem, seed as u64, &mut tally);
-            }
-            println!(
-                "{}",
-                tally.row(&format!("{count} boxes: {problems} problems"), choice)
-            );
-        }
+        let label = format!("{count} boxes: {problems} problems");
+        misses.extend(rows_of(&label, &set, &CHOICES));
     }
+    misses
 }
 
 /// The whole pipeline as `POST /v1/plan` runs it (`core::pipeline::run`: plan, shorten,
@@ -203,7 +269,7 @@ fn pipeline_stages(problems: usize) {
     let set = generated_problems(5, problems, LinkModel::CAPSULES, 5);
     let mut stage_ms: [Vec<f64>; 5] = Default::default();
     let (mut planned, mut shortened, mut gain_percent) = (Vec::new(), Vec::new(), Vec::new());
-    let mut durations = Vec::new();
+    let (mut durations, mut misses) = (Vec::new(), Vec::new());
     let mut reached = 0;
     for (seed, problem) in set.into_iter().enumerate() {
         let job = PlanJob {
@@ -222,6 +288,11 @@ fn pipeline_stages(problems: usize) {
         let result = pipeline::run(&job, &Termination::with_timeout(DEADLINE), 100);
         let whole = started.elapsed();
         let Ok(timed) = &result.trajectory else {
+            misses.push(format!(
+                "- problem {seed} seed {seed}: {} after {:.1} ms",
+                result.outcome.status.as_str(),
+                whole.as_secs_f64() * 1e3
+            ));
             continue;
         };
         reached += 1;
@@ -259,6 +330,7 @@ fn pipeline_stages(problems: usize) {
         median_or_dash(&mut gain_percent, 1),
         median_or_dash(&mut durations, 3),
     );
+    print_misses(&misses);
 }
 
 /// The whole pipeline with the checks' lower bounds against the same pipeline with every
@@ -457,15 +529,19 @@ fn primitive_problems(primitive: Primitive, problems: usize, seed: u64) -> Vec<P
     })
 }
 
-/// Prints one row per planner over `problems`, one seed each.
-fn rows(label: &str, problems: &[PlanningProblem]) {
-    for choice in LAB_CHOICES {
+/// Prints one row per planner of `choices` over `problems`, problem `i` planned with seed
+/// `i`; returns the misses' lines.
+fn rows_of(label: &str, problems: &[PlanningProblem], choices: &[PlannerChoice]) -> Vec<String> {
+    let mut misses = Vec::new();
+    for &choice in choices {
         let mut tally = Tally::default();
-        for (seed, problem) in problems.iter().enumerate() {
-            run(choice, problem, seed as u64, &mut tally);
+        for problem in problems.iter().enumerate() {
+            run(choice, problem, problem.0 as u64, &mut tally);
         }
         println!("{}", tally.row(label, choice));
+        misses.extend(tally.misses_line(label, choice));
     }
+    misses
 }
 
 /// One problem in each of `scenes` scenes of `kind`, start and goal pick poses; returns the
@@ -504,22 +580,32 @@ fn installed_meshes(rows: &str) -> Option<LoadedMeshes> {
         .ok()
 }
 
-fn lab_scenes(scale: &dyn Fn(usize) -> usize) {
+/// The lab rows; returns the misses' lines.
+fn lab_scenes(scale: &dyn Fn(usize) -> usize) -> Vec<String> {
+    let mut misses = Vec::new();
     for (name, primitive) in [
         ("oriented boxes", Primitive::OrientedBox),
         ("cylinders", Primitive::Cylinder),
     ] {
         let count = scale(100);
         let problems = primitive_problems(primitive, count, 17);
-        rows(&format!("5 {name}: {count} problems"), &problems);
+        let label = format!("5 {name}: {count} problems");
+        misses.extend(rows_of(&label, &problems, &LAB_CHOICES));
     }
     if let Some(meshes) = installed_meshes("Table, shelf and cage rows") {
-        pick_pose_rows(scale, meshes.meshes(), LinkModel::CAPSULES);
+        misses.extend(pick_pose_rows(scale, meshes.meshes(), LinkModel::CAPSULES));
     }
+    misses
 }
 
-/// One row per planner and scene kind over pick-pose problems that `model` accepts.
-fn pick_pose_rows(scale: &dyn Fn(usize) -> usize, meshes: &ArmMeshes, model: LinkModel) {
+/// One row per planner and scene kind over pick-pose problems that `model` accepts; returns
+/// the misses' lines.
+fn pick_pose_rows(
+    scale: &dyn Fn(usize) -> usize,
+    meshes: &ArmMeshes,
+    model: LinkModel,
+) -> Vec<String> {
+    let mut misses = Vec::new();
     for kind in SceneKind::ALL {
         let (problems, drawn) = lab_problems(kind, scale(50) as u64, meshes, model);
         let label = format!(
@@ -527,8 +613,9 @@ fn pick_pose_rows(scale: &dyn Fn(usize) -> usize, meshes: &ArmMeshes, model: Lin
             kind.name(),
             problems.len()
         );
-        rows(&label, &problems);
+        misses.extend(rows_of(&label, &problems, &LAB_CHOICES));
     }
+    misses
 }
 
 /// The three ways of answering one clearance query, timed in nanoseconds per query.
@@ -653,16 +740,16 @@ fn main() {
     if wanted("course") {
         println!("## Course pairs, segment model (the course's)\n");
         header();
-        course_pairs(LinkModel::SEGMENTS, scale(20) as u64);
+        print_misses(&course_pairs(LinkModel::SEGMENTS, scale(20) as u64));
         println!("\n## Course pairs, capsule model (the real arm's)\n");
         header();
-        course_pairs(LinkModel::CAPSULES, scale(20) as u64);
+        print_misses(&course_pairs(LinkModel::CAPSULES, scale(20) as u64));
     }
 
     if wanted("generated") {
         println!("\n## Generated scenes, segment model\n");
         header();
-        generated(
+        let misses = generated(
             LinkModel::SEGMENTS,
             &[
                 (5, scale(300)),
@@ -671,12 +758,13 @@ fn main() {
                 (if smoke { 100 } else { 1000 }, scale(50)),
             ],
         );
+        print_misses(&misses);
         println!("\n## Generated scenes, capsule model\n");
         header();
-        generated(
+        print_misses(&generated(
             LinkModel::CAPSULES,
             &[(5, scale(300)), (10, scale(100)), (100, scale(50))],
-        );
+        ));
     }
 
     if wanted("pipeline") {
@@ -705,7 +793,7 @@ fn main() {
             "\n## Lab scenes, capsule model: posed primitives, and table / shelf / cage with pick poses free for the meshes\n"
         );
         header();
-        lab_scenes(&scale);
+        print_misses(&lab_scenes(&scale));
     }
 
     if wanted("meshes")
@@ -714,12 +802,12 @@ fn main() {
         let model = LinkModel::with_meshes(meshes, 0.0).unwrap();
         println!("\n## Generated scenes, meshes model (the robot's collision meshes)\n");
         header();
-        generated(model, &[(5, scale(300))]);
+        print_misses(&generated(model, &[(5, scale(300))]));
         println!(
             "\n## Lab scenes, meshes model: table / shelf / cage with pick poses free for the meshes\n"
         );
         header();
-        pick_pose_rows(&scale, meshes.meshes(), model);
+        print_misses(&pick_pose_rows(&scale, meshes.meshes(), model));
     }
 
     if !wanted("query") {
