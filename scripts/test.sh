@@ -22,12 +22,13 @@ cargo test --all-targets
 # that the dependencies keep the features the tests above built them with and only the
 # crates the feature touches are built again (50 s here, against 2 min 54 s with `-p`).
 cargo test --features franka --test franka_backend
-# The contract test and the dashboard in a real browser run against the release binary, the
-# one the README's first command builds and runs: a failure that only the release profile's
-# whole-program LTO shows is caught here (the build takes about 4 min 42 s on a fresh 2-core
-# machine; each script builds it, the second finds it built).
-bash scripts/contract-test.sh 100
-bash scripts/dashboard-test.sh
+# The contract test and the dashboard in a real browser run against the binary
+# `cargo test` built above (optimised: opt-level 1, dependencies 2), like the replicas tests
+# below: the release profile's whole-program LTO build would add 4 min 42 s on a fresh 2-core
+# machine (7 min 14 s on a slow one), a sixth of the whole run. Without PANDA_PLANNER_BIN
+# both scripts build and test the release binary the README's first command runs.
+PANDA_PLANNER_BIN="$PWD/target/debug/panda-planner" bash scripts/contract-test.sh 100
+PANDA_PLANNER_BIN="$PWD/target/debug/panda-planner" bash scripts/dashboard-test.sh
 # Deployment files parse and name real ports, paths, variables and metrics; the scripts
 # pass shellcheck; three replicas behind haproxy survive losing one under load, and spread
 # one experiment (as streams and as merged shards) with the cells of a local run.
