@@ -95,6 +95,19 @@ struct Miss {
     ms: f64,
 }
 
+impl std::fmt::Display for Miss {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "problem {} seed {}: {} after {:.1} ms",
+            self.problem,
+            self.seed,
+            self.status.as_str(),
+            self.ms
+        )
+    }
+}
+
 impl Tally {
     fn add(&mut self, problem: usize, seed: u64, outcome: &Outcome, elapsed: Duration) {
         self.runs += 1;
@@ -148,19 +161,7 @@ impl Tally {
         if choice == PlannerChoice::Apf || self.misses.is_empty() {
             return None;
         }
-        let misses: Vec<String> = self
-            .misses
-            .iter()
-            .map(|m| {
-                format!(
-                    "problem {} seed {}: {} after {:.1} ms",
-                    m.problem,
-                    m.seed,
-                    m.status.as_str(),
-                    m.ms
-                )
-            })
-            .collect();
+        let misses: Vec<String> = self.misses.iter().map(Miss::to_string).collect();
         Some(format!(
             "- {label}, {}: {}",
             choice.as_str(),
@@ -288,11 +289,13 @@ fn pipeline_stages(problems: usize) {
         let result = pipeline::run(&job, &Termination::with_timeout(DEADLINE), 100);
         let whole = started.elapsed();
         let Ok(timed) = &result.trajectory else {
-            misses.push(format!(
-                "- problem {seed} seed {seed}: {} after {:.1} ms",
-                result.outcome.status.as_str(),
-                whole.as_secs_f64() * 1e3
-            ));
+            let miss = Miss {
+                problem: seed,
+                seed: seed as u64,
+                status: result.outcome.status,
+                ms: whole.as_secs_f64() * 1e3,
+            };
+            misses.push(format!("- {miss}"));
             continue;
         };
         reached += 1;
@@ -535,8 +538,8 @@ fn rows_of(label: &str, problems: &[PlanningProblem], choices: &[PlannerChoice])
     let mut misses = Vec::new();
     for &choice in choices {
         let mut tally = Tally::default();
-        for problem in problems.iter().enumerate() {
-            run(choice, problem, problem.0 as u64, &mut tally);
+        for (index, problem) in problems.iter().enumerate() {
+            run(choice, (index, problem), index as u64, &mut tally);
         }
         println!("{}", tally.row(label, choice));
         misses.extend(tally.misses_line(label, choice));

@@ -27,15 +27,16 @@ cargo test --features franka --test franka_backend
 # below: the release profile's whole-program LTO build would add 4 min 42 s on a fresh 2-core
 # machine (7 min 14 s on a slow one), a sixth of the whole run. Without PANDA_PLANNER_BIN
 # both scripts build and test the release binary the README's first command runs.
-PANDA_PLANNER_BIN="$PWD/target/debug/panda-planner" bash scripts/contract-test.sh 100
-PANDA_PLANNER_BIN="$PWD/target/debug/panda-planner" bash scripts/dashboard-test.sh
+test_binary="$PWD/target/debug/panda-planner"
+PANDA_PLANNER_BIN="$test_binary" bash scripts/contract-test.sh 100
+PANDA_PLANNER_BIN="$test_binary" bash scripts/dashboard-test.sh
 # Deployment files parse and name real ports, paths, variables and metrics; the scripts
 # pass shellcheck; three replicas behind haproxy survive losing one under load, and spread
 # one experiment (as streams and as merged shards) with the cells of a local run.
 shellcheck -x deploy/*.sh deploy/image/*.sh scripts/*.sh .ci/run
 python3 -m pytest deploy/tests -q -p no:cacheprovider
-PANDA_PLANNER_BIN=target/debug/panda-planner bash deploy/replicas-test.sh
-PANDA_PLANNER_BIN=target/debug/panda-planner bash deploy/experiment-replicas-test.sh
+PANDA_PLANNER_BIN="$test_binary" bash deploy/replicas-test.sh
+PANDA_PLANNER_BIN="$test_binary" bash deploy/experiment-replicas-test.sh
 # The book (docs/) builds, and every internal link of its pages and every link of the README
 # into docs/ resolves, anchors included (docs/linkcheck.py says why it is not a plugin).
 mdbook build docs
