@@ -19,7 +19,15 @@
 //! [`pair_sweep_radii`](crate::collision::arm_arm::pair_sweep_radii) per radian, or, where
 //! that static bound is what stops the step short, by what the pair's capsule endpoints'
 //! distances from those joints' axes where the step starts allow ([`PairMotionSweeps`]).
-//! The check jumps ahead by the least of those steps over the links and every pair.
+//! A measured configuration proves free the stretch of the motion, either way from it, that
+//! is shorter than the least of those steps over the links and every pair: the bounds take
+//! the joints' speeds as `|Δq_j|`, so they hold backwards as they do forwards. The check
+//! measures its next configuration ahead of the stretch proved free so far, by
+//! `LOOK_AHEAD` (0.6) of the last configuration's step; where that one's stretch reaches back
+//! to what is proved, both join, and where it does not, the gap is closed by stepping from
+//! its start as plain conservative advancement does. A configuration found in contact
+//! refuses the motion wherever it lies, so the contact a refusal reports need not be the
+//! first along the motion.
 //! A link never moves as far as its clearance bound within a step, so no configuration of an
 //! accepted motion touches a box or the floor, at any resolution: map1's 6.35 mm plate, or a
 //! thinner one, cannot be skipped, nor can a link dip into a face and out again between two
@@ -75,6 +83,15 @@
 //! median length.
 //!
 //! # Cost
+//! Measuring ahead and joining the stretches either side halves the measurements of a
+//! stretch of even clearance against stepping forward only, and costs one wasted measurement
+//! where the clearance falls. On 30 of the seeded 5-box problems (capsules, `auto`,
+//! `PLANNERS_QUICK=1 cargo bench --bench planners -- pipeline`, callgrind, each call of
+//! `RrtConnect::solve` counted on its own; the same paths) the planner took a median 3.227 M
+//! instructions per plan (mean 4.467 M) stepping forward only, and with a look-ahead of 0.6
+//! of the last step 2.526 M (3.670 M); 0.75 took 2.582 M (3.683 M), 0.9 2.690 M (3.779 M),
+//! and 0 (no look-ahead, the same steps as before on the new code) 3.289 M (4.548 M).
+//!
 //! Far from obstacles a step costs one forward kinematics and the sphere cover's SIMD bound
 //! (about 30 spheres against each obstacle, eight per instruction), plus a self-collision
 //! query when the bound has run down, and a few operations per checked pair; the links
@@ -115,6 +132,12 @@ pub const CONTACT_MARGIN: f64 = 1e-5;
 /// exact box clearance: twice the cover's slack, so such a step is at least two thirds of
 /// the one the exact clearance would allow.
 pub const CHEAP_STEP_MIN: f64 = 2.0 * COVER_SLACK;
+
+/// Where a motion check measures next, past what it has proved free, as a fraction of the
+/// last measured point's reach: a point reaches either way along the motion, so one placed
+/// ahead of the proved part covers the gap back to it when its reach is not much below the
+/// last one's (see the module's cost section for the measured choice).
+const LOOK_AHEAD: f64 = 0.6;
 
 /// How many link pairs the self-collision check measures.
 const PAIRS: usize = SELF_COLLISION_PAIRS.len();
@@ -562,8 +585,8 @@ impl ValidityChecker {
 
     /// Checks the straight joint-space motion from the (free) state `from` to `to`.
     ///
-    /// Returns the checked state at `to` when the whole motion is free, or where it is
-    /// blocked.
+    /// Returns the checked state at `to` when the whole motion is free, or a configuration
+    /// of the motion found in contact (not necessarily the first along it).
     pub fn check_motion(
         &self,
         from: &CheckedState,
@@ -572,64 +595,139 @@ impl ValidityChecker {
         let delta = to - from.q;
         let link_sweeps = self.link_sweeps.along(&delta);
         let mut pairs = PairBounds::starting_at(from, self.pair_sweeps.along(&delta));
-        // Per link, a lower bound on its box and floor clearance where the check stands.
-        let mut bounds = [from.box_or_floor_distance(); LINK_COUNT];
-        let mut t = 0.0;
-        // The arm where the bounds were taken.
-        let mut at = from.arm;
-        loop {
-            let remaining = 1.0 - t;
-            let links_advance = link_sweeps.advance(&at, &bounds, remaining);
-            let safe_advance =
-                links_advance.min(pairs.safe_advance(&at, links_advance.min(remaining)));
-            let step_start = t;
-            t = if safe_advance.is_finite() {
-                (t + safe_advance).min(1.0)
-            } else {
-                1.0
+        let start_bounds = [from.box_or_floor_distance(); LINK_COUNT];
+        let mut radius = self.cover_radius(&link_sweeps, &mut pairs, &from.arm, &start_bounds, 1.0);
+        // Every configuration of the motion up to `covered` is proved free.
+        let mut covered = radius;
+        // The reach of a point beyond a gap that `covered` has not closed yet.
+        let mut ahead: Option<(f64, f64)> = None;
+        let (mut last, mut end) = (0.0, None);
+        while covered < 1.0 {
+            let t = match ahead {
+                None => (covered + LOOK_AHEAD * radius).min(1.0),
+                Some(_) => covered,
             };
-            pairs.advance_by(t - step_start);
-            let q = if t < 1.0 { from.q + delta * t } else { *to };
-            let arm = forward_kinematics(&q);
-            let bound = pairs.nearest();
-            let self_clearance = if pairs.stands_in(&bound) {
-                (bound, pairs.bounds())
+            pairs.advance_by((t - last).abs());
+            last = t;
+            let wanted = (1.0 - t).max(t - covered);
+            radius = if t < 1.0 {
+                let (arm, bounds) = self.way_point(&(from.q + delta * t), &mut pairs)?;
+                self.cover_radius(&link_sweeps, &mut pairs, &arm, &bounds, wanted)
             } else {
-                pairs.measure(&arm)
+                let state = self.end_point(to, &mut pairs)?;
+                let bounds = [state.box_or_floor_distance(); LINK_COUNT];
+                let radius =
+                    self.cover_radius(&link_sweeps, &mut pairs, &state.arm, &bounds, wanted);
+                end = Some(state);
+                radius
             };
-            // On the way, lower bounds stand in for the exact box clearance, link by link:
-            // the sphere cover's where it allows a step nearly as long, else the link's
-            // closed forms' too, while their least is above zero; the end state is always
-            // measured.
-            let cheap = (t < 1.0).then(|| self.step_bounds(&arm)).flatten();
-            if let Some(boxes) = cheap {
-                if self_clearance.0.distance <= 0.0 {
-                    return Err(Blocked {
-                        q,
-                        contact: Hazard::SelfCollision(self_clearance.0),
-                    });
-                }
-                let floors = self.link_floors_at(&arm);
-                let next = std::array::from_fn(|link| boxes[link].min(floors[link]));
-                // At or within the margin, the exact clearance decides.
-                if least_of_links(&next) > CONTACT_MARGIN {
-                    bounds = next;
-                    at = arm;
-                    continue;
-                }
+            let (low, high) = (t - radius, t + radius);
+            if low <= covered {
+                covered = covered.max(high);
+            } else {
+                ahead = Some((low, high));
             }
-            let state = self.state_at(&q, arm, self_clearance);
-            if let Some(contact) = state.contact() {
-                return Err(Blocked { q, contact });
+            if let Some((low, high)) = ahead
+                && covered >= low
+            {
+                covered = covered.max(high);
+                ahead = None;
             }
-            if t >= 1.0 {
-                return Ok(state);
+        }
+        match end {
+            Some(state) => Ok(state),
+            None => {
+                pairs.advance_by(1.0 - last);
+                self.end_point(to, &mut pairs)
             }
-            if let Some(grazed) = state.nearest_of_scene(CONTACT_MARGIN) {
-                return Err(Blocked { q, contact: grazed });
+        }
+    }
+
+    /// How far along the motion, either way from `arm` whose links' box and floor clearances
+    /// are at least `bounds`, no link can reach a box or the floor and no checked pair can
+    /// close its bound: the lesser of the links' advance ([`MotionSweeps::advance`]) and the
+    /// pairs' ([`PairBounds::safe_advance`]), both symmetric in the motion's direction (they
+    /// bound speeds by `|Δq_j|`); infinite where nothing moves towards anything. `wanted` is
+    /// how far it needs to reach: the bounds from the configuration are only taken where the
+    /// static ones stop short of it.
+    fn cover_radius(
+        &self,
+        link_sweeps: &MotionSweeps<'_>,
+        pairs: &mut PairBounds<'_>,
+        arm: &ArmState,
+        bounds: &[f64; LINK_COUNT],
+        wanted: f64,
+    ) -> f64 {
+        let links = link_sweeps.advance(arm, bounds, wanted);
+        let radius = links.min(pairs.safe_advance(arm, links.min(wanted)));
+        if radius.is_finite() {
+            radius
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// A configuration `q` on the way of a motion, where `pairs` stands: its arm and per
+    /// link a lower bound on its box and floor clearance (the cover's and closed forms', the
+    /// exact clearance where they prove nothing), or why it is blocked: in contact, or within
+    /// [`CONTACT_MARGIN`] of a box or the floor.
+    fn way_point(
+        &self,
+        q: &JointVector,
+        pairs: &mut PairBounds<'_>,
+    ) -> Result<(ArmState, [f64; LINK_COUNT]), Blocked> {
+        let arm = forward_kinematics(q);
+        let self_clearance = pairs.clearance_at(&arm);
+        // Lower bounds stand in for the exact box clearance, link by link: the sphere cover's
+        // where it allows a step nearly as long, else the link's closed forms' too, while
+        // their least is above zero.
+        if let Some(boxes) = self.step_bounds(&arm) {
+            if self_clearance.0.distance <= 0.0 {
+                return Err(Blocked {
+                    q: *q,
+                    contact: Hazard::SelfCollision(self_clearance.0),
+                });
             }
-            bounds = [state.box_or_floor_distance(); LINK_COUNT];
-            at = state.arm;
+            let floors = self.link_floors_at(&arm);
+            let bounds = std::array::from_fn(|link| boxes[link].min(floors[link]));
+            // At or within the margin, the exact clearance decides.
+            if least_of_links(&bounds) > CONTACT_MARGIN {
+                return Ok((arm, bounds));
+            }
+        }
+        let state = self.measured_free(q, arm, self_clearance)?;
+        if let Some(grazed) = state.nearest_of_scene(CONTACT_MARGIN) {
+            return Err(Blocked {
+                q: *q,
+                contact: grazed,
+            });
+        }
+        Ok((state.arm, [state.box_or_floor_distance(); LINK_COUNT]))
+    }
+
+    /// The state at a motion's end `to`, where `pairs` stands, measured exactly, or the
+    /// contact there.
+    fn end_point(
+        &self,
+        to: &JointVector,
+        pairs: &mut PairBounds<'_>,
+    ) -> Result<CheckedState, Blocked> {
+        let arm = forward_kinematics(to);
+        let self_clearance = pairs.clearance_at(&arm);
+        self.measured_free(to, arm, self_clearance)
+    }
+
+    /// The state at `q` with arm `arm` ([`ValidityChecker::state_at`]), or its contact.
+    fn measured_free(
+        &self,
+        q: &JointVector,
+        arm: ArmState,
+        self_clearance: (SelfClearance, SelfBounds),
+    ) -> Result<CheckedState, Blocked> {
+        let state = self.state_at(q, arm, self_clearance);
+        match state.contact() {
+            Some(contact) => Err(Blocked { q: *q, contact }),
+            None => Ok(state),
         }
     }
 
@@ -691,6 +789,18 @@ impl<'a> PairBounds<'a> {
         self.nearest = pair_index(&nearest);
         self.reference = nearest.distance;
         (nearest, self.bounds())
+    }
+
+    /// The nearest pair's clearance at `arm`, where the check stands, with every pair's
+    /// bound: the lowest bound where it may stand in for a measurement
+    /// ([`Self::stands_in`]), else measured.
+    fn clearance_at(&mut self, arm: &ArmState) -> (SelfClearance, SelfBounds) {
+        let bound = self.nearest();
+        if self.stands_in(&bound) {
+            (bound, self.bounds())
+        } else {
+            self.measure(arm)
+        }
     }
 
     /// Every pair's bound, as the state where the check stands carries them.
