@@ -1060,4 +1060,55 @@ mod tests {
         }
         assert!(accepted >= 300, "{accepted} motions accepted");
     }
+
+    /// What a measured configuration of a motion proves holds backwards as it does forwards:
+    /// every configuration within its reach, before it as after it, is free.
+    #[test]
+    fn a_measured_configuration_proves_the_motion_free_both_ways_within_its_reach() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(31);
+        let limits = RobotProfile::panda().limits;
+        let ready = JointVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+        let (mut reaches, mut near) = (0, 0);
+        for round in 0..24 {
+            let scene = crate::scene::cluttered::cluttered(&mut rng);
+            let model = [LinkModel::CAPSULES, LinkModel::SEGMENTS][round % 2];
+            let checker = ValidityChecker::new(&scene, model);
+            for _ in 0..20 {
+                let mut random = || {
+                    let mut q = ready + JointVector::from_fn(|_, _| rng.random_range(-0.8..=0.8));
+                    limits.clamp(&mut q);
+                    q
+                };
+                let (from, to) = (random(), random());
+                let delta = to - from;
+                let t = 0.5;
+                let state = checker.check_state(&(from + delta * t));
+                if !state.is_free() {
+                    continue;
+                }
+                let link_sweeps = checker.link_sweeps.along(&delta);
+                let mut pairs = PairBounds::starting_at(&state, checker.pair_sweeps.along(&delta));
+                let bounds = [state.box_or_floor_distance(); LINK_COUNT];
+                let radius =
+                    checker.cover_radius(&link_sweeps, &mut pairs, &state.arm, &bounds, 0.5);
+                if radius >= 0.5 {
+                    continue;
+                }
+                reaches += 1;
+                near += usize::from(state.distance() < 0.05);
+                for k in 0..=40 {
+                    let s = t - radius + 2.0 * radius * f64::from(k) / 40.0;
+                    let q = from + delta * s;
+                    assert!(
+                        checker.check_state(&q).is_free(),
+                        "{q:?}, {s} within {radius} of {t} from {from:?} to {to:?}"
+                    );
+                }
+            }
+        }
+        assert!(
+            reaches >= 100 && near >= 30,
+            "{reaches} reaches, {near} near"
+        );
+    }
 }
