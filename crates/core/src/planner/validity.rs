@@ -887,15 +887,23 @@ mod tests {
     use crate::robot::link_frames::link_frames;
     use rand::{RngExt, SeedableRng};
 
+    /// The checker of a newly drawn cluttered scene, with the capsules in even rounds and
+    /// the segments in odd ones.
+    fn cluttered_checker(rng: &mut rand_chacha::ChaCha8Rng, round: usize) -> ValidityChecker {
+        let scene = crate::scene::cluttered::cluttered(rng);
+        ValidityChecker::new(
+            &scene,
+            [LinkModel::CAPSULES, LinkModel::SEGMENTS][round % 2],
+        )
+    }
+
     #[test]
     fn is_free_and_is_clear_of_scene_decide_as_the_exact_state_check_does() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(29);
         let limits = RobotProfile::panda().limits;
         let (mut free, mut blocked) = (0, 0);
         for round in 0..40 {
-            let scene = crate::scene::cluttered::cluttered(&mut rng);
-            let model = [LinkModel::CAPSULES, LinkModel::SEGMENTS][round % 2];
-            let checker = ValidityChecker::new(&scene, model);
+            let checker = cluttered_checker(&mut rng, round);
             for _ in 0..100 {
                 let q = JointVector::from_fn(|j, _| {
                     rng.random_range(limits.lower[j]..=limits.upper[j])
@@ -925,14 +933,12 @@ mod tests {
         let limits = RobotProfile::panda().limits;
         let (mut near, mut refused) = (0, 0);
         for round in 0..40 {
-            let scene = crate::scene::cluttered::cluttered(&mut rng);
-            let model = [LinkModel::CAPSULES, LinkModel::SEGMENTS][round % 2];
-            let checker = ValidityChecker::new(&scene, model);
+            let checker = cluttered_checker(&mut rng, round);
             // Whether `q` gets bounds, after checking them against the exact clearances.
             let mut bounded = |q: &JointVector| {
                 let arm = forward_kinematics(q);
                 let exact: [f64; LINK_COUNT] = std::array::from_fn(|link| {
-                    exact_link_clearance(&arm, checker.obstacles(), model, link)
+                    exact_link_clearance(&arm, checker.obstacles(), checker.link_model(), link)
                 });
                 let within_margin = |link: usize| exact[link] <= 2.0 * near_margin(exact[link]);
                 let Some(bounds) = checker.step_bounds(&arm) else {
@@ -990,9 +996,7 @@ mod tests {
         let ready = JointVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
         let (mut motions, mut accepted, mut agreed) = (0, 0, 0);
         for round in 0..24 {
-            let scene = crate::scene::cluttered::cluttered(&mut rng);
-            let model = [LinkModel::CAPSULES, LinkModel::SEGMENTS][round % 2];
-            let bounded = ValidityChecker::new(&scene, model);
+            let bounded = cluttered_checker(&mut rng, round);
             let exact = bounded.clone().exact_only();
             for _ in 0..10 {
                 let random = |rng: &mut rand_chacha::ChaCha8Rng| {
@@ -1070,9 +1074,7 @@ mod tests {
         let ready = JointVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
         let (mut reaches, mut near) = (0, 0);
         for round in 0..24 {
-            let scene = crate::scene::cluttered::cluttered(&mut rng);
-            let model = [LinkModel::CAPSULES, LinkModel::SEGMENTS][round % 2];
-            let checker = ValidityChecker::new(&scene, model);
+            let checker = cluttered_checker(&mut rng, round);
             for _ in 0..20 {
                 let mut random = || {
                     let mut q = ready + JointVector::from_fn(|_, _| rng.random_range(-0.8..=0.8));
