@@ -83,9 +83,10 @@
 //! median length.
 //!
 //! # Cost
-//! Measuring ahead and joining the stretches either side halves the measurements of a
-//! stretch of even clearance against stepping forward only, and costs one wasted measurement
-//! where the clearance falls. On 30 of the seeded 5-box problems (capsules, `auto`,
+//! Measuring ahead and joining the stretches either side proves 1.6 steps' worth of a
+//! stretch of even clearance per measurement, against one stepping forward only (five
+//! eighths of the measurements), and costs one more measurement where the clearance falls
+//! short of the look-ahead. On 30 of the seeded 5-box problems (capsules, `auto`,
 //! `PLANNERS_QUICK=1 cargo bench --bench planners -- pipeline`, callgrind, each call of
 //! `RrtConnect::solve` counted on its own; the same paths) the planner took a median 3.227 M
 //! instructions per plan (mean 4.467 M) stepping forward only, and with a look-ahead of 0.6
