@@ -294,6 +294,12 @@ impl CheckedState {
         boxes.min(floor)
     }
 
+    /// Per link, a lower bound on its box and floor clearance: the nearest link's, for every
+    /// link, where a motion check starts from or stands on an exactly measured state.
+    fn link_bounds(&self) -> [f64; LINK_COUNT] {
+        [self.box_or_floor_distance(); LINK_COUNT]
+    }
+
     /// Whether the arm is clear of every box, of itself and of the floor.
     pub fn is_free(&self) -> bool {
         self.distance() > 0.0
@@ -596,8 +602,13 @@ impl ValidityChecker {
         let delta = to - from.q;
         let link_sweeps = self.link_sweeps.along(&delta);
         let mut pairs = PairBounds::starting_at(from, self.pair_sweeps.along(&delta));
-        let start_bounds = [from.box_or_floor_distance(); LINK_COUNT];
-        let mut radius = self.cover_radius(&link_sweeps, &mut pairs, &from.arm, &start_bounds, 1.0);
+        let mut radius = self.cover_radius(
+            &link_sweeps,
+            &mut pairs,
+            &from.arm,
+            &from.link_bounds(),
+            1.0,
+        );
         // Every configuration of the motion up to `covered` is proved free.
         let mut covered = radius;
         // The reach of a point beyond a gap that `covered` has not closed yet.
@@ -615,12 +626,14 @@ impl ValidityChecker {
                 let (arm, bounds) = self.way_point(&(from.q + delta * t), &mut pairs)?;
                 self.cover_radius(&link_sweeps, &mut pairs, &arm, &bounds, wanted)
             } else {
-                let state = self.end_point(to, &mut pairs)?;
-                let bounds = [state.box_or_floor_distance(); LINK_COUNT];
-                let radius =
-                    self.cover_radius(&link_sweeps, &mut pairs, &state.arm, &bounds, wanted);
-                end = Some(state);
-                radius
+                let state = end.insert(self.end_point(to, &mut pairs)?);
+                self.cover_radius(
+                    &link_sweeps,
+                    &mut pairs,
+                    &state.arm,
+                    &state.link_bounds(),
+                    wanted,
+                )
             };
             let (low, high) = (t - radius, t + radius);
             if low <= covered {
@@ -703,7 +716,7 @@ impl ValidityChecker {
                 contact: grazed,
             });
         }
-        Ok((state.arm, [state.box_or_floor_distance(); LINK_COUNT]))
+        Ok((state.arm, state.link_bounds()))
     }
 
     /// The state at a motion's end `to`, where `pairs` stands, measured exactly, or the
@@ -1091,9 +1104,13 @@ mod tests {
                 }
                 let link_sweeps = checker.link_sweeps.along(&delta);
                 let mut pairs = PairBounds::starting_at(&state, checker.pair_sweeps.along(&delta));
-                let bounds = [state.box_or_floor_distance(); LINK_COUNT];
-                let radius =
-                    checker.cover_radius(&link_sweeps, &mut pairs, &state.arm, &bounds, 0.5);
+                let radius = checker.cover_radius(
+                    &link_sweeps,
+                    &mut pairs,
+                    &state.arm,
+                    &state.link_bounds(),
+                    0.5,
+                );
                 if radius >= 0.5 {
                     continue;
                 }
