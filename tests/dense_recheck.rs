@@ -5,13 +5,11 @@
 //! integration of the wire's jerk phases gives the core's commands, and no arm point moves
 //! farther than its sweep bound says.
 
-mod common;
-
-use common::dense_check::arm::Arm;
-use common::dense_check::commands::{PERIOD, commands};
-use common::dense_check::world::World;
-use common::dense_check::{DenseCheck, Hit, Place};
-use common::{
+use crate::common::dense_check::arm::Arm;
+use crate::common::dense_check::commands::{PERIOD, commands};
+use crate::common::dense_check::world::World;
+use crate::common::dense_check::{DenseCheck, Hit, Place};
+use crate::common::{
     GOAL, SELF_COLLIDING, START, VIA, assert_within_robot_limits, panda_with, plan_through,
 };
 use nalgebra::Vector3;

@@ -2,10 +2,7 @@
 //! Lines with stable columns, the same cells locally, with `--server` (retrying 503s) and as
 //! merged shards, and refusals of bad documents, flags and merges.
 
-#[path = "common/process.rs"]
-mod process;
-
-use process::ServeProcess;
+use crate::common::process::ServeProcess;
 use serde_json::{Value, json};
 use std::io::{Read, Write};
 use std::net::{TcpListener, TcpStream};

@@ -4,11 +4,9 @@
 //! trajectories made to break each rule, which it reports with the sample, the check and by
 //! how much.
 
-mod common;
-
-use common::dense_check::plan::recheck_plan;
-use common::dense_check::problem::problem_check;
-use common::{SELF_COLLIDING, assert_within_robot_limits};
+use crate::common::dense_check::plan::recheck_plan;
+use crate::common::dense_check::problem::problem_check;
+use crate::common::{SELF_COLLIDING, assert_within_robot_limits};
 use panda_planner::api::{PlanJob, PlanResponse, RequestLimits, parse_plan_request, plan_job};
 use panda_planner::config::ServeConfig;
 use panda_planner::core::collision::LinkModel;

@@ -2,10 +2,9 @@
 //! passes on a serving service, sends its token to one whose probes need it, and fails,
 //! saying why, on a refusal or on silence. (Over HTTPS: `tests/tls.rs`.)
 
-#[path = "common/process.rs"]
-mod process;
+use crate::common::process;
 
-use process::ServeProcess;
+use crate::common::process::ServeProcess;
 use std::io::{Read, Write};
 use std::net::TcpListener;
 use std::process::{Command, Output};

@@ -2,9 +2,7 @@
 //! interfaces: the service on a loopback port with a real HTTP client, and the
 //! `panda-planner plan` process.
 
-mod common;
-
-use common::dense_check::plan::recheck_plan;
+use crate::common::dense_check::plan::recheck_plan;
 use panda_planner::config::ServeConfig;
 use panda_planner::http::{AppState, serve};
 use panda_planner::robot_meshes::installed_mesh_dir;

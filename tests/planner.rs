@@ -1,9 +1,7 @@
 //! The potential-field planner on the course pairs and the seed report's pairs: each test
 //! asserts what happens and why, plus determinism and stopping at a deadline.
 
-mod common;
-
-use common::dense_check::problem::problem_check;
+use crate::common::dense_check::problem::problem_check;
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::apf::{ApfParams, ApfPlanner};
 use panda_planner::core::planner::{

@@ -4,9 +4,7 @@
 //! gives the same path, and the outcome says which planner produced the path and where the
 //! time went.
 
-mod common;
-
-use common::dense_check::problem::problem_check;
+use crate::common::dense_check::problem::problem_check;
 use panda_planner::core::collision::{LinkModel, LinkShape};
 use panda_planner::core::planner::apf::{ApfParams, ApfPlanner};
 use panda_planner::core::planner::auto::{AUTO_FIELD_ITERATIONS, AUTO_RANDOM_WALKS};

@@ -4,9 +4,7 @@
 //! validation, the potential field, and whole plans (both profiles, the floor, deadlines and
 //! cancellation).
 
-mod common;
-
-use common::dense_check::problem::recheck_trajectory;
+use crate::common::dense_check::problem::recheck_trajectory;
 use nalgebra::{UnitQuaternion, Vector3};
 use panda_planner::core::collision::arm_boxes::{
     arm_clearance_broad_phase, arm_clearance_exhaustive,

@@ -5,9 +5,7 @@
 //! motion check never passes through a self-collision; ordinary poses and the course pairs
 //! are accepted; the floor is refused at start and goal, naming the link, and planned around.
 
-mod common;
-
-use common::SELF_COLLIDING;
+use crate::common::SELF_COLLIDING;
 use panda_planner::core::collision::self_capsules::{SELF_COLLISION_MARGIN, SELF_COLLISION_PAIRS};
 use panda_planner::core::collision::{LinkModel, link_pair_clearance_in, self_clearance};
 use panda_planner::core::planner::apf::{ApfParams, gradient_step, total_forces};

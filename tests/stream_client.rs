@@ -2,9 +2,7 @@
 //! the simulated Panda, the stop from any point of a motion, and broken trajectories meeting
 //! the robot's rules (the Panda's, and the FR3's on a simulated FR3).
 
-mod common;
-
-use common::{
+use crate::common::{
     GOAL, START, VIA, assert_within_robot_limits, distance_to_polyline, panda_with, plan_through,
 };
 use panda_planner::api::PlanStatus;

@@ -2,11 +2,9 @@
 //! streaming its plans into the simulated Panda; signals mid-motion; a broken trajectory;
 //! the plan response's trajectory over HTTP.
 
-mod common;
-
-use common::panda_stream::{joints, panda_stream};
-use common::service::Service;
-use common::{
+use crate::common::panda_stream::{joints, panda_stream};
+use crate::common::service::Service;
+use crate::common::{
     GOAL, START, VIA, assert_within_robot_limits, distance_to_polyline, panda_with, plan_through,
 };
 use panda_planner::api::trajectory::TrajectoryReport;

@@ -3,14 +3,12 @@
 //! streaming a plan it fetched over HTTPS only from a server its trust verifies (its CA, the
 //! URL's host), sending its token over TLS; and its refusal of plain HTTP beyond loopback.
 
-mod common;
-#[path = "common/process.rs"]
-mod process;
+use crate::common::process;
 
-use common::dense_check::plan::recheck_plan;
-use common::panda_stream::{joints, panda_stream};
+use crate::common::dense_check::plan::recheck_plan;
+use crate::common::panda_stream::{joints, panda_stream};
+use crate::common::process::ServeProcess;
 use panda_planner::config::ServeConfig;
-use process::ServeProcess;
 use rcgen::{BasicConstraints, CertificateParams, DnType, IsCa, Issuer, KeyPair};
 use serde_json::{Value, json};
 use std::path::PathBuf;

@@ -3,6 +3,7 @@
 //! velocity, acceleration or jerk limit; no sample touches an obstacle; the trajectory starts
 //! at the start and ends at the goal.
 
+use crate::common;
 use panda_planner::core::collision::LinkModel;
 use panda_planner::core::planner::apf::{ApfParams, ApfPlanner};
 use panda_planner::core::planner::{PlanningProblem, Status, Termination};
@@ -10,10 +11,9 @@ use panda_planner::core::robot::{DOF, JointLimits, JointVector, RobotProfile};
 use panda_planner::core::scene::builtin_map;
 use panda_planner::core::time_law::Scaling;
 use panda_planner::core::trajectory::{TimedPath, TrajectoryOptions};
-mod common;
 
-use common::assert_within_robot_limits;
-use common::dense_check::problem::recheck_trajectory;
+use crate::common::assert_within_robot_limits;
+use crate::common::dense_check::problem::recheck_trajectory;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 

@@ -2,11 +2,10 @@
 //! the dense re-check of paths and trajectories ([`dense_check`]), written independently of the
 //! code under test, and plans made from hand-picked waypoints.
 
-#![allow(dead_code)] // each test crate uses its own subset
-
 pub mod dense_check;
 pub mod detours;
 pub mod panda_stream;
+pub mod process;
 pub mod service;
 
 use panda_planner::api::PlanStatus;

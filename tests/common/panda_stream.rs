@@ -1,8 +1,6 @@
 //! The real `panda-stream` binary of this build and the joint-list form its flags take, for
 //! the tests that run it as a process.
 
-#![allow(dead_code)] // each includer uses its own subset
-
 use std::path::PathBuf;
 
 /// The `panda-stream` binary of this build. It belongs to the client crate, whose binaries

@@ -1,6 +1,6 @@
 //! Bearer tokens with scopes and per-client rate limits, over real HTTP.
 
-use crate::util::{TestServer, map3_request, problem};
+use super::util::{TestServer, map3_request, problem};
 use panda_planner::config::ServeConfig;
 use std::io::{BufRead, BufReader, Lines};
 use std::net::{IpAddr, Ipv4Addr};

@@ -2,7 +2,7 @@
 //! same seeds planned one by one, determinism, bad values, the shared deadline, hang-up and
 //! the share of the workers one request may hold.
 
-use crate::util::{
+use super::util::{
     TestServer, endless_request, plan_and_hang_up, pool_config, pool_drains, problem, readyz_until,
 };
 use panda_planner::config::ServeConfig;

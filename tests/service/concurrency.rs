@@ -1,6 +1,6 @@
 //! Deadlines, overload, disconnects and concurrency beyond the pool, over real sockets.
 
-use crate::util::{
+use super::util::{
     TestServer, endless_request, map3_request, plan_and_hang_up, pool_config as config,
     pool_drains, readyz_until,
 };
@@ -63,7 +63,7 @@ async fn beyond_the_queue_the_answer_is_an_immediate_503_with_retry_after() {
     );
     assert_eq!(refused.status(), 503);
     assert_eq!(refused.headers()["retry-after"], "1");
-    let (_, body) = crate::util::problem(refused).await;
+    let (_, body) = super::util::problem(refused).await;
     assert!(body["detail"].as_str().unwrap().contains("busy"));
     for plan in running {
         let response = plan.await.unwrap();

@@ -4,7 +4,7 @@
 //! is missing, and `GET /v1/course-pairs`. The page itself is tested in a real browser by
 //! `web/test/dashboard.test.mjs`.
 
-use crate::util::{MAP3_GOAL, MAP3_START, TestServer, problem};
+use super::util::{MAP3_GOAL, MAP3_START, TestServer, problem};
 use panda_planner::config::ServeConfig;
 use serde_json::Value;
 use std::io::{Read, Write};
@@ -225,7 +225,7 @@ async fn without_assets_the_page_names_the_install_command_and_the_api_works() {
     let (status, _) = problem(server.get("/assets/app/main.js").await).await;
     assert_eq!(status, 404);
     assert_eq!(server.get("/v1/maps").await.status(), 200);
-    server.plan_ok(&crate::util::map3_request()).await;
+    server.plan_ok(&super::util::map3_request()).await;
     server.stop().await;
 }
 

@@ -1,6 +1,6 @@
 //! Every endpoint answers with the documented shape; course pairs plan end to end.
 
-use crate::util::{MAP3_GOAL, MAP3_START, TestServer, map3_request};
+use super::util::{MAP3_GOAL, MAP3_START, TestServer, map3_request};
 use serde_json::{Value, json};
 
 #[tokio::test(flavor = "multi_thread")]

@@ -1,7 +1,7 @@
 //! Every kind of bad input gets a problem document naming the field and the rule, never a
 //! 500, and none disturbs a plan running beside it.
 
-use crate::util::{MAP3_GOAL, MAP3_START, TestServer, endless_request, map3_request, problem};
+use super::util::{MAP3_GOAL, MAP3_START, TestServer, endless_request, map3_request, problem};
 use panda_planner::config::ServeConfig;
 use serde_json::{Value, json};
 
@@ -292,7 +292,7 @@ async fn bad_requests_do_not_disturb_a_plan_running_beside_them() {
                 .unwrap()
         })
     };
-    crate::util::until_busy(&server.addr.to_string(), 1).await;
+    super::util::until_busy(&server.addr.to_string(), 1).await;
     for (request, status, _) in bad_requests() {
         assert_eq!(server.post_plan(&request).await.status(), status);
     }

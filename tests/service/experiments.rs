@@ -1,7 +1,7 @@
 //! `POST /v1/experiments` over a real listener: the event stream, resuming, cell ranges,
 //! refusals, hang-up and the experiments' share of the workers.
 
-use crate::util::{TestServer, problem, readyz_until, until_busy};
+use super::util::{TestServer, problem, readyz_until, until_busy};
 use panda_planner::config::ServeConfig;
 use serde_json::{Value, json};
 use std::time::{Duration, Instant};
@@ -369,7 +369,7 @@ async fn experiments_hold_at_most_half_the_workers_so_plans_find_one_free() {
 
     // A plan finds the other worker free: it is answered while cell 1 still runs.
     let plan = server
-        .plan_ok(&json!({"map": "map3", "start": crate::util::MAP3_START, "goal": crate::util::MAP3_GOAL}))
+        .plan_ok(&json!({"map": "map3", "start": super::util::MAP3_START, "goal": super::util::MAP3_GOAL}))
         .await;
     assert!(plan["status"].is_string());
     assert!(

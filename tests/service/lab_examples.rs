@@ -4,8 +4,8 @@
 //! name with the default planner (reaching, final check passed), usable as an experiment's
 //! `course_pair`, and unknown names still refused naming the map.
 
-use crate::experiments::{cells, run};
-use crate::util::{TestServer, problem, timeless};
+use super::experiments::{cells, run};
+use super::util::{TestServer, problem, timeless};
 use panda_planner::core::lab::LAB_EXAMPLES;
 use serde_json::{Value, json};
 

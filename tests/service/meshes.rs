@@ -3,7 +3,7 @@
 //! one that has (the assets `scripts/dashboard-assets.sh` installs), a plan checked against
 //! the meshes whose clearances name the object and the mesh part, and the default of `auto`.
 
-use crate::util::{MAP3_GOAL, MAP3_START, TestServer, problem};
+use super::util::{MAP3_GOAL, MAP3_START, TestServer, problem};
 use panda_planner::config::{DEFAULT_ASSETS_DIR, ServeConfig};
 use panda_planner::robot_meshes::installed_mesh_dir;
 use serde_json::{Value, json};

@@ -3,7 +3,7 @@
 //! and its `objects` twin answering the same plan bit for bit, and every bad object refused
 //! with a problem document naming the object, the field and the rule.
 
-use crate::util::{MAP3_GOAL, MAP3_START, TestServer, problem, timeless};
+use super::util::{MAP3_GOAL, MAP3_START, TestServer, problem, timeless};
 use panda_planner::config::ServeConfig;
 use serde_json::{Value, json};
 

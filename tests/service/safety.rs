@@ -3,7 +3,7 @@
 //! under `fr3`, an FR3 plan timed within the FR3's limits and slower than the Panda's),
 //! `/v1/robot` profiles, and the final check reported in reached plans.
 
-use crate::util::{MAP3_GOAL, MAP3_START, SELF_COLLIDING, TestServer, map3_request, problem};
+use super::util::{MAP3_GOAL, MAP3_START, SELF_COLLIDING, TestServer, map3_request, problem};
 use panda_planner::config::ServeConfig;
 use panda_planner::core::robot::RobotProfile;
 use panda_planner::core::scene::Floor;

@@ -1,8 +1,8 @@
 //! The real binary: SIGTERM (a service stop) and SIGINT (Ctrl-C) each finish the plan in
 //! flight, refuse new work and exit 0.
 
-use crate::process::ServeProcess;
-use crate::util::{endless_request, readyz_until, until_busy};
+use super::util::{endless_request, readyz_until, until_busy};
+use crate::common::process::ServeProcess;
 use std::process::Command;
 use std::time::Duration;
 

@@ -2,7 +2,7 @@
 //! idle keep-alive connections and connections past the cap, each closed or refused within
 //! its bound while ordinary plans are answered.
 
-use crate::util::{TestServer, map3_request};
+use super::util::{TestServer, map3_request};
 use panda_planner::config::ServeConfig;
 use serde_json::Value;
 use std::time::{Duration, Instant};

@@ -2,7 +2,7 @@
 //! default one async thread per 8 cores: the async side needs a few percent of a core per
 //! planning core, and more threads would contend with the planners.
 
-use crate::process::ServeProcess;
+use crate::common::process::ServeProcess;
 use std::time::{Duration, Instant};
 
 /// How many threads of the process have a name starting with `prefix`

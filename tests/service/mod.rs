@@ -3,8 +3,6 @@
 
 mod access;
 mod best_of;
-#[path = "../common/mod.rs"]
-mod common;
 mod concurrency;
 mod dashboard;
 mod endpoints;
@@ -13,8 +11,6 @@ mod experiments;
 mod lab_examples;
 mod meshes;
 mod objects;
-#[path = "../common/process.rs"]
-mod process;
 mod safety;
 mod shutdown;
 mod slow_clients;
