@@ -20,23 +20,31 @@
 //!
 //! # Cost
 //! Per lane group and obstacle: a box is 11 operations, an oriented box 20, a cylinder 25
-//! with a square root, a sphere 8 with one; the boxes share one square root per lane. An
-//! axis-aligned box among two or more is measured against every group only when its
-//! distance from the box around some lane's sphere centres is below that lane's least so
-//! far (the first group is measured against every box first, so that each lane starts from a
-//! near value; a single box could never be passed over, and is measured directly): passing
-//! over the others changes no lane's bits, since a centre is never nearer the box than the
-//! box around it, in single precision too (the rounding is monotonic). On the planners
-//! bench's 5-box problems 54 % of the boxes are passed over, and the kernel took 36.4 M
-//! instructions instead of 43.8 M (callgrind, the 30 quick problems). The
-//! kernel is written once over [`Lanes`] and runs on one AVX register per group of eight
+//! with a square root, a sphere 8 with one; the boxes share one square root per lane. Among
+//! two or more boxes, oriented boxes and cylinders, each is measured against every group
+//! only when its distance from the box around some lane's sphere centres is below that
+//! lane's least so far (the first group is measured against every one of them first, so
+//! that each lane starts from a near value; a single one could never be passed over, and is
+//! measured directly). For an axis-aligned box that distance is to the box itself; for an
+//! oriented box or a cylinder, to its bounding box widened by [`PASS_OVER_MARGIN`].
+//! Passing over changes no lane's bits: a centre is never nearer a box than the box around
+//! the centres is, in single precision too (the rounding is monotonic), and the margin
+//! keeps the widened box nearer every centre than the kernel's rounded distance to the
+//! solid inside it. On the planners bench's 5-box problems 54 % of the boxes are passed
+//! over, and the kernel took 36.4 M instructions instead of 43.8 M (callgrind, the 30 quick
+//! problems). On the lab's pick-pose problems (capsules, RRT-Connect, one plan per accepted
+//! problem of the bench's 50 scenes), which hold only oriented boxes and cylinders, 60 % of
+//! them are passed over in the cage, 49 % in the shelf and 71 % at the table, and the
+//! kernel's instructions in the planner went from 211.7 M to 144.6 M (cage), 76.2 M to
+//! 57.1 M (shelf) and 36.3 M to 21.3 M (table), with the same plans; their whole final
+//! checks took 7 %, 6 % and 10 % fewer instructions, with the same results. The kernel is written once over [`Lanes`] and runs on one AVX register per group of eight
 //! on x86-64 CPUs that have AVX (chosen at run time, so the service's build still runs on
 //! any x86-64), on `wide`'s two SSE2 (x86-64) or NEON (aarch64) halves otherwise, with the
 //! same bits either way ([`super::lanes`]).
 
 use super::arm_spheres::{LANES, SphereGroup};
 use super::lanes::Lanes;
-use super::{Geometry, Obstacles};
+use super::{Geometry, ObstacleShape, Obstacles};
 use nalgebra::{Isometry3, Vector3};
 use wide::f32x8;
 
@@ -47,6 +55,13 @@ pub const MAX_COORDINATE: f64 = 64.0;
 /// rounding errors of `MAX_COORDINATE`-sized values the arithmetic can accumulate).
 pub const ROUNDING_ALLOWANCE: f64 = 1e-4;
 
+/// How far outside its bounding box a turned box's or a cylinder's pass-over box lies,
+/// metres: far more than the single-precision rounding of a sphere centre's distance to the
+/// solid (a few units in the last place of [`MAX_COORDINATE`]-sized values, about 1e-5 m),
+/// so that the distance to the pass-over box never exceeds the distance the kernel computes
+/// to the solid, and passing over one changes no lane's bits.
+const PASS_OVER_MARGIN: f64 = 1e-3;
+
 #[derive(Debug, Clone, Copy)]
 struct AxisBox32 {
     min: [f32; 3],
@@ -55,6 +70,8 @@ struct AxisBox32 {
 
 #[derive(Debug, Clone, Copy)]
 struct OrientedBox32 {
+    /// The box the pass-over tests: the bounding box, [`PASS_OVER_MARGIN`] wider.
+    around: AxisBox32,
     centre: [f32; 3],
     /// The box's axes in the base frame (rows of the base-to-box rotation).
     axes: [[f32; 3]; 3],
@@ -63,6 +80,8 @@ struct OrientedBox32 {
 
 #[derive(Debug, Clone, Copy)]
 struct Cylinder32 {
+    /// The box the pass-over tests: the bounding box, [`PASS_OVER_MARGIN`] wider.
+    around: AxisBox32,
     centre: [f32; 3],
     axis: [f32; 3],
     radius: f32,
@@ -86,6 +105,15 @@ pub struct ObstacleLanes {
 
 fn lanes3(v: &Vector3<f64>) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
+}
+
+/// The bounding box of `shape`, [`PASS_OVER_MARGIN`] wider on every side.
+fn pass_over_box(shape: &ObstacleShape) -> AxisBox32 {
+    let margin = Vector3::repeat(PASS_OVER_MARGIN);
+    AxisBox32 {
+        min: lanes3(&(shape.min - margin)),
+        max: lanes3(&(shape.max + margin)),
+    }
 }
 
 fn centre_and_axes(frame: &Isometry3<f64>) -> ([f32; 3], [[f32; 3]; 3]) {
@@ -118,6 +146,7 @@ impl ObstacleLanes {
                     let (centre, axes) = centre_and_axes(frame);
                     let h = local.cuboid.half_extents;
                     lanes.oriented.push(OrientedBox32 {
+                        around: pass_over_box(shape),
                         centre,
                         axes,
                         half_extents: [h.x as f32, h.y as f32, h.z as f32],
@@ -126,6 +155,7 @@ impl ObstacleLanes {
                 Geometry::Cylinder { cylinder, frame } => {
                     let (centre, axes) = centre_and_axes(frame);
                     lanes.cylinders.push(Cylinder32 {
+                        around: pass_over_box(shape),
                         centre,
                         // parry's cylinders stand along their local y.
                         axis: axes[1],
@@ -181,9 +211,11 @@ impl ObstacleLanes {
     ///
     /// A lane's spheres share one radius, so the boxes, oriented boxes and cylinders compare
     /// squared distances over all groups and take one square root at the end (the least of
-    /// the square roots is the square root of the least, to the bit). An axis-aligned box
-    /// among two or more is measured only when it could lower some lane's least: when its
-    /// distance from the box around that lane's centres is below that lane's least so far.
+    /// the square roots is the square root of the least, to the bit). With two or more of
+    /// them, the first group is measured against each, and each is then measured against the
+    /// other groups only when it could lower some lane's least: when its distance (for a
+    /// turned box or a cylinder, its pass-over box's) from the box around that lane's
+    /// centres is below that lane's least so far.
     #[inline(always)]
     fn nearest<L: Lanes>(
         &self,
@@ -195,72 +227,70 @@ impl ObstacleLanes {
         };
         let radius = L::from_wide(first.radius);
         let mut nearest_squared = L::splat(f32::INFINITY);
-        match self.boxes.as_slice() {
-            [] => {}
-            // One box can never be passed over: the lanes' least so far would be the first
-            // group's distances from that same box, which the box around each lane's
-            // centres never exceeds.
-            [only] => {
+        let turned = !(self.oriented.is_empty() && self.cylinders.is_empty());
+        let solids = self.boxes.len() + self.oriented.len() + self.cylinders.len();
+        if solids == 1 {
+            // One obstacle can never be passed over: the lanes' least so far would be the
+            // first group's distances from that same obstacle, which the box around each
+            // lane's centres never exceeds.
+            if let [b] = self.boxes.as_slice() {
                 for group in spheres.clone() {
-                    nearest_squared = nearest_squared.min(box_squared(only, group, zero));
+                    nearest_squared = nearest_squared.min(box_squared(b, group, zero));
+                }
+            } else if let [b] = self.oriented.as_slice() {
+                for group in spheres.clone() {
+                    nearest_squared = nearest_squared.min(turned_squared(b, group, zero));
+                }
+            } else if let [c] = self.cylinders.as_slice() {
+                for group in spheres.clone() {
+                    nearest_squared = nearest_squared.min(cylinder_squared(c, group, zero));
                 }
             }
-            boxes => {
-                let (mut low, mut high) = (
-                    [L::splat(f32::INFINITY); 3],
-                    [L::splat(f32::NEG_INFINITY); 3],
-                );
-                for group in spheres.clone() {
-                    let centre = [group.x, group.y, group.z].map(L::from_wide);
-                    for axis in 0..3 {
-                        low[axis] = low[axis].min(centre[axis]);
-                        high[axis] = high[axis].max(centre[axis]);
-                    }
+        } else if solids > 1 {
+            let around = CentreBox::around(spheres.clone());
+            for b in &self.boxes {
+                nearest_squared = nearest_squared.min(box_squared(b, first, zero));
+            }
+            if turned {
+                for b in &self.oriented {
+                    nearest_squared = nearest_squared.min(turned_squared(b, first, zero));
                 }
-                for b in boxes {
-                    nearest_squared = nearest_squared.min(box_squared(b, first, zero));
+                for c in &self.cylinders {
+                    nearest_squared = nearest_squared.min(cylinder_squared(c, first, zero));
                 }
-                for b in boxes {
-                    let gap = |axis: usize| {
-                        (L::splat(b.min[axis]) - high[axis])
-                            .max(low[axis] - L::splat(b.max[axis]))
-                            .max(zero)
-                    };
-                    if !squared(gap(0), gap(1), gap(2)).any_below(nearest_squared) {
-                        continue;
-                    }
+            }
+            for b in &self.boxes {
+                if around.may_lower(b, nearest_squared, zero) {
                     for group in spheres.clone().skip(1) {
                         nearest_squared = nearest_squared.min(box_squared(b, group, zero));
                     }
                 }
             }
+            if turned {
+                for b in &self.oriented {
+                    if around.may_lower(&b.around, nearest_squared, zero) {
+                        for group in spheres.clone().skip(1) {
+                            nearest_squared = nearest_squared.min(turned_squared(b, group, zero));
+                        }
+                    }
+                }
+                for c in &self.cylinders {
+                    if around.may_lower(&c.around, nearest_squared, zero) {
+                        for group in spheres.clone().skip(1) {
+                            nearest_squared = nearest_squared.min(cylinder_squared(c, group, zero));
+                        }
+                    }
+                }
+            }
         }
         let mut nearest_sphere = L::splat(f32::INFINITY);
-        if !(self.oriented.is_empty() && self.cylinders.is_empty() && self.spheres.is_empty()) {
+        if !self.spheres.is_empty() {
             for group in spheres {
                 let (x, y, z) = (
                     L::from_wide(group.x),
                     L::from_wide(group.y),
                     L::from_wide(group.z),
                 );
-                for b in &self.oriented {
-                    let (wx, wy, wz) = relative(x, y, z, &b.centre);
-                    let local = |axis: &[f32; 3]| dot(wx, wy, wz, axis);
-                    let dx = beyond(local(&b.axes[0]), b.half_extents[0], zero);
-                    let dy = beyond(local(&b.axes[1]), b.half_extents[1], zero);
-                    let dz = beyond(local(&b.axes[2]), b.half_extents[2], zero);
-                    nearest_squared = nearest_squared.min(squared(dx, dy, dz));
-                }
-                for c in &self.cylinders {
-                    let (wx, wy, wz) = relative(x, y, z, &c.centre);
-                    let along = dot(wx, wy, wz, &c.axis);
-                    let rx = wx - along * L::splat(c.axis[0]);
-                    let ry = wy - along * L::splat(c.axis[1]);
-                    let rz = wz - along * L::splat(c.axis[2]);
-                    let radial = (squared(rx, ry, rz).sqrt() - L::splat(c.radius)).max(zero);
-                    let axial = beyond(along, c.half_height, zero);
-                    nearest_squared = nearest_squared.min(radial * radial + axial * axial);
-                }
                 for s in &self.spheres {
                     let (wx, wy, wz) = relative(x, y, z, &s.centre);
                     nearest_sphere =
@@ -269,6 +299,43 @@ impl ObstacleLanes {
             }
         }
         (nearest_squared.sqrt().min(nearest_sphere) - radius).to_array()
+    }
+}
+
+/// Per lane, the box around that lane's sphere centres over every group.
+struct CentreBox<L> {
+    low: [L; 3],
+    high: [L; 3],
+}
+
+impl<L: Lanes> CentreBox<L> {
+    #[inline(always)]
+    fn around(spheres: impl Iterator<Item = SphereGroup>) -> Self {
+        let mut around = CentreBox {
+            low: [L::splat(f32::INFINITY); 3],
+            high: [L::splat(f32::NEG_INFINITY); 3],
+        };
+        for group in spheres {
+            let centre = [group.x, group.y, group.z].map(L::from_wide);
+            for (axis, &c) in centre.iter().enumerate() {
+                around.low[axis] = around.low[axis].min(c);
+                around.high[axis] = around.high[axis].max(c);
+            }
+        }
+        around
+    }
+
+    /// Whether `b` lies nearer some lane's centres than that lane's `nearest_squared`: a
+    /// centre is never nearer `b` than the box around the centres is, in single precision
+    /// too (the rounding is monotonic), so a `b` this refuses cannot lower any lane.
+    #[inline(always)]
+    fn may_lower(&self, b: &AxisBox32, nearest_squared: L, zero: L) -> bool {
+        let gap = |axis: usize| {
+            (L::splat(b.min[axis]) - self.high[axis])
+                .max(self.low[axis] - L::splat(b.max[axis]))
+                .max(zero)
+        };
+        squared(gap(0), gap(1), gap(2)).any_below(nearest_squared)
     }
 }
 
@@ -292,6 +359,40 @@ fn box_squared<L: Lanes>(b: &AxisBox32, group: SphereGroup, zero: L) -> L {
     let dy = outside(L::from_wide(group.y), b.min[1], b.max[1], zero);
     let dz = outside(L::from_wide(group.z), b.min[2], b.max[2], zero);
     squared(dx, dy, dz)
+}
+
+/// Each lane's squared distance from its sphere's centre to the turned box `b`.
+#[inline(always)]
+fn turned_squared<L: Lanes>(b: &OrientedBox32, group: SphereGroup, zero: L) -> L {
+    let (x, y, z) = (
+        L::from_wide(group.x),
+        L::from_wide(group.y),
+        L::from_wide(group.z),
+    );
+    let (wx, wy, wz) = relative(x, y, z, &b.centre);
+    let local = |axis: &[f32; 3]| dot(wx, wy, wz, axis);
+    let dx = beyond(local(&b.axes[0]), b.half_extents[0], zero);
+    let dy = beyond(local(&b.axes[1]), b.half_extents[1], zero);
+    let dz = beyond(local(&b.axes[2]), b.half_extents[2], zero);
+    squared(dx, dy, dz)
+}
+
+/// Each lane's squared distance from its sphere's centre to the cylinder `c`.
+#[inline(always)]
+fn cylinder_squared<L: Lanes>(c: &Cylinder32, group: SphereGroup, zero: L) -> L {
+    let (x, y, z) = (
+        L::from_wide(group.x),
+        L::from_wide(group.y),
+        L::from_wide(group.z),
+    );
+    let (wx, wy, wz) = relative(x, y, z, &c.centre);
+    let along = dot(wx, wy, wz, &c.axis);
+    let rx = wx - along * L::splat(c.axis[0]);
+    let ry = wy - along * L::splat(c.axis[1]);
+    let rz = wz - along * L::splat(c.axis[2]);
+    let radial = (squared(rx, ry, rz).sqrt() - L::splat(c.radius)).max(zero);
+    let axial = beyond(along, c.half_height, zero);
+    radial * radial + axial * axial
 }
 
 /// How far each lane lies outside `[min, max]`, 0 inside.
@@ -333,6 +434,7 @@ mod tests {
     use crate::collision::arm_spheres::{SphereCover, SphereGroup};
     use crate::collision::link_box::exact_link_clearance;
     use crate::collision::{LinkModel, LinkShape, arm_clearance};
+    use crate::lab::SceneKind;
     use crate::robot::{JointVector, forward_kinematics};
     use crate::scene::cluttered::cluttered;
     use crate::scene::{BoxObstacle, Obstacle, Scene};
@@ -426,17 +528,21 @@ mod tests {
     }
 
     /// The kernel gives every lane the bits of measuring each sphere against each obstacle,
-    /// in cluttered scenes (one obstacle of each kind) and in scenes of ten axis-aligned boxes,
-    /// where the pass-over has the most boxes to skip: passing over a box never changes a lane.
+    /// in cluttered scenes (one obstacle of each kind), in scenes of ten axis-aligned boxes,
+    /// where the pass-over has the most boxes to skip, and in the lab's table, shelf and cage
+    /// scenes, whose turned boxes and cylinders it passes over by their pass-over boxes:
+    /// passing over an obstacle never changes a lane.
     #[test]
     fn the_kernel_gives_the_bits_of_one_sphere_at_a_time() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(23);
         let padded = LinkModel::new(LinkShape::Capsules, 0.02).unwrap();
         for model in [LinkModel::CAPSULES, LinkModel::SEGMENTS, padded] {
             let cover = SphereCover::new(model).unwrap();
-            for round in 0..40 {
-                let scene = if round % 2 == 0 {
+            for round in 0..60 {
+                let scene = if round % 3 == 0 {
                     cluttered(&mut rng)
+                } else if round % 3 == 2 {
+                    SceneKind::ALL[round / 3 % 3].generate(round as u64)
                 } else {
                     let mut corner = || {
                         [
