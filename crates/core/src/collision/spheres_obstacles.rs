@@ -32,12 +32,11 @@
 //! keeps the widened box nearer every centre than the kernel's rounded distance to the
 //! solid inside it. On the planners bench's 5-box problems 54 % of the boxes are passed
 //! over, and the kernel took 36.4 M instructions instead of 43.8 M (callgrind, the 30 quick
-//! problems). On the lab's pick-pose problems (capsules, RRT-Connect, one plan per accepted
-//! problem of the bench's 50 scenes), which hold only oriented boxes and cylinders, 60 % of
-//! them are passed over in the cage, 49 % in the shelf and 71 % at the table, and the
-//! kernel's instructions in the planner went from 211.7 M to 144.6 M (cage), 76.2 M to
-//! 57.1 M (shelf) and 36.3 M to 21.3 M (table), with the same plans; their whole final
-//! checks took 7 %, 6 % and 10 % fewer instructions, with the same results. The kernel is written once over [`Lanes`] and runs on one AVX register per group of eight
+//! problems). The lab's table, shelf and cage scenes hold only oriented boxes and
+//! cylinders: passing them over took the planner's instructions on the planners bench's
+//! `lab` section from 74.6 M to 62.2 M (table), 148.6 M to 130.7 M (shelf) and 1,062 M to
+//! 958 M (cage), with the same plans (callgrind, every RrtConnect call of a row summed).
+//! The kernel is written once over [`Lanes`] and runs on one AVX register per group of eight
 //! on x86-64 CPUs that have AVX (chosen at run time, so the service's build still runs on
 //! any x86-64), on `wide`'s two SSE2 (x86-64) or NEON (aarch64) halves otherwise, with the
 //! same bits either way ([`super::lanes`]).
@@ -60,7 +59,7 @@ pub const ROUNDING_ALLOWANCE: f64 = 1e-4;
 /// solid (a few units in the last place of [`MAX_COORDINATE`]-sized values, about 1e-5 m),
 /// so that the distance to the pass-over box never exceeds the distance the kernel computes
 /// to the solid, and passing over one changes no lane's bits.
-const PASS_OVER_MARGIN: f64 = 1e-3;
+pub const PASS_OVER_MARGIN: f64 = 1e-3;
 
 #[derive(Debug, Clone, Copy)]
 struct AxisBox32 {
