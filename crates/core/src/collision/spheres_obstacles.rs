@@ -285,13 +285,8 @@ impl ObstacleLanes {
         let mut nearest_sphere = L::splat(f32::INFINITY);
         if !self.spheres.is_empty() {
             for group in spheres {
-                let (x, y, z) = (
-                    L::from_wide(group.x),
-                    L::from_wide(group.y),
-                    L::from_wide(group.z),
-                );
                 for s in &self.spheres {
-                    let (wx, wy, wz) = relative(x, y, z, &s.centre);
+                    let (wx, wy, wz) = relative::<L>(group, &s.centre);
                     nearest_sphere =
                         nearest_sphere.min(squared(wx, wy, wz).sqrt() - L::splat(s.radius));
                 }
@@ -363,12 +358,7 @@ fn box_squared<L: Lanes>(b: &AxisBox32, group: SphereGroup, zero: L) -> L {
 /// Each lane's squared distance from its sphere's centre to the turned box `b`.
 #[inline(always)]
 fn turned_squared<L: Lanes>(b: &OrientedBox32, group: SphereGroup, zero: L) -> L {
-    let (x, y, z) = (
-        L::from_wide(group.x),
-        L::from_wide(group.y),
-        L::from_wide(group.z),
-    );
-    let (wx, wy, wz) = relative(x, y, z, &b.centre);
+    let (wx, wy, wz) = relative::<L>(group, &b.centre);
     let local = |axis: &[f32; 3]| dot(wx, wy, wz, axis);
     let dx = beyond(local(&b.axes[0]), b.half_extents[0], zero);
     let dy = beyond(local(&b.axes[1]), b.half_extents[1], zero);
@@ -379,12 +369,7 @@ fn turned_squared<L: Lanes>(b: &OrientedBox32, group: SphereGroup, zero: L) -> L
 /// Each lane's squared distance from its sphere's centre to the cylinder `c`.
 #[inline(always)]
 fn cylinder_squared<L: Lanes>(c: &Cylinder32, group: SphereGroup, zero: L) -> L {
-    let (x, y, z) = (
-        L::from_wide(group.x),
-        L::from_wide(group.y),
-        L::from_wide(group.z),
-    );
-    let (wx, wy, wz) = relative(x, y, z, &c.centre);
+    let (wx, wy, wz) = relative::<L>(group, &c.centre);
     let along = dot(wx, wy, wz, &c.axis);
     let rx = wx - along * L::splat(c.axis[0]);
     let ry = wy - along * L::splat(c.axis[1]);
@@ -406,12 +391,13 @@ fn beyond<L: Lanes>(v: L, half: f32, zero: L) -> L {
     (v.abs() - L::splat(half)).max(zero)
 }
 
+/// Each lane's sphere centre less `centre`.
 #[inline(always)]
-fn relative<L: Lanes>(x: L, y: L, z: L, centre: &[f32; 3]) -> (L, L, L) {
+fn relative<L: Lanes>(group: SphereGroup, centre: &[f32; 3]) -> (L, L, L) {
     (
-        x - L::splat(centre[0]),
-        y - L::splat(centre[1]),
-        z - L::splat(centre[2]),
+        L::from_wide(group.x) - L::splat(centre[0]),
+        L::from_wide(group.y) - L::splat(centre[1]),
+        L::from_wide(group.z) - L::splat(centre[2]),
     )
 }
 
