@@ -23,9 +23,9 @@
 //! with a square root, a sphere 8 with one; the boxes share one square root per lane. Among
 //! two or more boxes, oriented boxes and cylinders, each is measured against every group
 //! only when its distance from the box around some lane's sphere centres is below that
-//! lane's least so far (the first group is measured against every one of them first, so
-//! that each lane starts from a near value; a single one could never be passed over, and is
-//! measured directly). For an axis-aligned box that distance is to the box itself; for an
+//! lane's least so far (the first group is measured against every one of a kind before
+//! that kind is passed over, axis-aligned boxes first, so that each lane starts from a near
+//! value; a single one could never be passed over, and is measured directly). For an axis-aligned box that distance is to the box itself; for an
 //! oriented box or a cylinder, to its bounding box widened by [`PASS_OVER_MARGIN`].
 //! Passing over changes no lane's bits: a centre is never nearer a box than the box around
 //! the centres is, in single precision too (the rounding is monotonic), and the margin
@@ -226,60 +226,29 @@ impl ObstacleLanes {
         };
         let radius = L::from_wide(first.radius);
         let mut nearest_squared = L::splat(f32::INFINITY);
-        let turned = !(self.oriented.is_empty() && self.cylinders.is_empty());
         let solids = self.boxes.len() + self.oriented.len() + self.cylinders.len();
         if solids == 1 {
             // One obstacle can never be passed over: the lanes' least so far would be the
             // first group's distances from that same obstacle, which the box around each
             // lane's centres never exceeds.
-            if let [b] = self.boxes.as_slice() {
-                for group in spheres.clone() {
-                    nearest_squared = nearest_squared.min(box_squared(b, group, zero));
-                }
-            } else if let [b] = self.oriented.as_slice() {
-                for group in spheres.clone() {
-                    nearest_squared = nearest_squared.min(turned_squared(b, group, zero));
-                }
-            } else if let [c] = self.cylinders.as_slice() {
-                for group in spheres.clone() {
-                    nearest_squared = nearest_squared.min(cylinder_squared(c, group, zero));
-                }
-            }
+            let groups = spheres.clone();
+            nearest_squared = match (&*self.boxes, &*self.oriented, &*self.cylinders) {
+                ([b], _, _) => every_group(b, groups, nearest_squared, zero),
+                (_, [b], _) => every_group(b, groups, nearest_squared, zero),
+                (_, _, [c]) => every_group(c, groups, nearest_squared, zero),
+                _ => nearest_squared,
+            };
         } else if solids > 1 {
             let around = CentreBox::around(spheres.clone());
-            for b in &self.boxes {
-                nearest_squared = nearest_squared.min(box_squared(b, first, zero));
-            }
-            if turned {
-                for b in &self.oriented {
-                    nearest_squared = nearest_squared.min(turned_squared(b, first, zero));
-                }
-                for c in &self.cylinders {
-                    nearest_squared = nearest_squared.min(cylinder_squared(c, first, zero));
-                }
-            }
-            for b in &self.boxes {
-                if around.may_lower(b, nearest_squared, zero) {
-                    for group in spheres.clone().skip(1) {
-                        nearest_squared = nearest_squared.min(box_squared(b, group, zero));
-                    }
-                }
-            }
-            if turned {
-                for b in &self.oriented {
-                    if around.may_lower(&b.around, nearest_squared, zero) {
-                        for group in spheres.clone().skip(1) {
-                            nearest_squared = nearest_squared.min(turned_squared(b, group, zero));
-                        }
-                    }
-                }
-                for c in &self.cylinders {
-                    if around.may_lower(&c.around, nearest_squared, zero) {
-                        for group in spheres.clone().skip(1) {
-                            nearest_squared = nearest_squared.min(cylinder_squared(c, group, zero));
-                        }
-                    }
-                }
+            let rest = || spheres.clone().skip(1);
+            nearest_squared = one_group(&self.boxes, first, nearest_squared, zero);
+            nearest_squared = around.pass_over(&self.boxes, rest(), nearest_squared, zero);
+            // Scenes of axis-aligned boxes alone skip the other kinds' loops altogether.
+            if !(self.oriented.is_empty() && self.cylinders.is_empty()) {
+                nearest_squared = one_group(&self.oriented, first, nearest_squared, zero);
+                nearest_squared = one_group(&self.cylinders, first, nearest_squared, zero);
+                nearest_squared = around.pass_over(&self.oriented, rest(), nearest_squared, zero);
+                nearest_squared = around.pass_over(&self.cylinders, rest(), nearest_squared, zero);
             }
         }
         let mut nearest_sphere = L::splat(f32::INFINITY);
@@ -319,17 +288,31 @@ impl<L: Lanes> CentreBox<L> {
         around
     }
 
-    /// Whether `b` lies nearer some lane's centres than that lane's `nearest_squared`: a
-    /// centre is never nearer `b` than the box around the centres is, in single precision
-    /// too (the rounding is monotonic), so a `b` this refuses cannot lower any lane.
+    /// `nearest_squared` lowered by each of `solids` that may lower some lane, measured
+    /// against `groups`: one whose pass-over box lies no nearer any lane's centres than that
+    /// lane's least so far is passed over. A centre is never nearer a box than the box
+    /// around the centres is, in single precision too (the rounding is monotonic), so a
+    /// solid passed over could not have lowered any lane.
     #[inline(always)]
-    fn may_lower(&self, b: &AxisBox32, nearest_squared: L, zero: L) -> bool {
-        let gap = |axis: usize| {
-            (L::splat(b.min[axis]) - self.high[axis])
-                .max(self.low[axis] - L::splat(b.max[axis]))
-                .max(zero)
-        };
-        squared(gap(0), gap(1), gap(2)).any_below(nearest_squared)
+    fn pass_over<S: Solid>(
+        &self,
+        solids: &[S],
+        groups: impl Iterator<Item = SphereGroup> + Clone,
+        mut nearest_squared: L,
+        zero: L,
+    ) -> L {
+        for solid in solids {
+            let b = solid.pass_over_box();
+            let gap = |axis: usize| {
+                (L::splat(b.min[axis]) - self.high[axis])
+                    .max(self.low[axis] - L::splat(b.max[axis]))
+                    .max(zero)
+            };
+            if squared(gap(0), gap(1), gap(2)).any_below(nearest_squared) {
+                nearest_squared = every_group(solid, groups.clone(), nearest_squared, zero);
+            }
+        }
+        nearest_squared
     }
 }
 
@@ -346,37 +329,89 @@ fn allow_rounding(lanes: [f32; LANES]) -> [f64; LANES] {
     bounds
 }
 
-/// Each lane's squared distance from its sphere's centre to the box `b`.
-#[inline(always)]
-fn box_squared<L: Lanes>(b: &AxisBox32, group: SphereGroup, zero: L) -> L {
-    let dx = outside(L::from_wide(group.x), b.min[0], b.max[0], zero);
-    let dy = outside(L::from_wide(group.y), b.min[1], b.max[1], zero);
-    let dz = outside(L::from_wide(group.z), b.min[2], b.max[2], zero);
-    squared(dx, dy, dz)
+/// An obstacle the kernel measures by squared distance: an axis-aligned box, a turned box or
+/// a cylinder.
+trait Solid {
+    /// Each lane's squared distance from its sphere's centre to the solid.
+    fn squared<L: Lanes>(&self, group: SphereGroup, zero: L) -> L;
+    /// The box the pass-over tests: a box itself, a turned box's or a cylinder's `around`.
+    fn pass_over_box(&self) -> &AxisBox32;
 }
 
-/// Each lane's squared distance from its sphere's centre to the turned box `b`.
-#[inline(always)]
-fn turned_squared<L: Lanes>(b: &OrientedBox32, group: SphereGroup, zero: L) -> L {
-    let (wx, wy, wz) = relative::<L>(group, &b.centre);
-    let local = |axis: &[f32; 3]| dot(wx, wy, wz, axis);
-    let dx = beyond(local(&b.axes[0]), b.half_extents[0], zero);
-    let dy = beyond(local(&b.axes[1]), b.half_extents[1], zero);
-    let dz = beyond(local(&b.axes[2]), b.half_extents[2], zero);
-    squared(dx, dy, dz)
+impl Solid for AxisBox32 {
+    #[inline(always)]
+    fn squared<L: Lanes>(&self, group: SphereGroup, zero: L) -> L {
+        let dx = outside(L::from_wide(group.x), self.min[0], self.max[0], zero);
+        let dy = outside(L::from_wide(group.y), self.min[1], self.max[1], zero);
+        let dz = outside(L::from_wide(group.z), self.min[2], self.max[2], zero);
+        squared(dx, dy, dz)
+    }
+
+    fn pass_over_box(&self) -> &AxisBox32 {
+        self
+    }
 }
 
-/// Each lane's squared distance from its sphere's centre to the cylinder `c`.
+impl Solid for OrientedBox32 {
+    #[inline(always)]
+    fn squared<L: Lanes>(&self, group: SphereGroup, zero: L) -> L {
+        let (wx, wy, wz) = relative::<L>(group, &self.centre);
+        let local = |axis: &[f32; 3]| dot(wx, wy, wz, axis);
+        let dx = beyond(local(&self.axes[0]), self.half_extents[0], zero);
+        let dy = beyond(local(&self.axes[1]), self.half_extents[1], zero);
+        let dz = beyond(local(&self.axes[2]), self.half_extents[2], zero);
+        squared(dx, dy, dz)
+    }
+
+    fn pass_over_box(&self) -> &AxisBox32 {
+        &self.around
+    }
+}
+
+impl Solid for Cylinder32 {
+    #[inline(always)]
+    fn squared<L: Lanes>(&self, group: SphereGroup, zero: L) -> L {
+        let (wx, wy, wz) = relative::<L>(group, &self.centre);
+        let along = dot(wx, wy, wz, &self.axis);
+        let rx = wx - along * L::splat(self.axis[0]);
+        let ry = wy - along * L::splat(self.axis[1]);
+        let rz = wz - along * L::splat(self.axis[2]);
+        let radial = (squared(rx, ry, rz).sqrt() - L::splat(self.radius)).max(zero);
+        let axial = beyond(along, self.half_height, zero);
+        radial * radial + axial * axial
+    }
+
+    fn pass_over_box(&self) -> &AxisBox32 {
+        &self.around
+    }
+}
+
+/// `nearest_squared` lowered by each of `solids` against one `group`.
 #[inline(always)]
-fn cylinder_squared<L: Lanes>(c: &Cylinder32, group: SphereGroup, zero: L) -> L {
-    let (wx, wy, wz) = relative::<L>(group, &c.centre);
-    let along = dot(wx, wy, wz, &c.axis);
-    let rx = wx - along * L::splat(c.axis[0]);
-    let ry = wy - along * L::splat(c.axis[1]);
-    let rz = wz - along * L::splat(c.axis[2]);
-    let radial = (squared(rx, ry, rz).sqrt() - L::splat(c.radius)).max(zero);
-    let axial = beyond(along, c.half_height, zero);
-    radial * radial + axial * axial
+fn one_group<L: Lanes, S: Solid>(
+    solids: &[S],
+    group: SphereGroup,
+    mut nearest_squared: L,
+    zero: L,
+) -> L {
+    for solid in solids {
+        nearest_squared = nearest_squared.min(solid.squared(group, zero));
+    }
+    nearest_squared
+}
+
+/// `nearest_squared` lowered by `solid` against every one of `groups`.
+#[inline(always)]
+fn every_group<L: Lanes, S: Solid>(
+    solid: &S,
+    groups: impl Iterator<Item = SphereGroup>,
+    mut nearest_squared: L,
+    zero: L,
+) -> L {
+    for group in groups {
+        nearest_squared = nearest_squared.min(solid.squared(group, zero));
+    }
+    nearest_squared
 }
 
 /// How far each lane lies outside `[min, max]`, 0 inside.
